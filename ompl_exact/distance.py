@@ -1,0 +1,122 @@
+"""Distance lower bounds η from coal's collision traversal (paper §3.2, GREEDY-DIST).
+
+The paper's GREEDY-DIST walks two bounding-volume hierarchies like a collision query, stops
+refining a pair of volumes as soon as they are farther apart than a threshold, and returns the
+minimum of the distances it saw: a lower bound on the true distance, at the cost of a collision
+query. coal's collision traversal does exactly this when asked for ``distance_lower_bound``:
+
+* a pair of bounding volumes (OBBs dilated by m/2 each, ``obbDisjointAndLowerBoundDistance`` in
+  coal's ``src/BV/OBB.cpp``) is pruned when its separating-axis lower bound exceeds
+  ``break_distance``, and that bound enters the minimum;
+* a pair of leaves (triangle/triangle, triangle/primitive, primitive/primitive) enters the
+  minimum with its GJK (or closed-form) distance minus the margin;
+* the pair is reported in collision when a leaf is closer than the margin m.
+
+So ``lb`` is relative to the margin: ``lb ≈ d - m``. The bound we use (issue #2, notes on coal):
+
+    η = lb + m − tol · (1 + |lb + m|)       when the pair is not in collision,
+
+where ``tol`` is the request's ``gjk_tolerance``. The last term absorbs GJK's stopping criterion
+(it returns the distance of its current simplex, which may exceed the true distance by up to
+``tol`` relative, or absolute near 0) and, with room to spare, floating-point rounding of
+configurations interpolated on a segment (≈1e-15 m). When the pair *is* in collision the
+traversal stopped at the first hit and ``lb`` is not a bound: the distance is then below the
+margin (a collision, or a "pseudo-collision" when m > 0, paper §3.1).
+
+Settings, and why:
+
+* ``security_margin = max(δ, MIN_MARGIN)``. With a zero margin and no contact computation, GJK
+  can return "collision" with a residual ``0 < |v| < tol`` that coal reads as a positive distance,
+  i.e. a 3 cm penetration reported free (measured, see shared notes). Any margin above ``tol``
+  turns that residual into a collision. The floor also bounds the bisection depth: every free
+  sample has η > MIN_MARGIN - 2·tol > 0, so a sub-segment whose λ is below that is certified.
+* ``gjk_initial_guess = DefaultGuess``: no warm start, so η depends only on the configuration,
+  not on the query history (deterministic results and statistics).
+* ``distance_upper_bound`` left at +inf. Pinocchio's ``computeCollision`` sets it to m + 1e-6,
+  which makes GJK stop at the first separating plane: valid but useless bounds (1e-6 at 0.57 m)
+  for primitive pairs and for the leaves of mesh pairs. We therefore call coal directly.
+* OBBRSS meshes only: kIOS ignores the margin (coal issue #755).
+
+Assumptions (not checked at run time): GJK converges within ``gjk_max_iterations`` (coal logs
+"GJK ran out of iterations" otherwise), and coal's separating-axis tests are the conservative
+bounds their source states. The test-suite checks η ≤ exact distance on thousands of random
+configurations with meshes and primitives (1 mm wires, 2 mm plates, thin tori).
+"""
+
+from __future__ import annotations
+
+import math
+
+import coal
+
+__all__ = [
+    "MIN_MARGIN",
+    "DEFAULT_BREAK_DISTANCE",
+    "make_request",
+    "eta_from_result",
+    "PairDistance",
+]
+
+#: Smallest security margin ever used [m]: closer than 10 µm counts as contact.
+MIN_MARGIN = 1e-5
+
+#: Default break distance [m] of the traversal: bounding-volume pairs closer than this (relative
+#: to the margin) are refined. Larger is tighter and slower on fine meshes (paper's δ of
+#: GREEDY-DIST; measured trade-off in scripts/bench_segments.py).
+DEFAULT_BREAK_DISTANCE = 0.01
+
+
+def make_request(margin: float, break_distance: float = DEFAULT_BREAK_DISTANCE) -> coal.CollisionRequest:
+    """A coal collision request with the settings of the module docstring.
+
+    Args:
+        margin: security margin m in [m]; raised to :data:`MIN_MARGIN` when smaller.
+        break_distance: traversal break distance in [m] (>= 0).
+    """
+    req = coal.CollisionRequest()
+    req.security_margin = max(float(margin), MIN_MARGIN)
+    req.break_distance = float(break_distance)
+    req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+    # Contacts are not needed: a collision ends the query. The margin floor (not EPA) is what
+    # closes the "penetration reported free" hole.
+    req.enable_contact = False
+    req.num_max_contacts = 1
+    return req
+
+
+def eta_from_result(result: coal.CollisionResult, margin: float, gjk_tolerance: float) -> float | None:
+    """η in [m] from a finished collision query, or ``None`` when the pair is within the margin."""
+    if result.isCollision():
+        return None
+    d = result.distance_lower_bound + margin
+    return d - gjk_tolerance * (1.0 + abs(d))
+
+
+class PairDistance:
+    """η queries for one pair of coal geometries (a thin, allocation-free wrapper).
+
+    Args:
+        geometry_a, geometry_b: coal geometries of the two bodies.
+        margin: security margin in [m] (raised to :data:`MIN_MARGIN`).
+        break_distance: traversal break distance in [m].
+    """
+
+    __slots__ = ("margin", "tolerance", "_functor", "_request", "_result")
+
+    def __init__(self, geometry_a: coal.CollisionGeometry, geometry_b: coal.CollisionGeometry,
+                 margin: float, break_distance: float = DEFAULT_BREAK_DISTANCE):
+        self._request = make_request(margin, break_distance)
+        self.margin = float(self._request.security_margin)
+        self.tolerance = float(self._request.gjk_tolerance)
+        self._functor = coal.ComputeCollision(geometry_a, geometry_b)
+        self._result = coal.CollisionResult()
+
+    def eta(self, tf_a: coal.Transform3s, tf_b: coal.Transform3s) -> float | None:
+        """Lower bound η [m] on the distance at the given world placements, ``None`` if within margin."""
+        res = self._result
+        res.clear()  # a stale contact would make collide return at once
+        self._functor(tf_a, tf_b, self._request, res)
+        if res.isCollision():
+            return None
+        d = res.distance_lower_bound + self.margin
+        return d - self.tolerance * (1.0 + math.fabs(d))

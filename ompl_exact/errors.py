@@ -1,0 +1,88 @@
+"""Typed errors raised by ompl-exact.
+
+Every error derives from :class:`OmplExactError`, so ``except OmplExactError`` catches anything
+this library raises on bad input. Messages name the offending value and, where a closed set of
+choices exists, list the valid ones. The subclasses also derive from the matching built-in
+exception (``ValueError``, ``KeyError``, ``FileNotFoundError``) so generic handlers keep working.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+__all__ = [
+    "OmplExactError",
+    "UnknownNameError",
+    "InvalidConfigurationError",
+    "InvalidArgumentError",
+    "ModelFileError",
+    "UnsupportedModelError",
+    "InvalidGeometryError",
+    "EmptyPathError",
+    "WorldChangedError",
+    "SceneFileError",
+]
+
+
+class OmplExactError(Exception):
+    """Root of every error raised by ompl-exact."""
+
+
+def _choices(valid: Iterable[object]) -> str:
+    items = sorted(str(v) for v in valid)
+    return ", ".join(items) if items else "(none)"
+
+
+class UnknownNameError(OmplExactError, KeyError):
+    """A name (robot, scene, planner, body, joint, ...) is not one of the known ones."""
+
+    def __init__(self, kind: str, name: object, valid: Iterable[object]):
+        self.kind = kind
+        self.name = name
+        self.valid = tuple(sorted(str(v) for v in valid))
+        super().__init__(f"unknown {kind} {name!r}; valid choices: {_choices(self.valid)}")
+
+    def __str__(self) -> str:  # KeyError would otherwise print the repr of the message
+        return self.args[0]
+
+
+class InvalidConfigurationError(OmplExactError, ValueError):
+    """A configuration vector is malformed: wrong length, NaN/inf, or outside the joint limits."""
+
+
+class InvalidArgumentError(OmplExactError, ValueError):
+    """A numeric or categorical argument is outside its valid range."""
+
+
+class ModelFileError(OmplExactError, FileNotFoundError):
+    """A URDF, SRDF or mesh file is missing or cannot be parsed."""
+
+    def __init__(self, what: str, path: object, detail: str = ""):
+        self.path = path
+        msg = f"{what} {str(path)!r}"
+        if detail:
+            msg += f": {detail}"
+        super().__init__(msg)
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
+class UnsupportedModelError(OmplExactError, ValueError):
+    """The kinematic model uses a feature the motion bounds cannot handle (e.g. a free-flyer)."""
+
+
+class InvalidGeometryError(OmplExactError, ValueError):
+    """A mesh or primitive is malformed (bad shapes, NaN vertices, out-of-range indices, ...)."""
+
+
+class EmptyPathError(OmplExactError, ValueError):
+    """A path with fewer than one configuration was given."""
+
+
+class WorldChangedError(OmplExactError, RuntimeError):
+    """The CollisionWorld was modified after a checker was built from it."""
+
+
+class SceneFileError(OmplExactError, ValueError):
+    """A scene file is malformed; the message names the file, the key and what was expected."""

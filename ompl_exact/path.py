@@ -1,0 +1,221 @@
+"""Exact path checker: two levels of priority queues across a multi-segment path (paper §3.4).
+
+Each segment keeps the queue of :mod:`ompl_exact.checker`. A path-level queue holds one entry per
+undecided segment, keyed by the non-covered length of that segment's first entry, so the checker
+always refines the most suspicious sub-segment *of the whole path* and a colliding segment is
+usually found before much work is spent proving the others free.
+
+Work is kept between calls, keyed by the segment's endpoint configurations (exact bytes; the
+segment and its reverse share one entry):
+
+* segments left undecided when a path is rejected keep their queues: a later path sharing the
+  segment resumes them instead of starting over (paper §3.4, last paragraph);
+* segments proven free or colliding keep their verdicts;
+* per-vertex distance bounds are cached too (milestones appear in many candidate paths).
+
+Both caches are bounded LRU maps (``cache_size`` segments, ``2 × cache_size`` vertices). Cached
+values are exact functions of the configurations, so caching never changes a verdict — only the
+amount of work (and hence the statistics) of later calls.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Mapping, Sequence
+import heapq
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .checker import CheckerConfig, CheckStats, _Engine, _Segment
+from .distance import DEFAULT_BREAK_DISTANCE
+from .errors import EmptyPathError, InvalidArgumentError
+
+__all__ = ["PathChecker", "PathResult"]
+
+
+@dataclass(frozen=True)
+class PathResult:
+    """Verdict on a path.
+
+    Attributes:
+        free: True = every segment proven free.
+        segment: on collision, index of the colliding segment (segment ``i`` joins vertices
+            ``i`` and ``i+1``); a colliding vertex ``i > 0`` is reported as segment ``i−1`` at t = 1.
+        t: on collision, parameter of the witness within that segment, in [0, 1].
+        q: on collision, the witness configuration.
+        pair: on collision, the two body names.
+        distance_bound: on collision, upper bound [m] on the pair's distance at ``q`` (its margin).
+        segment_status: per segment, True (proven free), False (colliding) or None (undecided).
+        stats: work counters of this call.
+        reused: number of segments whose verdict or partial queue came from the cache.
+    """
+
+    free: bool
+    segment: int | None = None
+    t: float | None = None
+    q: np.ndarray | None = None
+    pair: tuple[str, str] | None = None
+    distance_bound: float | None = None
+    segment_status: tuple[bool | None, ...] = ()
+    stats: CheckStats = field(default_factory=CheckStats)
+    reused: int = 0
+
+    def __bool__(self) -> bool:
+        return self.free
+
+
+class _Vertex:
+    __slots__ = ("point", "etas", "hit")
+
+    def __init__(self, point, etas, hit):
+        self.point, self.etas, self.hit = point, etas, hit
+
+
+class PathChecker:
+    """Exact checker for piecewise-linear paths with cross-call caching (see module docstring).
+
+    Args:
+        world: the :class:`~ompl_exact.world.CollisionWorld`.
+        clearance, strict, pair_clearance, break_distance: as for :class:`SegmentChecker`.
+        cache_size: number of segments whose state is kept (>= 0; 0 disables caching).
+
+    Not thread-safe; use one checker per thread.
+    """
+
+    def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
+                 pair_clearance: Mapping[tuple[str, str], float] | None = None,
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024):
+        if not isinstance(cache_size, int) or isinstance(cache_size, bool) or cache_size < 0:
+            raise InvalidArgumentError(f"cache_size must be an integer >= 0, got {cache_size!r}")
+        self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance)
+        self._engine = _Engine(world, self.config)
+        self.world = world
+        self.cache_size = cache_size
+        self._segments: OrderedDict[tuple[bytes, bytes], _Segment] = OrderedDict()
+        self._vertices: OrderedDict[bytes, _Vertex] = OrderedDict()
+        self.cache_hits = 0
+
+    @property
+    def pairs(self) -> list[tuple[str, str]]:
+        return list(self._engine.pair_names)
+
+    def clear_cache(self) -> None:
+        """Forget all cached segment states and vertex bounds."""
+        self._segments.clear()
+        self._vertices.clear()
+
+    def check_segment(self, qa: object, qb: object) -> PathResult:
+        """Shorthand for ``check([qa, qb])`` (uses and feeds the caches)."""
+        return self.check([qa, qb])
+
+    def check(self, path: Sequence[object]) -> PathResult:
+        """Prove every segment of ``path`` free, or return the first collision found.
+
+        Args:
+            path: sequence of configurations (at least one).
+
+        Raises:
+            EmptyPathError: no configuration given.
+            InvalidConfigurationError: a configuration is malformed or outside the limits.
+        """
+        eng = self._engine
+        eng.ensure_current()
+        if path is None or len(path) == 0:
+            raise EmptyPathError("a path needs at least one configuration, got none")
+        qs = [self.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
+        start = eng.counters()
+        n_seg = len(qs) - 1
+        status: list[bool | None] = [None] * n_seg
+
+        # Level 0: distance bounds at every vertex (each segment's queue starts from them).
+        verts = []
+        for i, q in enumerate(qs):
+            v = self._vertex(q)
+            if v.hit is not None:
+                seg = None if n_seg == 0 else (0 if i == 0 else i - 1)
+                t = None if seg is None else (0.0 if i == 0 else 1.0)
+                if seg is not None:
+                    status[seg] = False
+                return PathResult(False, seg, t, q.copy(), eng.pair_names[v.hit], eng.kernel.margins[v.hit],
+                                  tuple(status), eng.stats_since(start, 0), 0)
+            verts.append(v)
+
+        # Level 1: one state per segment, fresh or from the cache; level 2: the path queue.
+        segs: list[_Segment | None] = [None] * n_seg
+        flipped = [False] * n_seg
+        reused = 0
+        path_heap = []
+        for i in range(n_seg):
+            seg, flip, hit = self._segment(qs[i], qs[i + 1], verts[i], verts[i + 1])
+            reused += hit
+            segs[i], flipped[i] = seg, flip
+            if seg.status is False:
+                return self._collision(i, seg, flip, status, start, reused, segs)
+            if seg.status is True:
+                status[i] = True
+            else:
+                path_heap.append((-seg.top(), i))
+        heapq.heapify(path_heap)
+        while path_heap:
+            _, i = heapq.heappop(path_heap)
+            seg = segs[i]
+            st = seg.step(eng)
+            if st is False:
+                return self._collision(i, seg, flipped[i], status, start, reused, segs)
+            if st is True:
+                status[i] = True
+            else:
+                heapq.heappush(path_heap, (-seg.top(), i))
+        depth = max((s.max_depth for s in segs if s is not None), default=0)
+        return PathResult(True, segment_status=tuple(status), stats=eng.stats_since(start, depth), reused=reused)
+
+    # ------------------------------------------------------------------ internals
+    def _collision(self, i, seg, flip, status, start, reused, segs) -> PathResult:
+        eng = self._engine
+        status[i] = False
+        t, q, k, margin = seg.witness
+        depth = max((s.max_depth for s in segs if s is not None), default=0)
+        return PathResult(False, i, 1.0 - t if flip else t, np.array(q), eng.pair_names[k], margin,
+                          tuple(status), eng.stats_since(start, depth), reused)
+
+    def _vertex(self, q: np.ndarray) -> _Vertex:
+        key = q.tobytes()
+        v = self._vertices.get(key)
+        if v is not None:
+            self._vertices.move_to_end(key)
+            return v
+        kernel = self._engine.kernel
+        point = kernel.point(q)
+        etas, hit = [], None
+        for k in range(self._engine.n_pairs):
+            e = kernel.eta(k, point)
+            if e is None:
+                hit = k
+                break
+            etas.append(e)
+        v = _Vertex(point, etas, hit)
+        if self.cache_size:
+            self._vertices[key] = v
+            while len(self._vertices) > 2 * self.cache_size:
+                self._vertices.popitem(last=False)
+        return v
+
+    def _segment(self, qa, qb, va: _Vertex, vb: _Vertex) -> tuple[_Segment, bool, int]:
+        ka, kb = qa.tobytes(), qb.tobytes()
+        flip = kb < ka
+        key = (kb, ka) if flip else (ka, kb)
+        seg = self._segments.get(key)
+        if seg is not None:
+            self._segments.move_to_end(key)
+            self.cache_hits += 1
+            return seg, flip, 1
+        if flip:
+            qa, qb, va, vb = qb, qa, vb, va
+        seg = _Segment(self._engine, qa, qb, va.point, vb.point)
+        seg.start(self._engine, va.etas, vb.etas)
+        if self.cache_size:
+            self._segments[key] = seg
+            while len(self._segments) > self.cache_size:
+                self._segments.popitem(last=False)
+        return seg, flip, 0

@@ -1,0 +1,653 @@
+"""The collision world: one Pinocchio model and one collision GeometryModel for everything.
+
+A :class:`CollisionWorld` holds one or more robots (each a kinematic tree loaded from URDF, with a
+name prefix and a base placement) and static obstacles, all as Pinocchio geometry objects. The
+combined configuration vector stacks the robots' joint coordinates in the order they were added.
+
+Bodies are Pinocchio geometry objects; a *body name* is the geometry object's name (``r2/
+forearm_link_0``, ``cage``, ...). The collision pairs (:attr:`CollisionWorld.pairs`) are:
+
+* every moving body against every obstacle;
+* self-collision pairs of each robot, minus adjacent links (one link's joint is the parent of the
+  other's) and minus the pairs its SRDF disables;
+* every body of a robot against every body of every other robot;
+
+minus pairs that cannot move relative to each other (both on the same joint — links merged by
+fixed joints — or both static) and pairs disabled with :meth:`CollisionWorld.disable_pair`.
+
+Static checks (:meth:`is_valid`) use a security margin of at least
+:data:`ompl_exact.distance.MIN_MARGIN` and no GJK warm start: with Pinocchio's defaults coal can
+report a penetrating pair as free (see ``distance`` module). :meth:`distance` is coal's exact
+distance, for tests and tools, not for the checker's inner loop.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from os import PathLike
+from pathlib import Path
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from . import robots as _robots
+from .distance import MIN_MARGIN, make_request
+from .errors import (
+    InvalidArgumentError,
+    InvalidConfigurationError,
+    InvalidGeometryError,
+    ModelFileError,
+    UnknownNameError,
+    UnsupportedModelError,
+)
+from .geometry import as_placement, hull_points, is_mesh, triangle_count
+
+__all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticChecker", "SUPPORTED_JOINTS"]
+
+#: Pinocchio joint types the motion bounds handle (1-DOF revolute and prismatic joints).
+SUPPORTED_JOINTS = (
+    "JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned",
+    "JointModelPX", "JointModelPY", "JointModelPZ", "JointModelPrismaticUnaligned",
+)
+
+#: Joint limits are compared with this slack [rad or m], so states sampled exactly on a bound
+#: by OMPL (or rounded by interpolation) are accepted.
+LIMIT_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class Body:
+    """One collision body.
+
+    Attributes:
+        name: geometry object name (unique in the world).
+        index: geometry object index in :attr:`CollisionWorld.collision_model`.
+        joint: Pinocchio joint the body moves with (0 = static).
+        link: name of the Pinocchio frame (URDF link) the body is attached to.
+        owner: robot prefix for robot bodies, ``None`` for obstacles.
+        triangles: triangle count (0 for primitives).
+    """
+
+    name: str
+    index: int
+    joint: int
+    link: str
+    owner: str | None
+    triangles: int
+
+    @property
+    def is_static(self) -> bool:
+        return self.joint == 0
+
+
+@dataclass(frozen=True)
+class DistanceReport:
+    """Exact minimum distance over the world's collision pairs at one configuration.
+
+    Attributes:
+        distance: minimum distance in [m] (<= 0 means contact or penetration).
+        pair: body names of the closest pair (``None`` when the world has no pairs).
+    """
+
+    distance: float
+    pair: tuple[str, str] | None
+
+
+@dataclass
+class _Robot:
+    prefix: str
+    joint_ids: list[int]            # Pinocchio joint indices of this robot in the combined model
+    disabled_links: set[frozenset[str]]  # SRDF-disabled link pairs, prefixed names
+
+
+class CollisionWorld:
+    """Robots and obstacles in one Pinocchio model; see the module docstring.
+
+    Build with :meth:`from_robot`, :meth:`from_urdf` or :meth:`from_model`, then
+    :meth:`add_robot`, :meth:`add_obstacle`, :meth:`attach`. Checkers built from a world keep a
+    snapshot; modifying the world afterwards makes them raise :class:`WorldChangedError`.
+    """
+
+    def __init__(self) -> None:
+        self._model = pin.Model()
+        self._collision_model = pin.GeometryModel()
+        self._robots: list[_Robot] = []
+        self._owner: dict[str, str | None] = {}     # geometry name -> robot prefix or None
+        self._user_disabled: set[frozenset[str]] = set()
+        self._revision = 0
+        self._built: dict | None = None
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_robot(cls, name: str, *, prefix: str = "", base: object = None,
+                   locked_joints: Mapping[str, float] | None = None) -> "CollisionWorld":
+        """A world with one example-robot-data robot (``ur3``, ``ur5``, ``ur10``, ``panda``).
+
+        Args:
+            name: registry name; unknown names raise :class:`UnknownNameError` listing the valid ones.
+            prefix: prepended to every joint, frame and body name of this robot.
+            base: base placement in the world (see :func:`ompl_exact.geometry.as_placement`).
+            locked_joints: overrides the registry's locked joints ({joint name: value}).
+        """
+        world = cls()
+        world.add_robot(name, prefix=prefix, base=base, locked_joints=locked_joints)
+        return world
+
+    @classmethod
+    def from_urdf(cls, urdf: str | PathLike, srdf: str | PathLike | None = None,
+                  package_dirs: Sequence[str | PathLike] | None = None, *, prefix: str = "",
+                  base: object = None, locked_joints: Mapping[str, float] | None = None) -> "CollisionWorld":
+        """A world with one robot from URDF (+ optional SRDF for self-collision pairs)."""
+        world = cls()
+        world.add_urdf(urdf, srdf, package_dirs, prefix=prefix, base=base, locked_joints=locked_joints)
+        return world
+
+    @classmethod
+    def from_model(cls, model: pin.Model, collision_model: pin.GeometryModel, *, prefix: str = "",
+                   base: object = None, disabled_links: Iterable[tuple[str, str]] = ()) -> "CollisionWorld":
+        """A world with one robot given as Pinocchio objects (e.g. a model built in code).
+
+        ``disabled_links`` plays the role of an SRDF: pairs of link (frame) names never checked.
+        """
+        world = cls()
+        world._append(model, collision_model, prefix, base, disabled_links)
+        return world
+
+    def add_robot(self, name: str, *, prefix: str = "", base: object = None,
+                  locked_joints: Mapping[str, float] | None = None) -> "CollisionWorld":
+        """Add an example-robot-data robot by name (see :meth:`from_robot`); returns ``self``."""
+        spec = _robots.robot_spec(name)
+        urdf, srdf, share = _robots.robot_files(spec)
+        locked = dict(spec.locked_joints) if locked_joints is None else dict(locked_joints)
+        return self.add_urdf(urdf, srdf, [share], prefix=prefix, base=base, locked_joints=locked)
+
+    def add_urdf(self, urdf: str | PathLike, srdf: str | PathLike | None = None,
+                 package_dirs: Sequence[str | PathLike] | None = None, *, prefix: str = "",
+                 base: object = None, locked_joints: Mapping[str, float] | None = None) -> "CollisionWorld":
+        """Add a robot from URDF at ``base`` with name ``prefix``; returns ``self``.
+
+        Raises:
+            ModelFileError: URDF/SRDF missing or unreadable, or a mesh it references is missing.
+            UnknownNameError: a locked joint name is not in the model.
+        """
+        urdf = Path(urdf)
+        if not urdf.is_file():
+            raise ModelFileError("URDF file not found:", urdf)
+        if srdf is not None and not Path(srdf).is_file():
+            raise ModelFileError("SRDF file not found:", srdf)
+        dirs = [str(d) for d in (package_dirs or [])]
+        if not dirs:
+            dirs = [str(_robots.example_robot_data_share())]
+        try:
+            model, collision = pin.buildModelsFromUrdf(str(urdf), package_dirs=dirs,
+                                                       geometry_types=pin.COLLISION)
+        except (ValueError, RuntimeError, OSError) as exc:
+            raise ModelFileError("cannot load URDF", urdf, _first_line(exc)) from exc
+        for go in collision.geometryObjects:
+            path = go.meshPath
+            if path and path not in ("BOX", "SPHERE", "CYLINDER", "CAPSULE", "CONE") and not Path(path).is_file():
+                raise ModelFileError("mesh referenced by URDF not found:", path, f"(body {go.name!r} in {urdf})")
+        if locked_joints:
+            model, collision = _lock_joints(model, collision, locked_joints)
+        disabled = _parse_srdf(Path(srdf)) if srdf is not None else set()
+        self._append(model, collision, prefix, base, [tuple(p) for p in disabled])
+        return self
+
+    def add_obstacle(self, name: str, geometry: coal.CollisionGeometry, placement: object = None) -> "CollisionWorld":
+        """Add a static obstacle; returns ``self``.
+
+        Args:
+            name: unique body name.
+            geometry: a coal primitive (``coal.Box``, ``coal.Cylinder``, ...) or a triangle mesh
+                (:func:`ompl_exact.mesh`, :func:`ompl_exact.load_mesh`).
+            placement: world placement (pin.SE3, 4x4 matrix, translation, or (R, t)).
+        """
+        self._check_new_name(name)
+        _check_geometry(geometry, name)
+        go = pin.GeometryObject(name, 0, 0, as_placement(placement), geometry)
+        self._collision_model.addGeometryObject(go)
+        self._owner[name] = None
+        self._touch()
+        return self
+
+    def attach(self, name: str, geometry: coal.CollisionGeometry, link: str, placement: object = None) -> "CollisionWorld":
+        """Attach a rigid body (a tool, a carried rod) to a robot link; returns ``self``.
+
+        The body moves with ``link`` and is checked against every body not on the same joint
+        (use :meth:`disable_pair` for pairs that touch by design).
+
+        Args:
+            link: frame name (URDF link, with the robot's prefix).
+            placement: placement of the body in the link frame.
+        """
+        self._check_new_name(name)
+        _check_geometry(geometry, name)
+        if not self._model.existFrame(link):
+            links = [f.name for f in self._model.frames if f.type == pin.FrameType.BODY]
+            raise UnknownNameError("link", link, links)
+        fid = self._model.getFrameId(link)
+        frame = self._model.frames[fid]
+        go = pin.GeometryObject(name, frame.parentJoint, fid, frame.placement * as_placement(placement), geometry)
+        self._collision_model.addGeometryObject(go)
+        self._owner[name] = self._owner_of_joint(frame.parentJoint)
+        self._touch()
+        return self
+
+    def disable_pair(self, body_a: str, body_b: str) -> "CollisionWorld":
+        """Never check the pair of bodies ``body_a``–``body_b``; returns ``self``."""
+        names = self.body_names
+        for b in (body_a, body_b):
+            if b not in names:
+                raise UnknownNameError("body", b, names)
+        self._user_disabled.add(frozenset((body_a, body_b)))
+        self._touch()
+        return self
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def model(self) -> pin.Model:
+        """The combined Pinocchio model (read it, do not modify it)."""
+        return self._model
+
+    @property
+    def collision_model(self) -> pin.GeometryModel:
+        """The collision GeometryModel; its ``collisionPairs`` are :attr:`pairs`."""
+        self._build()
+        return self._collision_model
+
+    @property
+    def revision(self) -> int:
+        """Incremented on every modification; checkers compare it to detect stale snapshots."""
+        return self._revision
+
+    @property
+    def nq(self) -> int:
+        """Dimension of the configuration vector."""
+        return int(self._model.nq)
+
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower joint limits [rad or m], shape (nq,)."""
+        return np.array(self._model.lowerPositionLimit, dtype=float)
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper joint limits [rad or m], shape (nq,)."""
+        return np.array(self._model.upperPositionLimit, dtype=float)
+
+    @property
+    def joint_names(self) -> list[str]:
+        """Name of the joint behind each configuration coordinate."""
+        names = [""] * self.nq
+        for j in range(1, self._model.njoints):
+            names[self._model.joints[j].idx_q] = self._model.names[j]
+        return names
+
+    @property
+    def robot_prefixes(self) -> list[str]:
+        return [r.prefix for r in self._robots]
+
+    @property
+    def bodies(self) -> list[Body]:
+        """All collision bodies, in geometry-object order."""
+        return list(self._build()["bodies"])
+
+    @property
+    def body_names(self) -> list[str]:
+        return [go.name for go in self._collision_model.geometryObjects]
+
+    @property
+    def pairs(self) -> list[tuple[str, str]]:
+        """Collision pairs by body names (see module docstring for the rules)."""
+        b = self._build()
+        return [(b["bodies"][i].name, b["bodies"][j].name) for i, j in b["pairs"]]
+
+    @property
+    def pair_indices(self) -> list[tuple[int, int]]:
+        """Collision pairs as geometry-object index pairs (same order as :attr:`pairs`)."""
+        return list(self._build()["pairs"])
+
+    @property
+    def obstacle_triangles(self) -> int:
+        """Total triangle count of the static obstacles."""
+        return sum(b.triangles for b in self.bodies if b.owner is None)
+
+    def body(self, name: str) -> Body:
+        """The body named ``name``."""
+        for b in self.bodies:
+            if b.name == name:
+                return b
+        raise UnknownNameError("body", name, self.body_names)
+
+    # ------------------------------------------------------------------ configurations
+    def validate(self, q: object, what: str = "configuration") -> np.ndarray:
+        """Return ``q`` as a float array after checking length, finiteness and joint limits.
+
+        Raises:
+            InvalidConfigurationError: naming the offending coordinate, its value and its limits.
+        """
+        try:
+            a = np.asarray(q, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise InvalidConfigurationError(f"{what} is not a numeric vector: {q!r}") from exc
+        if a.ndim != 1 or a.shape[0] != self.nq:
+            raise InvalidConfigurationError(
+                f"{what} must have length {self.nq} (joints: {', '.join(self.joint_names)}), got shape {a.shape}")
+        if not np.all(np.isfinite(a)):
+            i = int(np.argmax(~np.isfinite(a)))
+            raise InvalidConfigurationError(f"{what}[{i}] ({self.joint_names[i]}) is {a[i]}; must be finite")
+        lo, hi = self._build()["lower"], self._build()["upper"]
+        bad = np.nonzero((a < lo - LIMIT_TOLERANCE) | (a > hi + LIMIT_TOLERANCE))[0]
+        if bad.size:
+            i = int(bad[0])
+            raise InvalidConfigurationError(
+                f"{what}[{i}] ({self.joint_names[i]}) = {a[i]:.6g} is outside its limits "
+                f"[{lo[i]:.6g}, {hi[i]:.6g}]")
+        return a
+
+    def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
+        """A configuration drawn uniformly within the joint limits."""
+        b = self._build()
+        return rng.uniform(b["lower"], b["upper"])
+
+    def neutral(self) -> np.ndarray:
+        """Pinocchio's neutral configuration clipped to the limits."""
+        return np.clip(np.array(pin.neutral(self._model)), self.lower, self.upper)
+
+    # ------------------------------------------------------------------ static queries
+    def is_valid(self, q: object, clearance: float = 0.0) -> bool:
+        """Static check: True when every pair is farther apart than ``max(clearance, MIN_MARGIN)``.
+
+        Exact in the sense of the module docstring (no setting that can miss a penetration).
+        One C++ call (``pin.computeCollisions``) over all pairs, stopping at the first collision.
+        """
+        a = self.validate(q)
+        if clearance < 0 or not math.isfinite(clearance):
+            raise InvalidArgumentError(f"clearance must be >= 0 [m], got {clearance!r}")
+        b = self._build()
+        if clearance > MIN_MARGIN:
+            return self._static_check(a, clearance)
+        return not pin.computeCollisions(self._model, b["data"], self._collision_model, b["geom_data"], a, True)
+
+    def _static_check(self, q: np.ndarray, margin: float) -> bool:
+        # A rarely used path (is_valid with a clearance above the floor): own requests, so the
+        # shared GeometryData keeps the floor margin for the fast default path.
+        b = self._build()
+        data = b["data"]
+        pin.forwardKinematics(self._model, data, q)
+        pin.updateGeometryPlacements(self._model, data, self._collision_model, b["geom_data"])
+        oMg = b["geom_data"].oMg
+        geoms = self._collision_model.geometryObjects
+        req = make_request(margin)
+        res = coal.CollisionResult()
+        for i, j in b["pairs"]:
+            res.clear()
+            coal.collide(geoms[i].geometry, coal.Transform3s(oMg[i]), geoms[j].geometry,
+                         coal.Transform3s(oMg[j]), req, res)
+            if res.isCollision():
+                return False
+        return True
+
+    def distance(self, q: object) -> DistanceReport:
+        """Exact minimum distance [m] over all pairs (coal's distance query, slow: tests and tools)."""
+        a = self.validate(q)
+        b = self._build()
+        data, gdata = b["data"], b["geom_data"]
+        pin.forwardKinematics(self._model, data, a)
+        pin.updateGeometryPlacements(self._model, data, self._collision_model, gdata)
+        oMg = gdata.oMg
+        geoms = self._collision_model.geometryObjects
+        req = coal.DistanceRequest()
+        res = coal.DistanceResult()
+        best, best_pair = math.inf, None
+        for i, j in b["pairs"]:
+            res.clear()
+            coal.distance(geoms[i].geometry, coal.Transform3s(oMg[i]), geoms[j].geometry,
+                          coal.Transform3s(oMg[j]), req, res)
+            d = float(res.min_distance)
+            if d < best:
+                best, best_pair = d, (geoms[i].name, geoms[j].name)
+        return DistanceReport(best, best_pair)
+
+    def pair_distances(self, q: object) -> np.ndarray:
+        """Exact distance [m] of every pair at ``q`` (order of :attr:`pairs`)."""
+        a = self.validate(q)
+        b = self._build()
+        data, gdata = b["data"], b["geom_data"]
+        pin.forwardKinematics(self._model, data, a)
+        pin.updateGeometryPlacements(self._model, data, self._collision_model, gdata)
+        oMg = gdata.oMg
+        geoms = self._collision_model.geometryObjects
+        req, res = coal.DistanceRequest(), coal.DistanceResult()
+        out = np.empty(len(b["pairs"]))
+        for k, (i, j) in enumerate(b["pairs"]):
+            res.clear()
+            coal.distance(geoms[i].geometry, coal.Transform3s(oMg[i]), geoms[j].geometry,
+                          coal.Transform3s(oMg[j]), req, res)
+            out[k] = res.min_distance
+        return out
+
+    def placements(self, q: object) -> list[pin.SE3]:
+        """World placement of every body at ``q`` (geometry-object order)."""
+        a = self.validate(q)
+        b = self._build()
+        pin.forwardKinematics(self._model, b["data"], a)
+        pin.updateGeometryPlacements(self._model, b["data"], self._collision_model, b["geom_data"])
+        return [pin.SE3(M) for M in b["geom_data"].oMg]
+
+    def hull(self, index: int) -> tuple[np.ndarray, float]:
+        """Hull points and radius of body ``index`` in its parent *joint* frame (see geometry.hull_points)."""
+        go = self._collision_model.geometryObjects[index]
+        P, r = hull_points(go.geometry)
+        M = go.placement
+        return (np.asarray(M.rotation) @ P.T).T + np.asarray(M.translation), r
+
+    # ------------------------------------------------------------------ internals
+    def _touch(self) -> None:
+        self._revision += 1
+        self._built = None
+
+    def _check_new_name(self, name: str) -> None:
+        if not isinstance(name, str) or not name:
+            raise InvalidArgumentError(f"body name must be a non-empty string, got {name!r}")
+        if name in self._owner or any(go.name == name for go in self._collision_model.geometryObjects):
+            raise InvalidArgumentError(f"a body named {name!r} already exists")
+
+    def _owner_of_joint(self, joint: int) -> str | None:
+        for r in self._robots:
+            if joint in r.joint_ids:
+                return r.prefix
+        return None
+
+    def _append(self, model: pin.Model, collision: pin.GeometryModel, prefix: str, base: object,
+                disabled_links: Iterable[tuple[str, str]]) -> None:
+        if not isinstance(prefix, str):
+            raise InvalidArgumentError(f"prefix must be a string, got {prefix!r}")
+        if any(r.prefix == prefix for r in self._robots):
+            raise InvalidArgumentError(
+                f"a robot with prefix {prefix!r} already exists; give each robot its own prefix "
+                f"(existing: {[r.prefix for r in self._robots]})")
+        _check_joints(model)
+        model = pin.Model(model)
+        collision = collision.copy()
+        if prefix:
+            for j in range(1, model.njoints):
+                model.names[j] = prefix + model.names[j]
+            for i in range(model.nframes):
+                f = model.frames[i]
+                if f.name != "universe":
+                    f.name = prefix + f.name
+                    model.frames[i] = f
+            for go in collision.geometryObjects:
+                go.name = prefix + go.name
+        for go in collision.geometryObjects:
+            self._check_new_name(go.name)
+        n_before = self._model.njoints
+        merged, merged_geom = pin.appendModel(self._model, model, self._collision_model, collision, 0,
+                                              as_placement(base))
+        self._model, self._collision_model = merged, merged_geom
+        joint_ids = list(range(n_before, self._model.njoints))
+        # Base links of the new robot hang on the universe joint: remember them by name.
+        for go in collision.geometryObjects:
+            self._owner[go.name] = prefix
+        disabled = {frozenset((prefix + a, prefix + b)) for a, b in disabled_links}
+        self._robots.append(_Robot(prefix, joint_ids, disabled))
+        self._touch()
+
+    def _build(self) -> dict:
+        if self._built is not None:
+            return self._built
+        model, gm = self._model, self._collision_model
+        bodies = []
+        for idx, go in enumerate(gm.geometryObjects):
+            bodies.append(Body(go.name, idx, int(go.parentJoint), model.frames[go.parentFrame].name,
+                               self._owner.get(go.name), triangle_count(go.geometry)))
+        pairs = []
+        for i in range(len(bodies)):
+            for j in range(i + 1, len(bodies)):
+                if self._keep_pair(bodies[i], bodies[j]):
+                    pairs.append((i, j))
+        gm.removeAllCollisionPairs()
+        for i, j in pairs:
+            gm.addCollisionPair(pin.CollisionPair(i, j))
+        data = model.createData()
+        geom_data = self._make_geometry_data()
+        lower = np.array(model.lowerPositionLimit, dtype=float)
+        upper = np.array(model.upperPositionLimit, dtype=float)
+        self._built = {"bodies": tuple(bodies), "pairs": tuple(pairs), "data": data,
+                       "geom_data": geom_data, "lower": lower, "upper": upper}
+        return self._built
+
+    def _make_geometry_data(self) -> pin.GeometryData:
+        """GeometryData whose per-pair requests are safe for static checks through Pinocchio.
+
+        Floor margin and no warm start: deterministic, and the margin turns GJK's "collision with
+        0 < |v| < tol" into a collision (see the distance module). Pinocchio's own
+        ``distance_upper_bound`` override only loosens lower bounds, which static checks ignore.
+        """
+        gd = pin.GeometryData(self._collision_model)
+        for k in range(len(self._collision_model.collisionPairs)):
+            req = gd.collisionRequests[k]
+            req.security_margin = MIN_MARGIN
+            req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+            req.enable_contact = False
+            req.num_max_contacts = 1
+        return gd
+
+    def static_checker(self) -> "StaticChecker":
+        """A fast unvalidated static checker (see :class:`StaticChecker`)."""
+        return StaticChecker(self)
+
+    def _keep_pair(self, a: Body, b: Body) -> bool:
+        if a.joint == b.joint:          # same rigid body (or both static): cannot move relative
+            return False
+        if frozenset((a.name, b.name)) in self._user_disabled:
+            return False
+        if a.owner is None or b.owner is None:
+            return True                  # obstacle vs moving body
+        if a.owner != b.owner:
+            return True                  # robot vs robot
+        parents = self._model.parents
+        if parents[a.joint] == b.joint or parents[b.joint] == a.joint:
+            return False                 # adjacent links
+        robot = next(r for r in self._robots if r.prefix == a.owner)
+        return frozenset((a.link, b.link)) not in robot.disabled_links
+
+    def _describe(self) -> str:
+        return (f"CollisionWorld(robots={self.robot_prefixes}, nq={self.nq}, bodies={len(self.bodies)}, "
+                f"pairs={len(self.pairs)}, obstacle_triangles={self.obstacle_triangles})")
+
+    __repr__ = _describe
+
+
+# ---------------------------------------------------------------------- helpers
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+def _check_joints(model: pin.Model) -> None:
+    for j in range(1, model.njoints):
+        kind = model.joints[j].shortname()
+        if kind not in SUPPORTED_JOINTS:
+            raise UnsupportedModelError(
+                f"joint {model.names[j]!r} has type {kind}; the motion bounds support only "
+                f"{', '.join(SUPPORTED_JOINTS)} (continuous joints: give them limits in the URDF; "
+                "free-flyer and planar bases: fix the base with a base placement)")
+        lo, hi = model.lowerPositionLimit[model.joints[j].idx_q], model.upperPositionLimit[model.joints[j].idx_q]
+        if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
+            raise UnsupportedModelError(
+                f"joint {model.names[j]!r} has limits [{lo}, {hi}]; finite limits are required "
+                "(they bound the configuration space OMPL samples and the prismatic motion bounds)")
+
+
+def _check_geometry(geometry: object, name: str) -> None:
+    if not isinstance(geometry, coal.CollisionGeometry):
+        raise InvalidGeometryError(
+            f"geometry of {name!r} must be a coal primitive or mesh (use ompl_exact.mesh / load_mesh), "
+            f"got {type(geometry).__name__}")
+    if isinstance(geometry, (coal.Plane, coal.Halfspace)):
+        raise InvalidGeometryError(
+            f"geometry of {name!r} is an unbounded {type(geometry).__name__}; use a large thin coal.Box")
+    if is_mesh(geometry) and not isinstance(geometry, coal.BVHModelOBBRSS):
+        raise InvalidGeometryError(
+            f"mesh {name!r} is a {type(geometry).__name__}; use OBBRSS meshes (ompl_exact.mesh / load_mesh): "
+            "other bounding volumes ignore the security margin the distance bound relies on")
+
+
+def _lock_joints(model: pin.Model, collision: pin.GeometryModel, locked: Mapping[str, float]):
+    q_ref = pin.neutral(model)
+    ids = []
+    valid = [model.names[j] for j in range(1, model.njoints)]
+    for name, value in locked.items():
+        if not model.existJointName(name):
+            raise UnknownNameError("joint to lock", name, valid)
+        jid = model.getJointId(name)
+        q_ref[model.joints[jid].idx_q] = float(value)
+        ids.append(jid)
+    reduced, reduced_geom = pin.buildReducedModel(model, collision, ids, q_ref)
+    return reduced, reduced_geom
+
+
+def _parse_srdf(path: Path) -> set[tuple[str, str]]:
+    """Disabled link pairs of an SRDF (``<disable_collisions link1=.. link2=..>``)."""
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise ModelFileError("cannot parse SRDF", path, str(exc)) from exc
+    out = set()
+    for el in root.iter("disable_collisions"):
+        a, b = el.get("link1"), el.get("link2")
+        if not a or not b:
+            raise ModelFileError("malformed SRDF", path, "disable_collisions needs link1 and link2 attributes")
+        out.add((a, b))
+    return out
+
+
+class StaticChecker:
+    """Fast static validity test for one world, for OMPL's StateValidityChecker.
+
+    One ``pin.computeCollisions`` call in C++ over all pairs, stopping at the first collision,
+    with the world's safe request settings (floor margin, no warm start). It owns its Pinocchio
+    data (create one per thread). ``q`` is *not* validated: OMPL states are inside the bounds.
+
+    Attributes:
+        calls: number of configurations tested.
+    """
+
+    def __init__(self, world: CollisionWorld):
+        self._model = world.model
+        self._geometry_model = world.collision_model
+        self._data = self._model.createData()
+        self._geometry_data = world._make_geometry_data()
+        self.calls = 0
+
+    def __call__(self, q: np.ndarray) -> bool:
+        """True when ``q`` is collision-free (every pair farther apart than MIN_MARGIN)."""
+        self.calls += 1
+        return not pin.computeCollisions(self._model, self._data, self._geometry_model,
+                                         self._geometry_data, q, True)
