@@ -310,11 +310,12 @@ class SegmentChecker:
         return self._check(a, b)
 
     def last_free(self, qa: object, qb: object, tolerance: float = 1e-3) -> LastFreeResult:
-        """Largest ``t`` (to within ``tolerance`` in segment parameter) with ``[0, t]`` proven free.
+        """Largest ``t`` with ``[0, t]`` proven free, to within ``tolerance`` (segment parameter).
 
         Entries are processed left to right (smallest ``ta`` first) instead of by non-covered
-        length, so when an entry of length below ``tolerance`` cannot be covered at ``ta``,
-        everything before ``ta`` is already covered for every pair.
+        length: when the leftmost open entry starts at ``ta``, ``[0, ta]`` is covered for every
+        pair. The search stops once a collision witness lies within ``tolerance`` of that point,
+        so the first collision on the segment lies in ``[t_free, t_free + tolerance]``.
         """
         if not (isinstance(tolerance, (int, float)) and 0 < tolerance <= 1):
             raise InvalidArgumentError(f"tolerance must be in (0, 1], got {tolerance!r}")
@@ -401,8 +402,8 @@ class SegmentChecker:
             ta, _, k, tb, e_a, e_b, p_a, p_b, depth = heapq.heappop(heap)
             if ta >= t_hit:
                 continue
-            if tb - ta <= tol:
-                t_free = ta
+            if t_hit - ta <= tol:
+                t_free = ta  # everything left of ta is covered; a witness lies within tol
                 break
             tm = 0.5 * (ta + tb)
             pm = points.get(tm)
@@ -426,8 +427,8 @@ class SegmentChecker:
                 if nc >= 0.0:
                     heapq.heappush(heap, (tm, -nc, k, tb, em, e_b, pm, p_b, depth))
         else:
-            # With a witness the entry ending at it is never covered, so the loop ends by the
-            # tolerance test; 0.0 is the safe answer should that ever not hold.
+            # The entry ending at a witness is never covered, so with a witness the loop ends
+            # at the tolerance test; 0.0 is the safe answer should that ever not hold.
             t_free = 1.0 if witness is None else 0.0
         stats = self._stats(start, len(points), depth_max)
         col = None

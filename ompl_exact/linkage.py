@@ -80,7 +80,8 @@ def linkage(n_links: int, *, length: float = 1.0, radius: float = 0.02, axes: st
                              np.array([1e3]), np.array([1e3]), np.array([lo]), np.array([hi]))
         inertia = pin.Inertia.FromCylinder(0.1, radius, length)
         model.appendBodyToJoint(jid, inertia, pin.SE3.Identity())
-        fid = model.addBodyFrame(f"{name}{i + 1}", jid, pin.SE3.Identity(), -1)
+        model.addJointFrame(jid)
+        fid = model.addFrame(pin.Frame(f"{name}{i + 1}", jid, pin.SE3.Identity(), pin.FrameType.BODY))
         if shape == "prism":
             g, M = prism(length, radius, sides), pin.SE3.Identity()
         elif shape == "capsule":

@@ -111,11 +111,25 @@ class ExactMotionValidator(ob.MotionValidator):
         return False
 
 
-def make_space(world) -> ob.RealVectorStateSpace:
-    """A RealVector state space bounded by the world's joint limits."""
+def _planning_bounds(world, lower, upper) -> tuple[np.ndarray, np.ndarray]:
+    lo = world.lower if lower is None else world.validate(lower, "lower bound")
+    hi = world.upper if upper is None else world.validate(upper, "upper bound")
+    if np.any(lo >= hi):
+        i = int(np.argmax(lo >= hi))
+        raise InvalidArgumentError(f"planning bounds must satisfy lower < upper; joint {world.joint_names[i]}: "
+                                   f"[{lo[i]}, {hi[i]}]")
+    return lo, hi
+
+
+def make_space(world, lower=None, upper=None) -> ob.RealVectorStateSpace:
+    """A RealVector state space bounded by ``lower``/``upper`` (default: the world's joint limits).
+
+    Custom bounds must lie within the joint limits (the motion bounds assume the limits hold).
+    """
+    lo, hi = _planning_bounds(world, lower, upper)
     space = ob.RealVectorStateSpace(world.nq)
     bounds = ob.RealVectorBounds(world.nq)
-    for i, (lo, hi) in enumerate(zip(world.lower, world.upper)):
+    for i, (lo, hi) in enumerate(zip(lo, hi)):
         bounds.setLow(i, float(lo))
         bounds.setHigh(i, float(hi))
     space.setBounds(bounds)
@@ -123,7 +137,7 @@ def make_space(world) -> ob.RealVectorStateSpace:
 
 
 def make_setup(world, validator: str = "exact", *, resolution: float = 0.01, clearance: float = 1e-3,
-               strict: bool = False, pair_clearance: Mapping[tuple[str, str], float] | None = None,
+               lower=None, upper=None, strict: bool = False, pair_clearance: Mapping[tuple[str, str], float] | None = None,
                break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024) -> og.SimpleSetup:
     """An ``og.SimpleSetup`` for ``world`` with the static checker and the chosen motion validator.
 
@@ -133,14 +147,19 @@ def make_setup(world, validator: str = "exact", *, resolution: float = 0.01, cle
         resolution: OMPL's state validity checking resolution, a fraction of the space's maximum
             extent (OMPL default 0.01); used by the discrete validator and by planners that
             discretise motions themselves.
-        clearance, strict, pair_clearance, break_distance, cache_size: exact checker settings.
+        lower, upper: planning bounds (default: joint limits), within the joint limits.
+        clearance: δ in [m]: valid states are farther than δ from collision (both validators),
+            and the exact validator's clearance.
+        strict, pair_clearance, break_distance, cache_size: exact checker settings.
     """
     if validator not in VALIDATORS:
         raise UnknownNameError("validator", validator, VALIDATORS)
     if not (isinstance(resolution, (int, float)) and 0 < resolution <= 1):
         raise InvalidArgumentError(f"resolution must be in (0, 1] (fraction of the maximum extent), got {resolution!r}")
-    ss = og.SimpleSetup(make_space(world))
-    static = world.static_checker()
+    ss = og.SimpleSetup(make_space(world, lower, upper))
+    # Valid states keep the same clearance the exact checker demands at the configurations it
+    # evaluates, so a planner's milestones are never pseudo-collisions for its edges.
+    static = world.static_checker(clearance)
     n = world.nq
 
     def is_valid(state) -> bool:

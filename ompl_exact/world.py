@@ -360,37 +360,22 @@ class CollisionWorld:
 
     # ------------------------------------------------------------------ static queries
     def is_valid(self, q: object, clearance: float = 0.0) -> bool:
-        """Static check: True when every pair is farther apart than ``max(clearance, MIN_MARGIN)``.
+        """Static check: True when every pair is farther apart than ``max(clearance, MIN_MARGIN)`` [m].
 
         Exact in the sense of the module docstring (no setting that can miss a penetration).
         One C++ call (``pin.computeCollisions``) over all pairs, stopping at the first collision.
         """
         a = self.validate(q)
-        if clearance < 0 or not math.isfinite(clearance):
-            raise InvalidArgumentError(f"clearance must be >= 0 [m], got {clearance!r}")
-        b = self._build()
-        if clearance > MIN_MARGIN:
-            return self._static_check(a, clearance)
-        return not pin.computeCollisions(self._model, b["data"], self._collision_model, b["geom_data"], a, True)
+        return self._static(clearance)(a)
 
-    def _static_check(self, q: np.ndarray, margin: float) -> bool:
-        # A rarely used path (is_valid with a clearance above the floor): own requests, so the
-        # shared GeometryData keeps the floor margin for the fast default path.
-        b = self._build()
-        data = b["data"]
-        pin.forwardKinematics(self._model, data, q)
-        pin.updateGeometryPlacements(self._model, data, self._collision_model, b["geom_data"])
-        oMg = b["geom_data"].oMg
-        geoms = self._collision_model.geometryObjects
-        req = make_request(margin)
-        res = coal.CollisionResult()
-        for i, j in b["pairs"]:
-            res.clear()
-            coal.collide(geoms[i].geometry, coal.Transform3s(oMg[i]), geoms[j].geometry,
-                         coal.Transform3s(oMg[j]), req, res)
-            if res.isCollision():
-                return False
-        return True
+    def _static(self, clearance: float) -> "StaticChecker":
+        if not isinstance(clearance, (int, float)) or not math.isfinite(clearance) or clearance < 0:
+            raise InvalidArgumentError(f"clearance must be a finite number >= 0 [m], got {clearance!r}")
+        cache = self._build().setdefault("static", {})
+        key = max(float(clearance), MIN_MARGIN)
+        if key not in cache:
+            cache[key] = StaticChecker(self, key)
+        return cache[key]
 
     def distance(self, q: object) -> DistanceReport:
         """Exact minimum distance [m] over all pairs (coal's distance query, slow: tests and tools)."""
@@ -486,6 +471,9 @@ class CollisionWorld:
                 go.name = prefix + go.name
         for go in collision.geometryObjects:
             self._check_new_name(go.name)
+            # Pinocchio's URDF loader leaves coal's local AABB unset (radius -1): compute it so
+            # every geometry in the world is complete for any coal query.
+            go.geometry.computeLocalAABB()
         n_before = self._model.njoints
         merged, merged_geom = pin.appendModel(self._model, model, self._collision_model, collision, 0,
                                               as_placement(base))
@@ -522,7 +510,7 @@ class CollisionWorld:
                        "geom_data": geom_data, "lower": lower, "upper": upper}
         return self._built
 
-    def _make_geometry_data(self) -> pin.GeometryData:
+    def _make_geometry_data(self, margin: float = MIN_MARGIN) -> pin.GeometryData:
         """GeometryData whose per-pair requests are safe for static checks through Pinocchio.
 
         Floor margin and no warm start: deterministic, and the margin turns GJK's "collision with
@@ -532,15 +520,17 @@ class CollisionWorld:
         gd = pin.GeometryData(self._collision_model)
         for k in range(len(self._collision_model.collisionPairs)):
             req = gd.collisionRequests[k]
-            req.security_margin = MIN_MARGIN
+            req.security_margin = max(float(margin), MIN_MARGIN)
             req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
             req.enable_contact = False
             req.num_max_contacts = 1
         return gd
 
-    def static_checker(self) -> "StaticChecker":
-        """A fast unvalidated static checker (see :class:`StaticChecker`)."""
-        return StaticChecker(self)
+    def static_checker(self, clearance: float = 0.0) -> "StaticChecker":
+        """A fast unvalidated static checker with its own data (see :class:`StaticChecker`)."""
+        if not isinstance(clearance, (int, float)) or not math.isfinite(clearance) or clearance < 0:
+            raise InvalidArgumentError(f"clearance must be a finite number >= 0 [m], got {clearance!r}")
+        return StaticChecker(self, clearance)
 
     def _keep_pair(self, a: Body, b: Body) -> bool:
         if a.joint == b.joint:          # same rigid body (or both static): cannot move relative
@@ -632,22 +622,27 @@ class StaticChecker:
     """Fast static validity test for one world, for OMPL's StateValidityChecker.
 
     One ``pin.computeCollisions`` call in C++ over all pairs, stopping at the first collision,
-    with the world's safe request settings (floor margin, no warm start). It owns its Pinocchio
-    data (create one per thread). ``q`` is *not* validated: OMPL states are inside the bounds.
+    with the world's safe request settings (margin ``max(clearance, MIN_MARGIN)``, no warm
+    start). A state is valid when every pair is farther apart than that margin — the same rule
+    the exact checkers apply to the configurations they evaluate with the same clearance. It owns
+    its Pinocchio data (create one per thread). ``q`` is *not* validated: OMPL states are inside
+    the bounds.
 
     Attributes:
+        margin: the security margin in [m].
         calls: number of configurations tested.
     """
 
-    def __init__(self, world: CollisionWorld):
+    def __init__(self, world: CollisionWorld, clearance: float = 0.0):
         self._model = world.model
         self._geometry_model = world.collision_model
         self._data = self._model.createData()
-        self._geometry_data = world._make_geometry_data()
+        self.margin = max(float(clearance), MIN_MARGIN)
+        self._geometry_data = world._make_geometry_data(self.margin)
         self.calls = 0
 
     def __call__(self, q: np.ndarray) -> bool:
-        """True when ``q`` is collision-free (every pair farther apart than MIN_MARGIN)."""
+        """True when ``q`` is collision-free (every pair farther apart than :attr:`margin`)."""
         self.calls += 1
         return not pin.computeCollisions(self._model, self._data, self._geometry_model,
                                          self._geometry_data, q, True)

@@ -1,0 +1,68 @@
+"""ompl-exact: exact motion validation for OMPL (Schwarzer, Saha & Latombe, "Exact Collision
+Checking of Robot Paths").
+
+Reading order: :mod:`~ompl_exact.certificate` (the inequality) → :mod:`~ompl_exact.motion`
+(λ, motion bounds) → :mod:`~ompl_exact.distance` (η, distance bounds) →
+:mod:`~ompl_exact.checker` (segments) → :mod:`~ompl_exact.path` (paths) →
+:mod:`~ompl_exact.validator` (OMPL glue). :mod:`~ompl_exact.world` holds the robots and
+obstacles; :mod:`~ompl_exact.errors` the typed errors.
+"""
+
+from .checker import CheckStats, CheckerConfig, LastFreeResult, SegmentChecker, SegmentResult
+from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
+from .errors import (
+    EmptyPathError,
+    InvalidArgumentError,
+    InvalidConfigurationError,
+    InvalidGeometryError,
+    ModelFileError,
+    OmplExactError,
+    SceneFileError,
+    UnknownNameError,
+    UnsupportedModelError,
+    WorldChangedError,
+)
+from .geometry import as_placement, load_mesh, mesh
+from .linkage import linkage
+from .motion import MotionBounds
+from .path import PathChecker, PathResult
+from .robots import robot_names
+from .validator import ExactMotionValidator, make_setup, make_space
+from .world import Body, CollisionWorld, DistanceReport, StaticChecker
+
+__all__ = [
+    "CollisionWorld",
+    "Body",
+    "DistanceReport",
+    "StaticChecker",
+    "mesh",
+    "load_mesh",
+    "as_placement",
+    "linkage",
+    "robot_names",
+    "MotionBounds",
+    "SegmentChecker",
+    "SegmentResult",
+    "LastFreeResult",
+    "CheckStats",
+    "CheckerConfig",
+    "PathChecker",
+    "PathResult",
+    "ExactMotionValidator",
+    "make_setup",
+    "make_space",
+    "MIN_MARGIN",
+    "DEFAULT_BREAK_DISTANCE",
+    "OmplExactError",
+    "UnknownNameError",
+    "InvalidConfigurationError",
+    "InvalidArgumentError",
+    "ModelFileError",
+    "UnsupportedModelError",
+    "InvalidGeometryError",
+    "EmptyPathError",
+    "WorldChangedError",
+    "SceneFileError",
+]
+
+__version__ = "0.1.0"

@@ -1,0 +1,216 @@
+"""Segment checker: certificate cases, clearance semantics, exactness against an independent
+oracle, witnesses, last_free, determinism, bad input."""
+
+from __future__ import annotations
+
+import math
+
+import coal
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import ompl_exact as oe
+from conftest import free_configurations
+from oracle import Oracle
+
+
+def slider_world(obstacle, placement, body=None):
+    """One prismatic joint along x in [-1, 1] m carrying a 1 cm sphere (λ = |Δx| exactly)."""
+    model = pin.Model()
+    j = model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "slide", np.array([1e3]), np.array([1e3]),
+                       np.array([-1.0]), np.array([1.0]))
+    gm = pin.GeometryModel()
+    gm.addGeometryObject(pin.GeometryObject("ball", j, 0, pin.SE3.Identity(), body or coal.Sphere(0.01)))
+    w = oe.CollisionWorld.from_model(model, gm)
+    w.add_obstacle("obstacle", obstacle, placement)
+    return w
+
+
+# ------------------------------------------------------------------ the certificate's two cases
+def test_covered_without_bisection():
+    w = slider_world(coal.Box(0.1, 0.1, 0.1), [0.0, 0.5, 0.0])  # 0.44 m beside the path
+    r = oe.SegmentChecker(w, 1e-3).check([-0.2], [0.2])
+    assert r.free
+    assert r.stats.points == 2 and r.stats.pair_queries == 2 and r.stats.max_depth == 0
+    assert r.clearance_bound > 0.2  # (η_a + η_b − λ)/2 with η ≈ 0.44 m, λ = 0.4 m
+
+
+def test_bisection_needed_then_free():
+    w = slider_world(coal.Box(0.1, 0.1, 0.1), [0.0, 0.08, 0.0])  # 2 cm gap at the closest
+    r = oe.SegmentChecker(w, 1e-3).check([-0.8], [0.8])
+    assert r.free
+    assert r.stats.max_depth >= 3 and r.stats.points > 3
+    assert 0 < r.clearance_bound <= 0.02
+
+
+def test_collision_witness_and_stop_at_first():
+    w = slider_world(coal.Box(0.002, 0.3, 0.3), [0.3, 0.0, 0.0])  # a 2 mm plate across the path
+    r = oe.SegmentChecker(w, 1e-3).check([-0.9], [0.9])
+    assert not r.free
+    assert r.pair == ("ball", "obstacle")
+    assert 0 < r.t < 1 and r.distance_bound == pytest.approx(1e-3)
+    assert w.distance(r.q).distance <= 1e-3 + 1e-9
+    assert abs(r.q[0] - 0.3) <= 0.011 + 1e-3
+
+
+# ------------------------------------------------------------------ clearance semantics
+def pass_by_world(gap):
+    """A 0.1 mm ball slides past a 0.1 mm sphere with closest distance ``gap`` at x = 0.
+
+    Point-like bodies: the certificate can then cover the closest approach from evaluated
+    configurations that are all farther than δ = 1 mm (with fat bodies every covering sample
+    would be within δ and the paper's semantics would report a pseudo-collision).
+    """
+    return slider_world(coal.Sphere(1e-4), [0.0, 2e-4 + gap, 0.0], body=coal.Sphere(1e-4))
+
+
+def test_pseudo_collision_vs_strict_clearance():
+    # Closest approach 0.5 mm, at a non-dyadic point of the segment.
+    w = pass_by_world(5e-4)
+    qa, qb = [-0.3], [0.275]
+    pseudo = oe.SegmentChecker(w, 1e-3).check(qa, qb)
+    strict = oe.SegmentChecker(w, 1e-3, strict=True).check(qa, qb)
+    strict_small = oe.SegmentChecker(w, 3e-4, strict=True).check(qa, qb)
+    # §3.1: δ only tests the evaluated configurations; the segment is collision-free.
+    assert pseudo.free
+    # §5, eq. 3: δ must hold along the whole segment, and it does not (0.5 mm < 1 mm).
+    assert not strict.free
+    assert w.distance(strict.q).distance < 1e-3 + oe.MIN_MARGIN + 1e-9
+    # With δ = 0.3 mm < 0.5 mm the strict guarantee holds, with a certified clearance above δ.
+    assert strict_small.free and strict_small.clearance_bound > 3e-4
+    # The sampled distance along the segment never goes below δ (falsification check).
+    xs = np.linspace(-0.3, 0.275, 20001)
+    assert min(w.distance([x]).distance for x in xs[::20]) > 3e-4
+
+
+def test_pseudo_collision_at_an_evaluated_point():
+    w = pass_by_world(5e-4)
+    r = oe.SegmentChecker(w, 1e-3).check([-0.5], [0.5])  # closest approach at the midpoint
+    assert not r.free and r.t == 0.5 and w.distance(r.q).distance < 1e-3
+
+
+def test_per_pair_clearance_override():
+    w = pass_by_world(5e-4)
+    qa, qb = [-0.3], [0.275]
+    loose = oe.SegmentChecker(w, 1e-3, strict=True, pair_clearance={("obstacle", "ball"): 2e-4})
+    assert loose.check(qa, qb).free
+    with pytest.raises(oe.UnknownNameError, match="collision pair"):
+        oe.SegmentChecker(w, pair_clearance={("ball", "nothing"): 1e-3})
+
+
+# ------------------------------------------------------------------ exactness vs the oracle
+def _segments(world, rng, n_local, n_long):
+    qs = free_configurations(world, 2 * (n_local + n_long), rng)
+    segs = []
+    for i in range(n_local):
+        qa = qs[2 * i]
+        d = rng.normal(size=world.nq)
+        qb = np.clip(qa + d / np.linalg.norm(d) * rng.uniform(0.1, 1.5), world.lower, world.upper)
+        if world.is_valid(qb):
+            segs.append((qa, qb))
+    for i in range(n_local, n_local + n_long):
+        segs.append((qs[2 * i], qs[2 * i + 1]))
+    return segs
+
+
+@pytest.mark.parametrize("robot, n_local, n_long", [("ur5", 1100, 60), ("panda", 900, 40)])
+def test_exact_against_dense_oracle(request, robot, n_local, n_long):
+    world = request.getfixturevalue(f"{robot}_thin")
+    rng = np.random.default_rng(2024)
+    segs = _segments(world, rng, n_local, n_long)
+    oracle = Oracle(world)
+    pseudo = oe.SegmentChecker(world, 1e-3)
+    strict = oe.SegmentChecker(world, 2e-3, strict=True)
+    counts = {"free": 0, "collision": 0}
+    for qa, qb in segs:
+        r = pseudo.check(qa, qb)
+        if r.free:
+            counts["free"] += 1
+            v = oracle.check(qa, qb)
+            assert not v.collides, f"checker said free, oracle found contact at t={v.t} pair={v.pair}"
+        else:
+            counts["collision"] += 1
+            # Every witness is really in collision or within δ.
+            d = world.distance(r.q).distance
+            assert d <= r.distance_bound + 1e-6
+            assert world.pairs.index(r.pair) >= 0
+        s = strict.check(qa, qb)
+        if s.free:
+            assert r.free  # strict ⇒ collision-free
+    assert counts["free"] > 200 and counts["collision"] > 60, counts
+
+
+def test_collisions_the_checker_must_find(ur5_thin):
+    """Segments the oracle shows colliding are never called free (long segments sweeping the wires)."""
+    rng = np.random.default_rng(99)
+    oracle = Oracle(ur5_thin)
+    chk = oe.SegmentChecker(ur5_thin, 1e-3)
+    found = 0
+    qs = free_configurations(ur5_thin, 120, rng)
+    for i in range(60):
+        qa, qb = qs[2 * i], qs[2 * i + 1]
+        v = oracle.check(qa, qb)
+        if v.collides:
+            found += 1
+            assert not chk.check(qa, qb).free
+    assert found > 10
+
+
+# ------------------------------------------------------------------ last_free
+def test_last_free(ur5_thin):
+    rng = np.random.default_rng(4)
+    chk = oe.SegmentChecker(ur5_thin, 1e-3)
+    oracle = Oracle(ur5_thin)
+    qs = free_configurations(ur5_thin, 80, rng)
+    seen = 0
+    for i in range(40):
+        qa, qb = qs[2 * i], qs[2 * i + 1]
+        r = chk.last_free(qa, qb, tolerance=1e-3)
+        full = chk.check(qa, qb)
+        if full.free:
+            assert r.t_free == 1.0 and r.collision is None
+            continue
+        seen += 1
+        assert r.collision is not None and r.t_free is not None
+        assert r.t_free < r.collision.t
+        assert ur5_thin.distance(r.collision.q).distance <= 1e-3 + 1e-6
+        # [0, t_free] is free: the checker agrees and so does the oracle.
+        q_free = qa + r.t_free * (qb - qa)
+        assert np.allclose(q_free, r.q_free)
+        if r.t_free > 0:
+            assert chk.check(qa, q_free).free
+            assert not oracle.check(qa, q_free).collides
+    assert seen > 5
+
+
+# ------------------------------------------------------------------ determinism and bad input
+def test_determinism(panda_thin):
+    rng = np.random.default_rng(8)
+    qs = free_configurations(panda_thin, 60, rng)
+    a, b = oe.SegmentChecker(panda_thin, 1e-3), oe.SegmentChecker(panda_thin, 1e-3)
+    for i in range(30):
+        ra = a.check(qs[2 * i], qs[2 * i + 1])
+        rb = b.check(qs[2 * i], qs[2 * i + 1])
+        ra2 = a.check(qs[2 * i], qs[2 * i + 1])  # same checker again: it keeps no state
+        for r in (rb, ra2):
+            assert r.free == ra.free and r.t == ra.t and r.pair == ra.pair
+            assert r.stats == ra.stats and r.clearance_bound == ra.clearance_bound
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"clearance": -1e-3}, "clearance"),
+    ({"clearance": math.nan}, "clearance"),
+    ({"break_distance": -1.0}, "break_distance"),
+    ({"strict": "yes"}, "strict"),
+])
+def test_bad_settings(kwargs, match):
+    w = slider_world(coal.Sphere(0.1), [0.5, 0.5, 0])
+    with pytest.raises(oe.InvalidArgumentError, match=match):
+        oe.SegmentChecker(w, **kwargs)
+
+
+def test_bad_last_free_tolerance():
+    w = slider_world(coal.Sphere(0.1), [0.5, 0.5, 0])
+    with pytest.raises(oe.InvalidArgumentError, match="tolerance"):
+        oe.SegmentChecker(w).last_free([0.0], [0.1], tolerance=0)

@@ -1,0 +1,123 @@
+"""Path checker: agreement with per-segment checks, two-level ordering, cache reuse."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ompl_exact as oe
+from conftest import free_configurations
+
+
+def _paths(world, rng, n_paths, n_vertices):
+    qs = free_configurations(world, n_paths * n_vertices, rng)
+    paths = []
+    for p in range(n_paths):
+        base = qs[p * n_vertices]
+        path = [base]
+        for i in range(1, n_vertices):  # short hops so that many paths are free
+            step = 0.3 * (qs[p * n_vertices + i] - base)
+            q = np.clip(path[-1] + step * rng.uniform(0.2, 1.0), world.lower, world.upper)
+            path.append(q if world.is_valid(q) else qs[p * n_vertices + i])
+        paths.append(path)
+    return paths
+
+
+def test_path_checker_agrees_with_segment_checks(ur5_thin):
+    rng = np.random.default_rng(12)
+    seg = oe.SegmentChecker(ur5_thin, 1e-3)
+    path_checker = oe.PathChecker(ur5_thin, 1e-3, cache_size=0)
+    n_free = n_col = 0
+    for path in _paths(ur5_thin, rng, 60, 5):
+        verdicts = [seg.check(a, b).free for a, b in zip(path[:-1], path[1:])]
+        r = path_checker.check(path)
+        assert r.free == all(verdicts)
+        if r.free:
+            n_free += 1
+            assert r.segment_status == (True,) * len(verdicts)
+        else:
+            n_col += 1
+            assert verdicts[r.segment] is False  # the reported segment really collides
+            assert ur5_thin.distance(r.q).distance <= r.distance_bound + 1e-6
+            seg_q = path[r.segment] + r.t * (path[r.segment + 1] - path[r.segment])
+            assert np.allclose(seg_q, r.q)
+            for i, st in enumerate(r.segment_status):
+                if st is True:
+                    assert verdicts[i]
+    assert n_free > 5 and n_col > 5
+
+
+def test_cache_reuse_reduces_queries_on_repeated_segment(ur5_thin):
+    rng = np.random.default_rng(1)
+    qs = free_configurations(ur5_thin, 40, rng)
+    chk = oe.PathChecker(ur5_thin, 1e-3, cache_size=64)
+    # A path whose first segment is long and free-ish, second colliding: the first is left
+    # undecided (or decided) and a later path sharing it resumes instead of restarting.
+    done = False
+    for i in range(0, 38, 2):
+        a, b = qs[i], qs[i + 1]
+        cold = oe.PathChecker(ur5_thin, 1e-3, cache_size=0).check([a, b])
+        first = chk.check([a, b])
+        again = chk.check([a, b])
+        reverse = chk.check([b, a])
+        assert first.free == cold.free == again.free == reverse.free
+        assert first.stats.pair_queries == cold.stats.pair_queries
+        assert again.stats.pair_queries == 0 and again.reused == 1
+        assert reverse.stats.pair_queries == 0 and reverse.reused == 1
+        if not cold.free:
+            assert np.isclose(reverse.t, 1.0 - first.t)
+        done = True
+    assert done
+
+
+def test_undecided_segments_resume(ur5_thin):
+    """A colliding path leaves other segments undecided; checking one of them later costs less
+    than from scratch, and the verdict is the same."""
+    rng = np.random.default_rng(21)
+    resumed = 0
+    for path in _paths(ur5_thin, rng, 60, 4):
+        chk = oe.PathChecker(ur5_thin, 1e-3)
+        r = chk.check(path)
+        if r.free or None not in r.segment_status or not 0 < r.t < 1:
+            continue  # (a vertex closer than δ is a pseudo-collision found before any queue)
+        i = r.segment_status.index(None)
+        later = chk.check([path[i], path[i + 1]])
+        fresh = oe.PathChecker(ur5_thin, 1e-3, cache_size=0).check([path[i], path[i + 1]])
+        assert later.free == fresh.free
+        assert later.reused == 1 and later.stats.pair_queries < fresh.stats.pair_queries
+        resumed += 1
+    assert resumed >= 3
+
+
+def test_single_configuration_and_vertex_collision(ur5_thin):
+    rng = np.random.default_rng(3)
+    q = free_configurations(ur5_thin, 1, rng)[0]
+    chk = oe.PathChecker(ur5_thin)
+    assert chk.check([q]).free
+    bad = None
+    while bad is None:
+        c = ur5_thin.random_configuration(rng)
+        if not ur5_thin.is_valid(c):
+            bad = c
+    r = chk.check([q, q, bad])
+    assert not r.free and r.segment == 1 and r.t == 1.0
+
+
+def test_bad_paths(ur5_thin):
+    chk = oe.PathChecker(ur5_thin)
+    with pytest.raises(oe.EmptyPathError):
+        chk.check([])
+    with pytest.raises(oe.InvalidConfigurationError, match=r"path\[1\]"):
+        chk.check([np.zeros(6), np.full(6, np.nan)])
+    with pytest.raises(oe.InvalidArgumentError, match="cache_size"):
+        oe.PathChecker(ur5_thin, cache_size=-1)
+
+
+def test_deterministic_statistics(panda_thin):
+    rng = np.random.default_rng(5)
+    paths = _paths(panda_thin, rng, 10, 4)
+    a = [oe.PathChecker(panda_thin).check(p) for p in paths]
+    b = [oe.PathChecker(panda_thin).check(p) for p in paths]
+    for x, y in zip(a, b):
+        assert (x.free, x.segment, x.t, x.pair, x.segment_status, x.stats) == \
+               (y.free, y.segment, y.t, y.pair, y.segment_status, y.stats)
