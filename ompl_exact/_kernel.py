@@ -50,7 +50,9 @@ class PythonKernel:
         self.model = world.model
         self.geometry_model = world.collision_model
         self.data = self.model.createData()
-        self.geometry_data = pin.GeometryData(self.geometry_model)
+        # One GeometryData for placements and for probes; its per-pair requests carry each
+        # pair's margin (probes) and are never used for η (coal is called directly, below).
+        self.geometry_data = world._make_geometry_data()
         geoms = [go.geometry for go in self.geometry_model.geometryObjects]
         pairs = world.pair_indices
         self.pair_bodies = pairs
@@ -61,6 +63,10 @@ class PythonKernel:
         self._results = [coal.CollisionResult() for _ in pairs]
         self.margins = [float(r.security_margin) for r in self._requests]
         self._tols = [float(r.gjk_tolerance) for r in self._requests]
+        self._pair_data = [
+            (self._pa[k], self._pb[k], self._functors[k], self._requests[k], self._results[k],
+             self.margins[k], self._tols[k]) for k in range(len(pairs))
+        ]
         # Static bodies never move: their transforms go into every point's template once.
         self._template: list = [None] * len(geoms)
         pin.forwardKinematics(self.model, self.data, pin.neutral(self.model))
@@ -72,6 +78,11 @@ class PythonKernel:
         self.fk_evaluations = 0
         self.pair_queries = 0
         self.points_created = 0
+        self.probes = 0
+        for k, m in enumerate(self.margins):
+            self.geometry_data.collisionRequests[k].security_margin = m
+        # Keep references: indexing collisionResults builds a new wrapper each time (~2 µs).
+        self._probe_results = [self.geometry_data.collisionResults[k] for k in range(len(pairs))]
 
     def point(self, q: np.ndarray) -> Point:
         """A new point at configuration ``q`` (nothing computed yet)."""
@@ -90,26 +101,43 @@ class PythonKernel:
 
     def eta(self, pair: int, point: Point) -> float | None:
         """Lower bound η [m] on the distance of ``pair`` at ``point``; ``None`` = within its margin."""
+        # Hot path (called ~10^5 times per second): one tuple lookup for everything about the pair.
+        a, b, functor, request, res, margin, tol = self._pair_data[pair]
         tfs = point.tfs
-        a = self._pa[pair]
         ta = tfs[a]
         if ta is None:
             ta = self._transform(point, a)
-        b = self._pb[pair]
         tb = tfs[b]
         if tb is None:
             tb = self._transform(point, b)
-        res = self._results[pair]
         res.clear()  # a stale contact would make the query return at once
-        self._functors[pair](ta, tb, self._requests[pair], res)
+        functor(ta, tb, request, res)
         self.pair_queries += 1
         if res.isCollision():
             return None
-        d = res.distance_lower_bound + self.margins[pair]
+        d = res.distance_lower_bound + margin
         if not d < 1e12:  # NaN, or a bound coal never set: refuse rather than certify
             raise RuntimeError(f"coal returned an unusable distance bound {res.distance_lower_bound!r} "
                                f"for pair {pair}")
-        return d - self._tols[pair] * (1.0 + math.fabs(d))
+        return d - tol * (1.0 + math.fabs(d))
+
+    def probe(self, point: Point) -> int | None:
+        """Static test of all pairs at ``point`` in one C++ call: first pair within its margin, or None.
+
+        Cheaper than η for every pair; used to find "fat" collisions before any bound is computed.
+        """
+        # computeCollisions runs forward kinematics and the placements into our GeometryData,
+        # so the point's transforms can be taken from it afterwards without another FK.
+        hit = pin.computeCollisions(self.model, self.data, self.geometry_model, self.geometry_data, point.q, True)
+        self._fk_point = point
+        self.fk_evaluations += 1
+        self.probes += 1
+        if not hit:
+            return None
+        for k, res in enumerate(self._probe_results):
+            if res.isCollision():
+                return k
+        return None  # unreachable: Pinocchio reported a collision, one result holds it
 
     def etas(self, point: Point, pairs: range | list[int] | None = None) -> list[float | None]:
         """η of several pairs at one point (all pairs by default)."""

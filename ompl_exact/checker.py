@@ -49,16 +49,19 @@ class CheckStats:
         fk_evaluations: forward-kinematics evaluations.
         points: distinct configurations evaluated (endpoints included).
         max_depth: deepest bisection level reached (0 = only the endpoints).
+        probes: static all-pair tests done before the bisection (see ``probe_depth``).
     """
 
     pair_queries: int = 0
     fk_evaluations: int = 0
     points: int = 0
     max_depth: int = 0
+    probes: int = 0
 
     def __add__(self, other: "CheckStats") -> "CheckStats":
         return CheckStats(self.pair_queries + other.pair_queries, self.fk_evaluations + other.fk_evaluations,
-                          self.points + other.points, max(self.max_depth, other.max_depth))
+                          self.points + other.points, max(self.max_depth, other.max_depth),
+                          self.probes + other.probes)
 
 
 @dataclass(frozen=True)
@@ -116,12 +119,18 @@ class CheckerConfig:
         strict: guarantee the clearance along the whole segment (paper eq. 3).
         pair_clearance: per-pair δ overrides {(body_a, body_b): δ [m]}, order-insensitive.
         break_distance: coal traversal break distance [m] (>= 0): tighter η when larger, slower on fine meshes.
+        probe_depth: before computing any bound, test the first ``2**probe_depth − 1`` bisection
+            points of the segment (t = 1/2, then 1/4 and 3/4, ...) with one static all-pair
+            call each (0..8; 0 disables). Colliding segments are mostly caught there, at the
+            cost of a few static checks on free ones. A collision found there is a real
+            witness (a pair within its margin), so exactness is unaffected.
     """
 
     clearance: float = 1e-3
     strict: bool = False
     pair_clearance: Mapping[tuple[str, str], float] = field(default_factory=dict)
     break_distance: float = DEFAULT_BREAK_DISTANCE
+    probe_depth: int = 4
 
     def __post_init__(self) -> None:
         for name, v in [("clearance", self.clearance), ("break_distance", self.break_distance)]:
@@ -129,11 +138,22 @@ class CheckerConfig:
                 raise InvalidArgumentError(f"{name} must be a finite number >= 0 [m], got {v!r}")
         if not isinstance(self.strict, bool):
             raise InvalidArgumentError(f"strict must be True or False, got {self.strict!r}")
+        if not isinstance(self.probe_depth, int) or isinstance(self.probe_depth, bool) or not 0 <= self.probe_depth <= 8:
+            raise InvalidArgumentError(f"probe_depth must be an integer in [0, 8], got {self.probe_depth!r}")
         for key, v in dict(self.pair_clearance).items():
             if not (isinstance(key, tuple) and len(key) == 2 and all(isinstance(s, str) for s in key)):
                 raise InvalidArgumentError(f"pair_clearance keys must be (body_a, body_b) name pairs, got {key!r}")
             if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
                 raise InvalidArgumentError(f"pair_clearance[{key}] must be a finite number >= 0 [m], got {v!r}")
+
+
+def probe_parameters(depth: int) -> tuple[float, ...]:
+    """Bisection points of the first ``depth`` levels in bisection order: 1/2, 1/4, 3/4, 1/8, ..."""
+    out = []
+    for level in range(1, depth + 1):
+        n = 2 ** level
+        out += [i / n for i in range(1, n, 2)]
+    return tuple(out)
 
 
 class _Engine:
@@ -162,13 +182,27 @@ class _Engine:
         self.bounds = MotionBounds.from_world(world)
         self.n_pairs = len(names)
 
-    def counters(self) -> tuple[int, int, int]:
-        k = self.kernel
-        return k.pair_queries, k.fk_evaluations, k.points_created
+        self.probe_ts = probe_parameters(config.probe_depth)
 
-    def stats_since(self, start: tuple[int, int, int], depth: int) -> CheckStats:
-        q, f, p = self.counters()
-        return CheckStats(q - start[0], f - start[1], p - start[2], depth)
+    def counters(self) -> tuple[int, int, int, int]:
+        k = self.kernel
+        return k.pair_queries, k.fk_evaluations, k.points_created, k.probes
+
+    def stats_since(self, start: tuple[int, int, int, int], depth: int) -> CheckStats:
+        q, f, p, pr = self.counters()
+        return CheckStats(q - start[0], f - start[1], p - start[2], depth, pr - start[3])
+
+    def probe(self, qa: np.ndarray, dq: np.ndarray, ts: tuple[float, ...]) -> tuple[dict, tuple | None]:
+        """Probe points of a segment: ({t: Point}, None) or (points, (t, q, pair)) on a hit."""
+        kernel = self.kernel
+        points = {}
+        for t in ts:
+            p = kernel.point(qa + t * dq)
+            points[t] = p
+            k = kernel.probe(p)
+            if k is not None:
+                return points, (t, p.q, k)
+        return points, None
 
     def ensure_current(self) -> None:
         if self.world.revision != self.revision:
@@ -186,18 +220,31 @@ class _Segment:
     __slots__ = ("qa", "qb", "dq", "lam", "heap", "points", "pa", "pb", "status", "witness",
                  "clearance", "max_depth", "started")
 
-    def __init__(self, engine: _Engine, qa: np.ndarray, qb: np.ndarray, pa: Point, pb: Point):
+    def __init__(self, engine: _Engine, qa: np.ndarray, qb: np.ndarray, pa: Point, pb: Point,
+                 points: dict[float, Point] | None = None):
         self.qa, self.qb = qa, qb
         self.dq = qb - qa
         self.lam = engine.bounds.pair_bounds(qa, qb).tolist()
         self.heap: list = []
-        self.points: dict[float, Point] = {0.0: pa, 1.0: pb}
+        self.points: dict[float, Point] = dict(points or {})
+        self.points[0.0], self.points[1.0] = pa, pb
         self.pa, self.pb = pa, pb
         self.status: bool | None = None       # True free, False collision, None undecided
         self.witness: tuple | None = None     # (t, q, pair, margin)
         self.clearance = math.inf
         self.max_depth = 0
         self.started = False
+
+    @classmethod
+    def collided(cls, qa: np.ndarray, qb: np.ndarray, witness: tuple) -> "_Segment":
+        """A segment already known to collide (e.g. by a probe): only its verdict and witness."""
+        seg = cls.__new__(cls)
+        seg.qa, seg.qb, seg.dq = qa, qb, qb - qa
+        seg.lam, seg.heap, seg.points = [], [], {}
+        seg.pa = seg.pb = None
+        seg.status, seg.witness = False, witness
+        seg.clearance, seg.max_depth, seg.started = math.inf, 0, True
+        return seg
 
     def start(self, engine: _Engine, etas_a: list, etas_b: list) -> None:
         """Fill the queue from the endpoint bounds (which must all be free)."""
@@ -273,14 +320,15 @@ class SegmentChecker:
         strict: guarantee > δ along the whole segment instead of at evaluated points only.
         pair_clearance: per-pair δ overrides {(body_a, body_b): δ}.
         break_distance: coal traversal break distance [m].
+        probe_depth: static all-pair probes before the bisection (see :class:`CheckerConfig`).
 
     Not thread-safe: it owns mutable Pinocchio/coal data. Use one checker per thread.
     """
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE):
-        self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance)
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4):
+        self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth)
         self._engine = _Engine(world, self.config)
         self.world = world
 
@@ -351,6 +399,10 @@ class SegmentChecker:
         eng = self._engine
         start = self._counters()
         kernel = eng.kernel
+        probed, hit = eng.probe(a, b - a, eng.probe_ts)
+        if hit is not None:
+            t, q, k = hit
+            return self._collision(t, q, k, start, 0, 0)
         pa, pb = kernel.point(a), kernel.point(b)
         ea, hit = self._endpoint(pa)
         if hit is not None:
@@ -358,7 +410,7 @@ class SegmentChecker:
         eb, hit = self._endpoint(pb)
         if hit is not None:
             return self._collision(1.0, b, hit, start, 2, 0)
-        seg = _Segment(eng, a, b, pa, pb)
+        seg = _Segment(eng, a, b, pa, pb, probed)
         seg.start(eng, ea, eb)
         status = seg.status
         while status is None:

@@ -77,7 +77,8 @@ class PathChecker:
 
     Args:
         world: the :class:`~ompl_exact.world.CollisionWorld`.
-        clearance, strict, pair_clearance, break_distance: as for :class:`SegmentChecker`.
+        clearance, strict, pair_clearance, break_distance, probe_depth: as for :class:`SegmentChecker`;
+            probes run level by level across all new segments of the path, longest first.
         cache_size: number of segments whose state is kept (>= 0; 0 disables caching).
 
     Not thread-safe; use one checker per thread.
@@ -85,10 +86,10 @@ class PathChecker:
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024):
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, cache_size: int = 1024):
         if not isinstance(cache_size, int) or isinstance(cache_size, bool) or cache_size < 0:
             raise InvalidArgumentError(f"cache_size must be an integer >= 0, got {cache_size!r}")
-        self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance)
+        self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth)
         self._engine = _Engine(world, self.config)
         self.world = world
         self.cache_size = cache_size
@@ -127,35 +128,64 @@ class PathChecker:
         start = eng.counters()
         n_seg = len(qs) - 1
         status: list[bool | None] = [None] * n_seg
+        if n_seg == 0:  # a single configuration: a static check
+            v = self._vertex(qs[0])
+            if v.hit is None:
+                return PathResult(True, stats=eng.stats_since(start, 0))
+            return PathResult(False, None, None, qs[0].copy(), eng.pair_names[v.hit],
+                              eng.kernel.margins[v.hit], (), eng.stats_since(start, 0), 0)
 
-        # Level 0: distance bounds at every vertex (each segment's queue starts from them).
-        verts = []
-        for i, q in enumerate(qs):
-            v = self._vertex(q)
-            if v.hit is not None:
-                seg = None if n_seg == 0 else (0 if i == 0 else i - 1)
-                t = None if seg is None else (0.0 if i == 0 else 1.0)
-                if seg is not None:
-                    status[seg] = False
-                return PathResult(False, seg, t, q.copy(), eng.pair_names[v.hit], eng.kernel.margins[v.hit],
-                                  tuple(status), eng.stats_since(start, 0), 0)
-            verts.append(v)
-
-        # Level 1: one state per segment, fresh or from the cache; level 2: the path queue.
+        # Cached segments first: a known collision ends the check at once.
         segs: list[_Segment | None] = [None] * n_seg
         flipped = [False] * n_seg
         reused = 0
-        path_heap = []
         for i in range(n_seg):
-            seg, flip, hit = self._segment(qs[i], qs[i + 1], verts[i], verts[i + 1])
-            reused += hit
+            key, flip = self._cache_key(qs[i], qs[i + 1])
+            seg = self._segments.get(key)
+            if seg is None:
+                continue
+            self._segments.move_to_end(key)
+            self.cache_hits += 1
+            reused += 1
             segs[i], flipped[i] = seg, flip
             if seg.status is False:
                 return self._collision(i, seg, flip, status, start, reused, segs)
             if seg.status is True:
                 status[i] = True
-            else:
-                path_heap.append((-seg.top(), i))
+        fresh = [i for i in range(n_seg) if segs[i] is None]
+
+        # Probes on new segments: level by level, longest segments first (the most likely to
+        # collide), so a "fat" collision anywhere on the path is found before any bound.
+        probed: dict[int, dict] = {i: {} for i in fresh}
+        by_length = sorted(fresh, key=lambda i: -float(np.linalg.norm(qs[i + 1] - qs[i])))
+        for level_ts in self._probe_levels():
+            for i in by_length:
+                pts, hit = eng.probe(qs[i], qs[i + 1] - qs[i], level_ts)
+                probed[i].update(pts)
+                if hit is not None:
+                    t, q, k = hit
+                    status[i] = False
+                    self._remember_collision(qs[i], qs[i + 1], t, q, k)
+                    return PathResult(False, i, t, np.array(q), eng.pair_names[k], eng.kernel.margins[k],
+                                      tuple(status), eng.stats_since(start, 0), reused)
+
+        # Distance bounds at the vertices of new segments, then their queues.
+        verts: dict[int, _Vertex] = {}
+        for i in fresh:
+            for j, t in ((i, 0.0), (i + 1, 1.0)):
+                if j not in verts:
+                    verts[j] = self._vertex(qs[j])
+                v = verts[j]
+                if v.hit is not None:
+                    status[i] = False
+                    return PathResult(False, i, t, qs[j].copy(), eng.pair_names[v.hit],
+                                      eng.kernel.margins[v.hit], tuple(status), eng.stats_since(start, 0), reused)
+            segs[i], flipped[i] = self._new_segment(qs[i], qs[i + 1], verts[i], verts[i + 1], probed[i])
+            if segs[i].status is True:
+                status[i] = True
+
+        # The path queue: one entry per undecided segment, keyed by its first entry.
+        path_heap = [(-segs[i].top(), i) for i in range(n_seg) if segs[i].status is None]
         heapq.heapify(path_heap)
         while path_heap:
             _, i = heapq.heappop(path_heap)
@@ -201,21 +231,41 @@ class PathChecker:
                 self._vertices.popitem(last=False)
         return v
 
-    def _segment(self, qa, qb, va: _Vertex, vb: _Vertex) -> tuple[_Segment, bool, int]:
-        ka, kb = qa.tobytes(), qb.tobytes()
-        flip = kb < ka
-        key = (kb, ka) if flip else (ka, kb)
-        seg = self._segments.get(key)
-        if seg is not None:
-            self._segments.move_to_end(key)
-            self.cache_hits += 1
-            return seg, flip, 1
-        if flip:
-            qa, qb, va, vb = qb, qa, vb, va
-        seg = _Segment(self._engine, qa, qb, va.point, vb.point)
-        seg.start(self._engine, va.etas, vb.etas)
+    def _store(self, key, seg: _Segment) -> None:
         if self.cache_size:
             self._segments[key] = seg
             while len(self._segments) > self.cache_size:
                 self._segments.popitem(last=False)
-        return seg, flip, 0
+
+    def _remember_collision(self, qa, qb, t, q, k) -> None:
+        key, flip = self._cache_key(qa, qb)
+        margin = self._engine.kernel.margins[k]
+        if flip:
+            self._store(key, _Segment.collided(qb, qa, (1.0 - t, q, k, margin)))
+        else:
+            self._store(key, _Segment.collided(qa, qb, (t, q, k, margin)))
+
+    def _probe_levels(self) -> list[tuple[float, ...]]:
+        ts = self._engine.probe_ts
+        levels, i, n = [], 0, 1
+        while i < len(ts):
+            levels.append(ts[i:i + n])
+            i += n
+            n *= 2
+        return levels
+
+    @staticmethod
+    def _cache_key(qa: np.ndarray, qb: np.ndarray) -> tuple[tuple[bytes, bytes], bool]:
+        ka, kb = qa.tobytes(), qb.tobytes()
+        flip = kb < ka
+        return ((kb, ka) if flip else (ka, kb)), flip
+
+    def _new_segment(self, qa, qb, va: _Vertex, vb: _Vertex, probed: dict) -> tuple[_Segment, bool]:
+        key, flip = self._cache_key(qa, qb)
+        if flip:
+            qa, qb, va, vb = qb, qa, vb, va
+            probed = {1.0 - t: p for t, p in probed.items()}
+        seg = _Segment(self._engine, qa, qb, va.point, vb.point, probed)
+        seg.start(self._engine, va.etas, vb.etas)
+        self._store(key, seg)
+        return seg, flip

@@ -51,7 +51,11 @@ def state_to_array(state, n: int) -> np.ndarray:
 
 
 def array_to_state(si, q: np.ndarray):
-    """A new OMPL state (allocated by ``si``) holding ``q``."""
+    """A new OMPL state (allocated by ``si``) holding ``q``.
+
+    Do not pass it to ``si.freeState``: the 2.0.1 bindings free it with its Python object
+    (freeing it by hand is a double free).
+    """
     s = si.allocState()
     for i, x in enumerate(np.asarray(q, dtype=float)):
         s[i] = float(x)

@@ -331,23 +331,23 @@ class CollisionWorld:
             InvalidConfigurationError: naming the offending coordinate, its value and its limits.
         """
         try:
-            a = np.asarray(q, dtype=float)
+            a = np.array(q, dtype=float)  # a copy: checkers keep configurations in their caches
         except (TypeError, ValueError) as exc:
             raise InvalidConfigurationError(f"{what} is not a numeric vector: {q!r}") from exc
-        if a.ndim != 1 or a.shape[0] != self.nq:
+        built = self._build()
+        if a.shape != (self.nq,):
             raise InvalidConfigurationError(
                 f"{what} must have length {self.nq} (joints: {', '.join(self.joint_names)}), got shape {a.shape}")
+        # One combined test on the hot path (NaN fails both comparisons); diagnose only on failure.
+        if ((a >= built["lower_tol"]) & (a <= built["upper_tol"])).all():
+            return a
         if not np.all(np.isfinite(a)):
             i = int(np.argmax(~np.isfinite(a)))
             raise InvalidConfigurationError(f"{what}[{i}] ({self.joint_names[i]}) is {a[i]}; must be finite")
-        lo, hi = self._build()["lower"], self._build()["upper"]
-        bad = np.nonzero((a < lo - LIMIT_TOLERANCE) | (a > hi + LIMIT_TOLERANCE))[0]
-        if bad.size:
-            i = int(bad[0])
-            raise InvalidConfigurationError(
-                f"{what}[{i}] ({self.joint_names[i]}) = {a[i]:.6g} is outside its limits "
-                f"[{lo[i]:.6g}, {hi[i]:.6g}]")
-        return a
+        lo, hi = built["lower"], built["upper"]
+        i = int(np.nonzero((a < built["lower_tol"]) | (a > built["upper_tol"]))[0][0])
+        raise InvalidConfigurationError(
+            f"{what}[{i}] ({self.joint_names[i]}) = {a[i]:.6g} is outside its limits [{lo[i]:.6g}, {hi[i]:.6g}]")
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         """A configuration drawn uniformly within the joint limits."""
@@ -507,7 +507,8 @@ class CollisionWorld:
         lower = np.array(model.lowerPositionLimit, dtype=float)
         upper = np.array(model.upperPositionLimit, dtype=float)
         self._built = {"bodies": tuple(bodies), "pairs": tuple(pairs), "data": data,
-                       "geom_data": geom_data, "lower": lower, "upper": upper}
+                       "geom_data": geom_data, "lower": lower, "upper": upper,
+                       "lower_tol": lower - LIMIT_TOLERANCE, "upper_tol": upper + LIMIT_TOLERANCE}
         return self._built
 
     def _make_geometry_data(self, margin: float = MIN_MARGIN) -> pin.GeometryData:

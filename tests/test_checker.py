@@ -30,15 +30,18 @@ def slider_world(obstacle, placement, body=None):
 # ------------------------------------------------------------------ the certificate's two cases
 def test_covered_without_bisection():
     w = slider_world(coal.Box(0.1, 0.1, 0.1), [0.0, 0.5, 0.0])  # 0.44 m beside the path
-    r = oe.SegmentChecker(w, 1e-3).check([-0.2], [0.2])
+    r = oe.SegmentChecker(w, 1e-3, probe_depth=0).check([-0.2], [0.2])
     assert r.free
     assert r.stats.points == 2 and r.stats.pair_queries == 2 and r.stats.max_depth == 0
     assert r.clearance_bound > 0.2  # (η_a + η_b − λ)/2 with η ≈ 0.44 m, λ = 0.4 m
+    # With the default probes: 15 static tests first (t = 1/2, 1/4, 3/4, 1/8, ...), same verdict.
+    r = oe.SegmentChecker(w, 1e-3).check([-0.2], [0.2])
+    assert r.free and r.stats.probes == 15 and r.stats.pair_queries == 2
 
 
 def test_bisection_needed_then_free():
     w = slider_world(coal.Box(0.1, 0.1, 0.1), [0.0, 0.08, 0.0])  # 2 cm gap at the closest
-    r = oe.SegmentChecker(w, 1e-3).check([-0.8], [0.8])
+    r = oe.SegmentChecker(w, 1e-3, probe_depth=0).check([-0.8], [0.8])
     assert r.free
     assert r.stats.max_depth >= 3 and r.stats.points > 3
     assert 0 < r.clearance_bound <= 0.02
@@ -46,7 +49,7 @@ def test_bisection_needed_then_free():
 
 def test_collision_witness_and_stop_at_first():
     w = slider_world(coal.Box(0.002, 0.3, 0.3), [0.3, 0.0, 0.0])  # a 2 mm plate across the path
-    r = oe.SegmentChecker(w, 1e-3).check([-0.9], [0.9])
+    r = oe.SegmentChecker(w, 1e-3, probe_depth=0).check([-0.9], [0.9])
     assert not r.free
     assert r.pair == ("ball", "obstacle")
     assert 0 < r.t < 1 and r.distance_bound == pytest.approx(1e-3)
@@ -86,8 +89,10 @@ def test_pseudo_collision_vs_strict_clearance():
 
 def test_pseudo_collision_at_an_evaluated_point():
     w = pass_by_world(5e-4)
-    r = oe.SegmentChecker(w, 1e-3).check([-0.5], [0.5])  # closest approach at the midpoint
-    assert not r.free and r.t == 0.5 and w.distance(r.q).distance < 1e-3
+    for depth in (0, 4):  # found by the bisection, or by the first probe
+        r = oe.SegmentChecker(w, 1e-3, probe_depth=depth).check([-0.5], [0.5])  # closest approach at t = 1/2
+        assert not r.free and r.t == 0.5 and w.distance(r.q).distance < 1e-3
+        assert r.stats.probes == (1 if depth else 0)
 
 
 def test_per_pair_clearance_override():

@@ -76,13 +76,14 @@ def test_undecided_segments_resume(ur5_thin):
     rng = np.random.default_rng(21)
     resumed = 0
     for path in _paths(ur5_thin, rng, 60, 4):
-        chk = oe.PathChecker(ur5_thin, 1e-3)
+        # Without probes every segment gets a queue before the first collision is found.
+        chk = oe.PathChecker(ur5_thin, 1e-3, probe_depth=0)
         r = chk.check(path)
         if r.free or None not in r.segment_status or not 0 < r.t < 1:
             continue  # (a vertex closer than δ is a pseudo-collision found before any queue)
         i = r.segment_status.index(None)
         later = chk.check([path[i], path[i + 1]])
-        fresh = oe.PathChecker(ur5_thin, 1e-3, cache_size=0).check([path[i], path[i + 1]])
+        fresh = oe.PathChecker(ur5_thin, 1e-3, cache_size=0, probe_depth=0).check([path[i], path[i + 1]])
         assert later.free == fresh.free
         assert later.reused == 1 and later.stats.pair_queries < fresh.stats.pair_queries
         resumed += 1
@@ -100,7 +101,10 @@ def test_single_configuration_and_vertex_collision(ur5_thin):
         if not ur5_thin.is_valid(c):
             bad = c
     r = chk.check([q, q, bad])
+    assert not r.free and r.segment == 1 and r.t > 0  # a probe or the vertex itself
+    r = oe.PathChecker(ur5_thin, probe_depth=0).check([q, q, bad])
     assert not r.free and r.segment == 1 and r.t == 1.0
+    assert not chk.check([bad]).free
 
 
 def test_bad_paths(ur5_thin):

@@ -1,0 +1,3 @@
+"""Benchmarks of the exact checker and planners (logic here; scripts/ and the CLI are thin wrappers)."""
+
+__all__ = ["segments"]
