@@ -1,17 +1,27 @@
 """The checker's inner loop interface: configurations in, per-pair distance bounds η out.
 
 Everything the segment and path checkers do with Pinocchio and coal goes through
-:class:`PythonKernel`: forward kinematics at a configuration, conversion of body placements to
-coal transforms, and one collision-traversal query per (pair, configuration). The bisection
-logic above it only sees :class:`Point` objects and floats, so a compiled backend can replace
-this class (same three methods) without touching the algorithm; this Python version stays the
-readable reference.
+:class:`PythonKernel`: forward kinematics at a configuration, one collision-traversal query per
+(pair, configuration), and static all-pair probes. The bisection logic above it only sees
+:class:`Point` objects and floats, so a compiled backend can replace this class (``point``,
+``eta``, ``probe``) without touching the algorithm; this Python version stays the readable
+reference.
 
-Cost model (UR5, measured): forward kinematics + geometry placements ≈ 0.5 µs; one
-``coal.Transform3s`` from a placement ≈ 1 µs; one pair query 2–20 µs. Transforms are created
-lazily per (point, body) and shared by all pairs at that point; obstacles' transforms are
-computed once. When the Pinocchio data currently holds another point, FK is recomputed (cheap)
-rather than storing all placements of every point.
+Two routes to the same coal traversal (both give a valid η, see :mod:`ompl_exact.distance`):
+
+* **mesh–mesh pairs** go through ``pin.computeCollision(geometry_model, geometry_data, k)``:
+  the placements stay in C++ (no Python transform objects), ≈ 0.2 µs of call overhead.
+  Pinocchio forces ``distance_upper_bound = margin + 1e-6``, which only affects GJK, and coal
+  computes triangle–triangle distances in closed form (``SHAPE_SELF_DISTANCE_SPECIALIZATION
+  (TriangleP)``), so these bounds are as tight as a direct call (measured: equal).
+* **pairs with a primitive** (box, sphere, cylinder, ...) call coal directly with our own request
+  (``distance_upper_bound`` = +inf): through Pinocchio GJK would stop at the first separating
+  plane, a valid but useless bound (1e-6 m at 0.57 m). They need coal transforms, created lazily
+  per (point, body) and shared by all pairs at that point.
+
+The Pinocchio data holds the placements of one point at a time; forward kinematics is recomputed
+(≈ 0.5 µs for a 6-DOF arm) when a query needs another point. Cost model (UR5, measured): one
+``coal.Transform3s`` ≈ 1 µs; one pair traversal 1–20 µs.
 """
 
 from __future__ import annotations
@@ -23,6 +33,7 @@ import numpy as np
 import pinocchio as pin
 
 from .distance import make_request
+from .geometry import is_mesh
 
 __all__ = ["Point", "PythonKernel"]
 
@@ -50,23 +61,35 @@ class PythonKernel:
         self.model = world.model
         self.geometry_model = world.collision_model
         self.data = self.model.createData()
-        # One GeometryData for placements and for probes; its per-pair requests carry each
-        # pair's margin (probes) and are never used for η (coal is called directly, below).
-        self.geometry_data = world._make_geometry_data()
-        geoms = [go.geometry for go in self.geometry_model.geometryObjects]
         pairs = world.pair_indices
-        self.pair_bodies = pairs
-        self._pa = [i for i, _ in pairs]
-        self._pb = [j for _, j in pairs]
-        self._functors = [coal.ComputeCollision(geoms[i], geoms[j]) for i, j in pairs]
         self._requests = [make_request(float(m), break_distance) for m in margins]
-        self._results = [coal.CollisionResult() for _ in pairs]
         self.margins = [float(r.security_margin) for r in self._requests]
         self._tols = [float(r.gjk_tolerance) for r in self._requests]
-        self._pair_data = [
-            (self._pa[k], self._pb[k], self._functors[k], self._requests[k], self._results[k],
-             self.margins[k], self._tols[k]) for k in range(len(pairs))
-        ]
+        # One GeometryData for placements, mesh–mesh queries and probes; each pair's request
+        # carries its margin and the break distance.
+        self.geometry_data = world._make_geometry_data()
+        for k, req in enumerate(self._requests):
+            gd_req = self.geometry_data.collisionRequests[k]
+            gd_req.security_margin = req.security_margin
+            gd_req.break_distance = req.break_distance
+        # Keep references: indexing collisionResults builds a new wrapper each time (~2 µs).
+        self._gd_results = [self.geometry_data.collisionResults[k] for k in range(len(pairs))]
+        # Probes are pure collision queries: their own data, without the break distance (which
+        # would refine every bounding-volume pair closer than it and slow them down).
+        self._probe_data = world._make_geometry_data()
+        for k, m in enumerate(self.margins):
+            self._probe_data.collisionRequests[k].security_margin = m
+        self._probe_results = [self._probe_data.collisionResults[k] for k in range(len(pairs))]
+        geoms = [go.geometry for go in self.geometry_model.geometryObjects]
+        self.pair_bodies = pairs
+        # Per pair, one tuple: (via_pinocchio, body_a, body_b, functor, request, result, margin, tol)
+        self._pair_data = []
+        for k, (i, j) in enumerate(pairs):
+            if is_mesh(geoms[i]) and is_mesh(geoms[j]):
+                self._pair_data.append((True, i, j, None, None, self._gd_results[k], self.margins[k], self._tols[k]))
+            else:
+                self._pair_data.append((False, i, j, coal.ComputeCollision(geoms[i], geoms[j]), self._requests[k],
+                                        coal.CollisionResult(), self.margins[k], self._tols[k]))
         # Static bodies never move: their transforms go into every point's template once.
         self._template: list = [None] * len(geoms)
         pin.forwardKinematics(self.model, self.data, pin.neutral(self.model))
@@ -74,44 +97,54 @@ class PythonKernel:
         for g, go in enumerate(self.geometry_model.geometryObjects):
             if go.parentJoint == 0:
                 self._template[g] = coal.Transform3s(self.geometry_data.oMg[g])
+        # Bound once so a profiling subclass can wrap them.
+        self._pin_collide = pin.computeCollision
+        self._pin_collide_all = pin.computeCollisions
+        self._fk = pin.forwardKinematics
+        self._placements = pin.updateGeometryPlacements
         self._fk_point: Point | None = None
         self.fk_evaluations = 0
         self.pair_queries = 0
         self.points_created = 0
         self.probes = 0
-        for k, m in enumerate(self.margins):
-            self.geometry_data.collisionRequests[k].security_margin = m
-        # Keep references: indexing collisionResults builds a new wrapper each time (~2 µs).
-        self._probe_results = [self.geometry_data.collisionResults[k] for k in range(len(pairs))]
 
     def point(self, q: np.ndarray) -> Point:
         """A new point at configuration ``q`` (nothing computed yet)."""
         self.points_created += 1
         return Point(q, self._template)
 
+    def _place(self, point: Point) -> None:
+        """Make the Pinocchio data hold ``point``'s placements."""
+        self._fk(self.model, self.data, point.q)
+        self._placements(self.model, self.data, self.geometry_model, self.geometry_data)
+        self._fk_point = point
+        self.fk_evaluations += 1
+
     def _transform(self, point: Point, body: int) -> coal.Transform3s:
         if self._fk_point is not point:
-            pin.forwardKinematics(self.model, self.data, point.q)
-            pin.updateGeometryPlacements(self.model, self.data, self.geometry_model, self.geometry_data)
-            self._fk_point = point
-            self.fk_evaluations += 1
+            self._place(point)
         tf = coal.Transform3s(self.geometry_data.oMg[body])
         point.tfs[body] = tf
         return tf
 
     def eta(self, pair: int, point: Point) -> float | None:
         """Lower bound η [m] on the distance of ``pair`` at ``point``; ``None`` = within its margin."""
-        # Hot path (called ~10^5 times per second): one tuple lookup for everything about the pair.
-        a, b, functor, request, res, margin, tol = self._pair_data[pair]
-        tfs = point.tfs
-        ta = tfs[a]
-        if ta is None:
-            ta = self._transform(point, a)
-        tb = tfs[b]
-        if tb is None:
-            tb = self._transform(point, b)
-        res.clear()  # a stale contact would make the query return at once
-        functor(ta, tb, request, res)
+        # Hot path (~10^5 calls per second): one tuple lookup for everything about the pair.
+        via_pin, a, b, functor, request, res, margin, tol = self._pair_data[pair]
+        if via_pin:
+            if self._fk_point is not point:
+                self._place(point)
+            self._pin_collide(self.geometry_model, self.geometry_data, pair)  # clears the result
+        else:
+            tfs = point.tfs
+            ta = tfs[a]
+            if ta is None:
+                ta = self._transform(point, a)
+            tb = tfs[b]
+            if tb is None:
+                tb = self._transform(point, b)
+            res.clear()  # a stale contact would make the query return at once
+            functor(ta, tb, request, res)
         self.pair_queries += 1
         if res.isCollision():
             return None
@@ -126,10 +159,9 @@ class PythonKernel:
 
         Cheaper than η for every pair; used to find "fat" collisions before any bound is computed.
         """
-        # computeCollisions runs forward kinematics and the placements into our GeometryData,
-        # so the point's transforms can be taken from it afterwards without another FK.
-        hit = pin.computeCollisions(self.model, self.data, self.geometry_model, self.geometry_data, point.q, True)
-        self._fk_point = point
+        # computeCollisions runs forward kinematics into self.data and placements into the probe
+        # data; the η data keeps the placements of the point it holds (self._fk_point).
+        hit = self._pin_collide_all(self.model, self.data, self.geometry_model, self._probe_data, point.q, True)
         self.fk_evaluations += 1
         self.probes += 1
         if not hit:
@@ -141,5 +173,5 @@ class PythonKernel:
 
     def etas(self, point: Point, pairs: range | list[int] | None = None) -> list[float | None]:
         """η of several pairs at one point (all pairs by default)."""
-        ks = range(len(self._functors)) if pairs is None else pairs
+        ks = range(len(self._pair_data)) if pairs is None else pairs
         return [self.eta(k, point) for k in ks]

@@ -62,8 +62,10 @@ MIN_MARGIN = 1e-5
 
 #: Default break distance [m] of the traversal: bounding-volume pairs closer than this (relative
 #: to the margin) are refined. Larger is tighter and slower on fine meshes (paper's δ of
-#: GREEDY-DIST; measured trade-off in scripts/bench_segments.py).
-DEFAULT_BREAK_DISTANCE = 0.01
+#: GREEDY-DIST). UR5 in a 3 mm wire cage, free segments, δ = 1 mm: 0.003 → 433 queries / 2.4 ms,
+#: 0.01 → 337 / 1.8 ms, 0.02 → 282 / 1.4 ms, 0.03 → 248 / 1.2 ms median but a heavier tail,
+#: 0.05 → 209 queries at 29 µs each (medians of one run).
+DEFAULT_BREAK_DISTANCE = 0.02
 
 
 def make_request(margin: float, break_distance: float = DEFAULT_BREAK_DISTANCE) -> coal.CollisionRequest:

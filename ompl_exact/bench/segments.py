@@ -136,48 +136,31 @@ class _TimedKernel(PythonKernel):
     def __init__(self, *args):
         super().__init__(*args)
         self.inside = 0.0
-        pin_fk, pin_ugp = _pin_calls()
-        model, data, gm, gd = self.model, self.data, self.geometry_model, self.geometry_data
+        self._pin_collide = self._timed(self._pin_collide)
+        self._pin_collide_all = self._timed(self._pin_collide_all)
+        self._fk = self._timed(self._fk)
+        self._placements = self._timed(self._placements)
+        self._pair_data = [(via, a, b, None if f is None else self._timed(f), req, res, m, tol)
+                           for via, a, b, f, req, res, m, tol in self._pair_data]
 
-        def fk(q):
+    def _timed(self, f: Callable) -> Callable:
+        def call(*args):
             t = time.perf_counter()
-            pin_fk(model, data, q)
-            pin_ugp(model, data, gm, gd)
-            self.inside += time.perf_counter() - t
-        self._fk = fk
-        self._pair_data = [(a, b, self._wrap(f), req, res, m, tol)
-                           for a, b, f, req, res, m, tol in self._pair_data]
-
-    def _wrap(self, f: Callable) -> Callable:
-        def call(ta, tb, req, res):
-            t = time.perf_counter()
-            f(ta, tb, req, res)
-            self.inside += time.perf_counter() - t
+            try:
+                return f(*args)
+            finally:
+                self.inside += time.perf_counter() - t
         return call
-
-    def probe(self, point):
-        t = time.perf_counter()
-        try:
-            return super().probe(point)
-        finally:
-            self.inside += time.perf_counter() - t
 
     def _transform(self, point, body):
         import coal
         if self._fk_point is not point:
-            self._fk(point.q)
-            self._fk_point = point
-            self.fk_evaluations += 1
+            self._place(point)
         t = time.perf_counter()
         tf = coal.Transform3s(self.geometry_data.oMg[body])
         self.inside += time.perf_counter() - t
         point.tfs[body] = tf
         return tf
-
-
-def _pin_calls():
-    import pinocchio as pin
-    return pin.forwardKinematics, pin.updateGeometryPlacements
 
 
 def kernel_share(world, segments: SegmentSet, clearance: float, break_distance: float) -> float:

@@ -1,0 +1,67 @@
+"""The ``ompl-exact`` command line: one subcommand per task, each a thin wrapper over the library.
+
+    ompl-exact check   exact checker vs OMPL's discrete validator on random segments
+    ompl-exact scenes  list, show or export the built-in scenes
+    ompl-exact plan    one planning query on a scene
+    ompl-exact bench   the paper's experiments
+
+Every subcommand module defines ``add_arguments(parser)`` and ``run(args) -> int``. Bad input
+(unknown names, bad values) ends with a one-line error and exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from .errors import OmplExactError
+
+__all__ = ["main", "COMMANDS"]
+
+#: name -> (module, one-line help)
+COMMANDS = {
+    "check": ("ompl_exact.check_cli", "exact checker vs OMPL's discrete validator on random segments"),
+    "scenes": ("scenes.cli", "list, show or export the built-in scenes"),
+    "plan": ("planners.cli", "run one planning query on a scene"),
+    "bench": ("ompl_exact.bench.cli", "the paper's experiments (tables and plots)"),
+}
+
+
+def _parser() -> tuple[argparse.ArgumentParser, dict]:
+    parser = argparse.ArgumentParser(prog="ompl-exact", description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    modules = {}
+    for name, (module_name, help_text) in COMMANDS.items():
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as exc:
+            if exc.name == module_name:  # that part of the project is not installed/written
+                continue
+            raise
+        p = sub.add_parser(name, help=help_text, description=module.__doc__.split("\n\n")[0]
+                           if module.__doc__ else help_text)
+        module.add_arguments(p)
+        modules[name] = module
+    return parser, modules
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser, modules = _parser()
+    args = parser.parse_args(argv)
+    if not args.command:
+        parser.print_help()
+        return 2
+    try:
+        return int(modules[args.command].run(args) or 0)
+    except OmplExactError as exc:
+        print(f"ompl-exact {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"ompl-exact {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
