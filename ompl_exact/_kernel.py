@@ -60,7 +60,9 @@ class PythonKernel:
     def __init__(self, world, margins: np.ndarray, break_distance: float):
         self.model = world.model
         self.geometry_model = world.collision_model
-        self.data = self.model.createData()
+        # The world's shared Pinocchio data (a 180-DOF model's Data is ~0.5 GB): safe because every
+        # use recomputes the kinematics it needs and writes placements into our own GeometryData.
+        self.data = world.shared_data()
         pairs = world.pair_indices
         self._requests = [make_request(float(m), break_distance) for m in margins]
         self.margins = [float(r.security_margin) for r in self._requests]

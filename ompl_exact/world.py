@@ -153,9 +153,13 @@ class CollisionWorld:
 
         ``disabled_links`` plays the role of an SRDF: pairs of link (frame) names never checked.
         """
-        world = cls()
-        world._append(model, collision_model, prefix, base, disabled_links)
-        return world
+        return cls().add_model(model, collision_model, prefix=prefix, base=base, disabled_links=disabled_links)
+
+    def add_model(self, model: pin.Model, collision_model: pin.GeometryModel, *, prefix: str = "",
+                  base: object = None, disabled_links: Iterable[tuple[str, str]] = ()) -> "CollisionWorld":
+        """Add a robot given as Pinocchio objects (see :meth:`from_model`); returns ``self``."""
+        self._append(model, collision_model, prefix, base, disabled_links)
+        return self
 
     def add_robot(self, name: str, *, prefix: str = "", base: object = None,
                   locked_joints: Mapping[str, float] | None = None) -> "CollisionWorld":
@@ -527,6 +531,16 @@ class CollisionWorld:
             req.num_max_contacts = 1
         return gd
 
+    def shared_data(self) -> pin.Data:
+        """The world's one Pinocchio ``Data``, shared by its checkers.
+
+        Sharing is safe for sequential use: every consumer runs forward kinematics for the
+        configuration it needs and keeps placements in its own GeometryData. It is not safe for
+        concurrent use from several threads (none of the checkers is thread-safe anyway). A
+        ``Data`` is large for long chains (≈ 0.5 GB for 180 joints), hence one per world.
+        """
+        return self._build()["data"]
+
     def static_checker(self, clearance: float = 0.0) -> "StaticChecker":
         """A fast unvalidated static checker with its own data (see :class:`StaticChecker`)."""
         if not isinstance(clearance, (int, float)) or not math.isfinite(clearance) or clearance < 0:
@@ -637,7 +651,7 @@ class StaticChecker:
     def __init__(self, world: CollisionWorld, clearance: float = 0.0):
         self._model = world.model
         self._geometry_model = world.collision_model
-        self._data = self._model.createData()
+        self._data = world.shared_data()
         self.margin = max(float(clearance), MIN_MARGIN)
         self._geometry_data = world._make_geometry_data(self.margin)
         self.calls = 0

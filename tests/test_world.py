@@ -199,3 +199,18 @@ def test_penetration_is_never_reported_free():
     for x in rng.uniform(-0.02, 0.02, 300):
         assert not w.is_valid([x])
         assert not oe.SegmentChecker(w, 0.0).check([x], [x]).free
+
+
+def test_add_model_second_chain_and_shared_data():
+    m1, g1 = oe.linkage(3, length=0.3, radius=0.01, name="a")
+    m2, g2 = oe.linkage(3, length=0.3, radius=0.01, name="b")
+    w = oe.CollisionWorld.from_model(m1, g1, prefix="left/")
+    w.add_model(m2, g2, prefix="right/", base=[0.5, 0.0, 0.0])
+    assert w.nq == 6
+    pairs = {frozenset(p) for p in w.pairs}
+    assert frozenset(("left/a1", "right/b1")) in pairs        # robot vs robot
+    assert frozenset(("left/a1", "left/a2")) not in pairs     # adjacent
+    assert frozenset(("left/a1", "left/a3")) in pairs         # self-collision
+    # One Pinocchio Data per world, shared by its checkers (long chains make Data large).
+    c1, c2 = oe.SegmentChecker(w), oe.PathChecker(w)
+    assert c1._engine.kernel.data is c2._engine.kernel.data is w.shared_data()

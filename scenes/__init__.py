@@ -1,0 +1,126 @@
+"""Benchmark scenes of the paper and user scene files.
+
+    import scenes
+    scenes.names()                            # ['cage', 'cage-gun', 'thin-rod', ...]
+    s = scenes.load("cage", wire_radius=0.002)
+    s.world, s.start, s.goal, s.lower, s.upper, s.figures
+    ss = s.make_setup("exact")                # og.SimpleSetup with bounds, start and goal
+    scenes.export(s, "cage.toml")             # TOML scene file ...
+    scenes.load("cage.toml")                  # ... that loads back identical
+
+Built-in scenes (:mod:`scenes.builtin`) and scene files (:mod:`scenes.files`) are the same data
+(a *spec*) built by :func:`scenes.spec.build`; each load returns a new world.
+
+Loading cost (2 shared cores, cold = first load in the process / warm = again): procedural meshes
+and their BVHs are cached per process (:func:`clear_cache`), so a warm load only assembles the
+world (URDF parsing, pair list, static checks of start and goal): cage 0.04/0.02 s, cage-gun
+0.08/0.04, thin-rod 0.03/0.03, machine-tool 0.28/0.04, workshop 0.53/0.03, car-body 0.28/0.23
+(six URDFs), tori 0.06/0.02, lattice 0.01/0.01. lattice-9 takes 1-3 s and ~0.5 GB per
+``pinocchio.Data`` of its 180-DOF model (Pinocchio allocates nv^3 derivative tensors; the world
+and each of its static checkers hold one), whether cold or warm. ``import scenes`` ~0.3 s.
+"""
+
+from __future__ import annotations
+
+import inspect
+import os
+from pathlib import Path
+
+from ompl_exact.errors import InvalidArgumentError, SceneFileError, UnknownNameError
+
+from .builtin import BUILTINS
+from .files import export, load_file
+from .scene import GOAL_THRESHOLD, GoalRegionSpec, RegionGoal, Scene
+from .spec import build, clear_cache
+
+__all__ = [
+    "names",
+    "load",
+    "export",
+    "options",
+    "builtin_spec",
+    "clear_cache",
+    "Scene",
+    "GoalRegionSpec",
+    "RegionGoal",
+    "GOAL_THRESHOLD",
+]
+
+#: Options every built-in scene accepts: replace the hard-coded problem.
+COMMON_OPTIONS = ("start", "goal", "lower", "upper")
+
+
+def names() -> list[str]:
+    """Names of the built-in scenes, in the paper's order."""
+    return list(BUILTINS)
+
+
+def options(name: str) -> dict[str, object]:
+    """Loading options of built-in scene ``name`` with their defaults (plus start/goal/lower/upper)."""
+    func = _builtin(name)
+    out = {p.name: p.default for p in inspect.signature(func).parameters.values()}
+    out.update({k: None for k in COMMON_OPTIONS})
+    return out
+
+
+def builtin_spec(name: str, **opts) -> dict:
+    """The spec (scene-file data) of built-in scene ``name`` with options applied."""
+    func = _builtin(name)
+    valid = options(name)
+    for k in opts:
+        if k not in valid:
+            raise UnknownNameError(f"option of scene {name!r}", k, valid)
+    geometry = {k: v for k, v in opts.items() if k not in COMMON_OPTIONS}
+    try:
+        data = func(**geometry)
+    except (TypeError, ValueError, ArithmeticError) as exc:
+        raise InvalidArgumentError(f"built-in scene {name!r}: bad option value in {geometry}: {exc}") from exc
+    for k in ("start", "goal", "lower", "upper"):
+        if opts.get(k) is not None:
+            try:
+                opts[k] = [float(x) for x in opts[k]]
+            except (TypeError, ValueError) as exc:
+                raise InvalidArgumentError(f"option {k} must be a sequence of numbers, got {opts[k]!r}") from exc
+    for k in ("start", "goal"):
+        if opts.get(k) is not None:
+            data[k] = opts[k]
+    if opts.get("goal") is not None:
+        data.pop("goal_region", None)
+    for k in ("lower", "upper"):
+        if opts.get(k) is not None:
+            data.setdefault("bounds", {})
+            data["bounds"] = dict(data["bounds"], **{k: opts[k]})
+    return data
+
+
+def load(name_or_path: str | os.PathLike, **opts) -> Scene:
+    """A built-in scene by name (with options), or a scene file by path.
+
+    Raises:
+        UnknownNameError: unknown scene name (lists the valid ones) or unknown option.
+        InvalidArgumentError: an option value the scene cannot be built with (e.g. a wire radius
+            that makes the default start collide; pass ``start=``/``goal=`` then).
+        SceneFileError, ModelFileError: a malformed scene file / missing referenced file.
+    """
+    if not isinstance(name_or_path, (str, os.PathLike)):
+        raise InvalidArgumentError(f"scene must be a name or a file path, got {name_or_path!r}")
+    if isinstance(name_or_path, str) and name_or_path in BUILTINS:
+        data = builtin_spec(name_or_path, **opts)
+        source = f"built-in scene {name_or_path!r}" + (f" with options {opts}" if opts else "")
+        try:
+            return build(data, source)
+        except SceneFileError as exc:
+            raise InvalidArgumentError(str(exc)) from exc
+    p = Path(name_or_path)
+    if (isinstance(name_or_path, os.PathLike) or p.suffix.lower() == ".toml" or os.sep in str(name_or_path)
+            or p.is_file()):
+        if opts:
+            raise InvalidArgumentError(f"options {sorted(opts)} apply to built-in scenes only, not to files")
+        return load_file(p)
+    raise UnknownNameError("scene", name_or_path, names())
+
+
+def _builtin(name: str):
+    if name not in BUILTINS:
+        raise UnknownNameError("scene", name, names())
+    return BUILTINS[name]
