@@ -1,0 +1,35 @@
+"""Planners on top of the exact checker (paper §4.2–4.3).
+
+* :class:`ASBL` — SBL with the exact :class:`~ompl_exact.PathChecker`: certified paths.
+* :class:`SBL` — the same planner with fixed-resolution discrete checking (the baseline).
+* :class:`ASBLConfig` — their parameters (frozen, validated).
+* :func:`smooth` — randomized shortcut smoothing with a dynamic window, exact-certified.
+* :func:`random_walk` — one-DOF-per-step random walk for the linkage scenes.
+* :func:`audit` — independent re-check of a path with a fresh exact checker.
+
+Both planners are ``ompl.base.Planner`` subclasses usable with ``og.SimpleSetup`` and
+``ompl.tools.Benchmark``; see :mod:`planners.sbl` for the algorithm and the binding caveats.
+The ``ompl-exact plan`` command is in :mod:`planners.cli`.
+"""
+
+from .audit import AuditResult, audit, audit_settings
+from .config import ASBLConfig
+from .random_walk import RandomWalkResult, random_walk
+from .sbl import ASBL, SBL, SBLCore, SBLStats
+from .smoothing import SmoothResult, path_length, smooth
+
+__all__ = [
+    "ASBL",
+    "SBL",
+    "SBLCore",
+    "SBLStats",
+    "ASBLConfig",
+    "smooth",
+    "SmoothResult",
+    "path_length",
+    "random_walk",
+    "RandomWalkResult",
+    "audit",
+    "audit_settings",
+    "AuditResult",
+]

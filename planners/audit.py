@@ -1,0 +1,135 @@
+"""Independent certification of a returned path.
+
+A planner's own bookkeeping (edge flags, cached verdicts) decides which segments it *believes*
+are free. :func:`audit` does not look at any of it: it re-checks the path from scratch with a fresh
+exact :class:`~ompl_exact.PathChecker` whose cache is disabled, so no state is shared with the
+planner's checker. This is the verdict every path returned as a solution must pass:
+
+* :class:`planners.ASBL` (exact checker): a failing audit is a bug; the planner logs it and returns
+  CRASH instead of the path;
+* :class:`planners.SBL` (discrete baseline): the path is returned as the baseline would, and the
+  failing verdict is kept in ``planner.last_audit`` so benchmarks can count invalid paths.
+
+The exact checker's verdict on a segment depends only on its two endpoints and the checker settings
+(no warm start, deterministic bisection), so a path assembled from segments the planner's exact
+checker proved free with the same settings always passes.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ompl_exact.checker import CheckStats
+from ompl_exact.distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
+from ompl_exact.errors import EmptyPathError
+from ompl_exact.path import PathChecker, PathResult
+
+__all__ = ["AuditResult", "audit", "audit_settings"]
+
+
+@dataclass(frozen=True)
+class AuditResult:
+    """Verdict of :func:`audit`.
+
+    Attributes:
+        valid: True = every segment proven collision-free by the fresh exact checker.
+        segment, t, q, pair: on failure, where (as in :class:`~ompl_exact.PathResult`).
+        n_segments: segments in the path.
+        clearance: δ [m] used.
+        strict: whether δ was guaranteed along whole segments.
+        stats: work of the re-check.
+        seconds: wall time of the re-check.
+        contact: on failure with δ above the 10 µm floor, whether the path also fails at δ = 0,
+            i.e. really touches or penetrates an obstacle (False = it only comes closer than δ);
+            None when not classified.
+    """
+
+    valid: bool
+    segment: int | None = None
+    t: float | None = None
+    q: np.ndarray | None = None
+    pair: tuple[str, str] | None = None
+    n_segments: int = 0
+    clearance: float = 1e-3
+    strict: bool = False
+    stats: CheckStats = field(default_factory=CheckStats)
+    seconds: float = 0.0
+    contact: bool | None = None
+
+    def __bool__(self) -> bool:
+        return self.valid
+
+    def summary(self) -> str:
+        if self.valid:
+            return f"certified: {self.n_segments} segments proven free (δ = {self.clearance:g} m)"
+        kind = {True: "in contact", False: f"closer than δ = {self.clearance:g} m but not touching",
+                None: f"in collision or closer than δ = {self.clearance:g} m"}[self.contact]
+        return (f"REJECTED: segment {self.segment} at t = {self.t:.6g}"
+                + (f" ({self.pair[0]} / {self.pair[1]})" if self.pair else "") + f" is {kind}")
+
+    def as_dict(self) -> dict:
+        return {
+            "valid": self.valid,
+            "segment": self.segment,
+            "t": self.t,
+            "q": None if self.q is None else [float(x) for x in self.q],
+            "pair": None if self.pair is None else list(self.pair),
+            "n_segments": self.n_segments,
+            "clearance": self.clearance,
+            "strict": self.strict,
+            "contact": self.contact,
+            "pair_queries": self.stats.pair_queries,
+            "seconds": self.seconds,
+        }
+
+
+def audit_settings(checker) -> dict:
+    """Keyword arguments reproducing an exact checker's settings (for :func:`audit`)."""
+    cfg = getattr(checker, "config", None)
+    if cfg is None or not hasattr(cfg, "clearance"):
+        return {}
+    out = {"clearance": float(cfg.clearance), "strict": bool(cfg.strict),
+           "pair_clearance": dict(cfg.pair_clearance), "break_distance": float(cfg.break_distance)}
+    if hasattr(cfg, "probe_depth"):
+        out["probe_depth"] = int(cfg.probe_depth)
+    return out
+
+
+def audit(world, path: Sequence[object], clearance: float = 1e-3, *, strict: bool = False,
+          pair_clearance: Mapping[tuple[str, str], float] | None = None,
+          break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int | None = None,
+          classify: bool = True) -> AuditResult:
+    """Re-check ``path`` with a fresh exact :class:`PathChecker` (cache off).
+
+    Args:
+        world: the :class:`~ompl_exact.CollisionWorld`.
+        path: configurations (at least one).
+        clearance, strict, pair_clearance, break_distance, probe_depth: exact checker settings
+            (use :func:`audit_settings` to copy a planner checker's; None = the checker's default).
+            A segment's verdict is a function of its endpoints and these settings only.
+
+    Raises:
+        EmptyPathError: no configuration.
+        InvalidConfigurationError: a configuration is malformed or outside the joint limits.
+    """
+    if path is None or len(path) == 0:
+        raise EmptyPathError("audit needs a path with at least one configuration")
+    t0 = time.perf_counter()
+    extra = {} if probe_depth is None else {"probe_depth": probe_depth}
+    checker = PathChecker(world, clearance, strict=strict, pair_clearance=pair_clearance,
+                          break_distance=break_distance, cache_size=0, **extra)
+    r: PathResult = checker.check([np.asarray(q, dtype=float) for q in path])
+    contact = None
+    if not r.free:
+        if clearance <= MIN_MARGIN and not strict and not pair_clearance:
+            contact = True
+        elif classify:
+            bare = PathChecker(world, 0.0, break_distance=break_distance, cache_size=0, **extra)
+            contact = not bare.check([np.asarray(q, dtype=float) for q in path]).free
+    seconds = time.perf_counter() - t0
+    return AuditResult(r.free, r.segment, r.t, r.q, r.pair, max(len(path) - 1, 0), float(clearance),
+                       bool(strict), r.stats, seconds, contact)

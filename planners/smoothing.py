@@ -1,0 +1,202 @@
+"""Randomized shortcut smoothing with a dynamic window (paper §4.3), certified by the exact checker.
+
+At each step two configurations are drawn on the path — anywhere, not only at vertices — inside a
+window of the path's arc length, and the section of the path between them is replaced by the
+straight segment joining them if that is collision-free. Drawing the pair from the whole path
+would be rejected most of the time in cluttered scenes, so the window adapts: it grows after a
+successful shortcut and shrinks after a rejected one (between ``min_window`` and the whole path).
+
+Guarantees:
+
+* **never longer**: a shortcut is taken only when it shortens the path (by the triangle
+  inequality the straight segment is never longer than the section it replaces; equal-length
+  replacements are refused);
+* **never invalid**: every shortcut is checked by the exact checker as the chain
+  ``v_i → a → b → v_{j+1}`` (the two partial segments cut out of the old ones are checked too, so
+  the new vertices ``a``, ``b`` pass the checker's vertex test and a later independent re-check of
+  the whole path gives the same verdict, segment by segment). Only a free verdict from an exact
+  :class:`~ompl_exact.PathChecker` is accepted; discrete checkers are refused.
+
+Anytime: it stops after ``steps`` steps, or earlier when the length has not improved by more than
+``tolerance`` (relative) over the last ``patience`` steps, or when ``time_limit`` seconds are spent.
+Lengths are Euclidean in c-space (OMPL's RealVector metric), in c-space units.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ompl_exact.errors import EmptyPathError, InvalidArgumentError
+from ompl_exact.path import PathChecker
+
+__all__ = ["SmoothResult", "smooth", "path_length"]
+
+
+def path_length(path: Sequence[np.ndarray]) -> float:
+    """Euclidean c-space length of a polyline."""
+    P = np.asarray(path, dtype=float)
+    if len(P) < 2:
+        return 0.0
+    return float(np.linalg.norm(np.diff(P, axis=0), axis=1).sum())
+
+
+@dataclass(frozen=True)
+class SmoothResult:
+    """Result of :func:`smooth`.
+
+    Attributes:
+        path: the smoothed path (list of arrays).
+        length_before, length_after: c-space lengths.
+        steps: steps done (shortcut attempts, including degenerate draws).
+        shortcuts: accepted shortcuts.
+        rejected: shortcuts the checker rejected.
+        stopped: ``"steps"``, ``"converged"``, ``"time"`` or ``"trivial"`` (fewer than 2 vertices or zero length).
+        seconds: wall time.
+        pair_queries: checker work.
+    """
+
+    path: list
+    length_before: float
+    length_after: float
+    steps: int
+    shortcuts: int
+    rejected: int
+    stopped: str
+    seconds: float
+    pair_queries: int
+
+    @property
+    def ratio(self) -> float:
+        """length_after / length_before (1.0 for a zero-length path)."""
+        return self.length_after / self.length_before if self.length_before > 0 else 1.0
+
+
+def _locate(cum: np.ndarray, s: float) -> int:
+    """Index i of the segment [v_i, v_{i+1}] holding arc length s."""
+    i = int(np.searchsorted(cum, s, side="right")) - 1
+    return min(max(i, 0), len(cum) - 2)
+
+
+def _point(path, cum, i: int, s: float) -> np.ndarray:
+    L = cum[i + 1] - cum[i]
+    u = 0.0 if L <= 0 else (s - cum[i]) / L
+    u = min(max(u, 0.0), 1.0)
+    if u == 0.0:
+        return path[i]
+    if u == 1.0:
+        return path[i + 1]
+    return path[i] + u * (path[i + 1] - path[i])
+
+
+def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
+           rng: np.random.Generator | int | None = None, window: float = 0.5, min_window: float = 0.02,
+           grow: float = 1.5, shrink: float = 0.7, patience: int | None = None, tolerance: float = 1e-4,
+           time_limit: float | None = None) -> SmoothResult:
+    """Shorten ``path`` by certified random shortcuts (see module docstring).
+
+    Args:
+        path: configurations (the path is assumed free under ``checker``'s semantics; smoothing
+            never adds a segment the checker did not prove free).
+        checker: an exact :class:`~ompl_exact.PathChecker`.
+        steps: maximum number of shortcut attempts, >= 0.
+        rng: ``numpy.random.Generator`` or a seed (None = seed 0, deterministic).
+        window: initial window as a fraction of the path length, in (0, 1].
+        min_window: smallest window fraction, in (0, window].
+        grow, shrink: window factors after a success (>= 1) / a rejection (in (0, 1]).
+        patience: stop when the last ``patience`` steps improved the length by less than
+            ``tolerance`` relative (None = max(50, steps // 5)); >= 1.
+        tolerance: relative improvement threshold for convergence, >= 0.
+        time_limit: seconds, > 0, or None.
+
+    Raises:
+        InvalidArgumentError: a parameter out of range, or ``checker`` is not an exact PathChecker.
+        EmptyPathError: the path is empty.
+    """
+    if not isinstance(checker, PathChecker):
+        raise InvalidArgumentError(
+            f"smooth needs an exact ompl_exact.PathChecker (every shortcut must be certified), got "
+            f"{type(checker).__name__}")
+    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 0:
+        raise InvalidArgumentError(f"steps must be an integer >= 0, got {steps!r}")
+    if not (isinstance(window, (int, float)) and 0 < window <= 1):
+        raise InvalidArgumentError(f"window must be in (0, 1], got {window!r}")
+    if not (isinstance(min_window, (int, float)) and 0 < min_window <= window):
+        raise InvalidArgumentError(f"min_window must be in (0, window], got {min_window!r}")
+    if not (isinstance(grow, (int, float)) and grow >= 1 and math.isfinite(grow)):
+        raise InvalidArgumentError(f"grow must be a finite number >= 1, got {grow!r}")
+    if not (isinstance(shrink, (int, float)) and 0 < shrink <= 1):
+        raise InvalidArgumentError(f"shrink must be in (0, 1], got {shrink!r}")
+    if patience is None:
+        patience = max(50, steps // 5)
+    if isinstance(patience, bool) or not isinstance(patience, int) or patience < 1:
+        raise InvalidArgumentError(f"patience must be an integer >= 1, got {patience!r}")
+    if not (isinstance(tolerance, (int, float)) and tolerance >= 0):
+        raise InvalidArgumentError(f"tolerance must be >= 0, got {tolerance!r}")
+    if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit > 0):
+        raise InvalidArgumentError(f"time_limit must be > 0 seconds or None, got {time_limit!r}")
+    if path is None or len(path) == 0:
+        raise EmptyPathError("smooth needs a path with at least one configuration")
+    if not isinstance(rng, np.random.Generator):
+        rng = np.random.default_rng(0 if rng is None else rng)
+
+    t0 = time.perf_counter()
+    P = [checker.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
+    before = path_length(P)
+    if len(P) < 2 or before == 0.0:
+        return SmoothResult(P, before, before, 0, 0, 0, "trivial", time.perf_counter() - t0, 0)
+
+    length = before
+    w = float(window)
+    shortcuts = rejected = queries = 0
+    history = [length]                  # length after each step
+    stopped = "steps"
+    done = 0
+    for step in range(steps):
+        if time_limit is not None and time.perf_counter() - t0 > time_limit:
+            stopped = "time"
+            break
+        if step >= patience and history[-patience - 1] - length <= tolerance * history[-patience - 1]:
+            stopped = "converged"
+            break
+        done += 1
+        seg_len = np.linalg.norm(np.diff(np.asarray(P), axis=0), axis=1)
+        cum = np.concatenate([[0.0], np.cumsum(seg_len)])
+        total = cum[-1]
+        width = w * total
+        lo = rng.uniform(0.0, max(total - width, 0.0))
+        s1, s2 = np.sort(rng.uniform(lo, min(lo + width, total), size=2))
+        i, j = _locate(cum, s1), _locate(cum, s2)
+        if i == j:                        # both on one segment: nothing to shortcut
+            history.append(length)
+            continue
+        a, b = _point(P, cum, i, s1), _point(P, cum, j, s2)
+        old = s2 - s1                     # arc length of the section replaced
+        if float(np.linalg.norm(b - a)) >= old * (1.0 - 1e-9):
+            history.append(length)       # straight already (collinear vertices): no gain
+            continue
+        chain = [P[i]]
+        for q in (a, b):
+            if not np.array_equal(q, chain[-1]):
+                chain.append(q)
+        if not np.array_equal(P[j + 1], chain[-1]):
+            chain.append(P[j + 1])
+        r = checker.check(chain)
+        queries += r.stats.pair_queries
+        if r.free:
+            candidate = P[:i + 1] + chain[1:-1] + P[j + 1:]
+            new_length = path_length(candidate)
+            if new_length < length:
+                P, length = candidate, new_length
+                shortcuts += 1
+                w = min(1.0, w * grow)
+            history.append(length)
+        else:
+            rejected += 1
+            w = max(min_window, w * shrink)
+            history.append(length)
+    return SmoothResult(P, before, length, done, shortcuts, rejected, stopped, time.perf_counter() - t0, queries)

@@ -1,0 +1,630 @@
+"""Tests of the planners package: A-SBL and its SBL baseline as OMPL planners, the audit, the
+smoother and the random walk — on real OMPL / Pinocchio / coal objects (UR5 among a 2 mm plate and
+1 mm wires, a UR5 behind a thin wall with a window, small linkages), no mocks.
+
+Every path A-SBL returns is judged twice: by :func:`planners.audit` (fresh exact checker) and by
+:class:`DenseOracle`, which shares nothing with the checker but the world's geometry (its own crude
+motion bound and coal's exact distance query).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+
+import coal
+import numpy as np
+import pinocchio as pin
+import pytest
+from ompl import base as ob
+from ompl import util as ou
+
+import ompl_exact as oe
+import planners
+from ompl_exact.discrete import DiscretePathChecker
+from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
+from ompl_exact.validator import array_to_state
+
+ou.setLogLevel(ou.LOG_ERROR)
+
+
+# ----------------------------------------------------------------------------- worlds
+def fence_world() -> oe.CollisionWorld:
+    """UR5 with a 2 mm plate in front of it and three 1 mm wires above the plate."""
+    w = oe.CollisionWorld.from_robot("ur5")
+    w.add_obstacle("plate", coal.Box(0.6, 0.002, 0.8), [0.6, 0.0, 0.1])
+    R = pin.utils.rotate("y", math.pi / 2)
+    for k, z in enumerate((0.6, 0.7, 0.8)):
+        w.add_obstacle(f"wire{k}", coal.Cylinder(0.0005, 0.6), (R, np.array([0.6, 0.0, z])))
+    return w
+
+
+# The arm reaches forward on either side of the plate; the straight line sweeps it through the plate.
+FENCE_START = np.array([0.9, -1.0, 1.2, -0.2, 1.2, 0.0])
+FENCE_GOAL = np.array([-0.9, -1.0, 1.2, -0.2, 1.2, 0.0])
+FENCE_THINNEST = 0.001          # wire diameter [m]
+
+
+def window_world(t: float = 0.002, x: float = 0.45, hole: float = 0.3, zc: float = 0.4) -> oe.CollisionWorld:
+    """UR5 facing a 2 mm wall with a 30 cm square window; the start has the hand through it."""
+    w = oe.CollisionWorld.from_robot("ur5")
+    Y, Z0, Z1, h = 1.0, -0.4, 1.2, hole / 2
+    w.add_obstacle("wall_left", coal.Box(t, Y - h, Z1 - Z0), [x, (Y + h) / 2, (Z0 + Z1) / 2])
+    w.add_obstacle("wall_right", coal.Box(t, Y - h, Z1 - Z0), [x, -(Y + h) / 2, (Z0 + Z1) / 2])
+    w.add_obstacle("wall_top", coal.Box(t, hole, Z1 - (zc + h)), [x, 0.0, (Z1 + zc + h) / 2])
+    w.add_obstacle("wall_bottom", coal.Box(t, hole, (zc - h) - Z0), [x, 0.0, (Z0 + zc - h) / 2])
+    return w
+
+
+WINDOW_START = np.array([-0.172, -0.913, 0.959, -5.915, -5.278, -2.708])
+WINDOW_GOAL = np.array([3.0, -1.0, 1.2, -0.2, 1.2, 0.0])
+
+
+def torus_mesh(major: float, minor: float, n_major: int = 48, n_minor: int = 12):
+    u = 2 * math.pi * np.arange(n_major) / n_major
+    v = 2 * math.pi * np.arange(n_minor) / n_minor
+    U, Vv = np.meshgrid(u, v, indexing="ij")
+    V = np.stack([(major + minor * np.cos(Vv)) * np.cos(U), (major + minor * np.cos(Vv)) * np.sin(U),
+                  minor * np.sin(Vv)], axis=-1).reshape(-1, 3)
+    F = []
+    for i in range(n_major):
+        for j in range(n_minor):
+            a, b = i * n_minor + j, ((i + 1) % n_major) * n_minor + j
+            c, d = ((i + 1) % n_major) * n_minor + (j + 1) % n_minor, i * n_minor + (j + 1) % n_minor
+            F += [[a, b, c], [a, c, d]]
+    return V, np.array(F)
+
+
+RING_X = 0.45
+
+
+def ring_world() -> oe.CollisionWorld:
+    """Planar 3-link chain (0.3 m links) threaded through a thin ring (4 mm tube) around link 2."""
+    model, geom = oe.linkage(3, length=0.3, radius=0.01, axes="z")
+    w = oe.CollisionWorld.from_model(model, geom)
+    V, F = torus_mesh(0.08, 0.002)
+    w.add_obstacle("ring", oe.mesh(V, F), (pin.utils.rotate("y", math.pi / 2), np.array([RING_X, 0.0, 0.0])))
+    return w
+
+
+def ring_in_goal(world):
+    """True once every point of the chain is on the base side of the ring (it has left the ring)."""
+    data = world.model.createData()
+
+    def in_goal(q) -> bool:
+        pin.forwardKinematics(world.model, data, np.asarray(q, float))
+        xs = [data.oMi[j].translation[0] for j in range(1, world.model.njoints)]
+        xs.append(data.oMi[world.model.njoints - 1].act(np.array([0.3, 0.0, 0.0]))[0])
+        return max(xs) < RING_X - 0.05
+
+    return in_goal
+
+
+def blocked_world() -> oe.CollisionWorld:
+    """2-link planar chain whose first link cannot rotate past two thin walls: the goal side is
+    unreachable (joint limits ±π, no wrap-around)."""
+    model, geom = oe.linkage(2, length=0.3, radius=0.01, axes="z")
+    w = oe.CollisionWorld.from_model(model, geom)
+    for k, ang in enumerate((math.pi / 4, -3 * math.pi / 4)):
+        R = pin.utils.rotate("z", ang)
+        w.add_obstacle(f"wall{k}", coal.Box(0.2, 0.002, 0.2), (R, R @ np.array([0.15, 0.0, 0.0])))
+    return w
+
+
+BLOCKED_START = np.array([0.0, 0.0])
+BLOCKED_GOAL = np.array([math.pi / 2, 0.0])
+
+
+def make_ss(world, start, goal, validator="exact"):
+    ss = oe.make_setup(world, validator)
+    si = ss.getSpaceInformation()
+    ss.setStartAndGoalStates(array_to_state(si, start), array_to_state(si, goal))
+    return ss
+
+
+def path_of(ss, n: int) -> list[np.ndarray]:
+    p = ss.getSolutionPath()
+    return [np.array(p.getState(i)[0:n], dtype=float) for i in range(p.getStateCount())]
+
+
+# ----------------------------------------------------------------------------- oracle
+class DenseOracle:
+    """Collision oracle independent of the checker: exact coal distances at dense samples.
+
+    Motion bound (crude, our own): a point of body b moves at most ``Σ_k |Δq_k| r_{b,k}`` along a
+    segment, where ``r_{b,k}`` is the sum of the joint offsets from joint k down to b's joint plus
+    the distance from that joint to the farthest point of b's bounding sphere (no axis projections,
+    no common-ancestor savings; revolute joints only). For each pair, samples are spaced by
+    ``max(d, floor) / rate``: no point moves more than the pair's current distance (so nothing is
+    skipped where the bodies are far) and never more than ``floor`` = a quarter of the thinnest
+    obstacle near contact. A sample at exact distance <= 0 is a collision.
+    """
+
+    def __init__(self, world, thinnest: float):
+        self.world = world
+        self.model = world.model
+        self.gm = world.collision_model
+        self.data = self.model.createData()
+        self.gdata = pin.GeometryData(self.gm)
+        self.pairs = world.pair_indices
+        self.floor = thinnest / 4
+        nq = self.model.nq
+        self.weights = np.zeros((len(self.gm.geometryObjects), nq))
+        for g, go in enumerate(self.gm.geometryObjects):
+            geo = go.geometry
+            geo.computeLocalAABB()
+            reach = float(np.linalg.norm(go.placement.translation) + np.linalg.norm(geo.aabb_center)
+                          + geo.aabb_radius)
+            j = int(go.parentJoint)
+            while j != 0:
+                assert self.model.joints[j].shortname().startswith("JointModelR"), "revolute joints only"
+                self.weights[g, self.model.joints[j].idx_q] = reach
+                reach += float(np.linalg.norm(self.model.jointPlacements[j].translation))
+                j = self.model.parents[j]
+        self.req, self.res = coal.DistanceRequest(), coal.DistanceResult()
+        self.samples = 0
+
+    def _distance(self, k: int, q: np.ndarray) -> float:
+        pin.forwardKinematics(self.model, self.data, q)
+        pin.updateGeometryPlacements(self.model, self.data, self.gm, self.gdata)
+        i, j = self.pairs[k]
+        self.res.clear()
+        coal.distance(self.gm.geometryObjects[i].geometry, coal.Transform3s(self.gdata.oMg[i]),
+                      self.gm.geometryObjects[j].geometry, coal.Transform3s(self.gdata.oMg[j]), self.req, self.res)
+        self.samples += 1
+        return float(self.res.min_distance)
+
+    def segment_collides(self, qa, qb) -> bool:
+        qa, qb = np.asarray(qa, float), np.asarray(qb, float)
+        dq = np.abs(qb - qa)
+        for k, (i, j) in enumerate(self.pairs):
+            rate = float((self.weights[i] + self.weights[j]) @ dq)
+            t = 0.0
+            while True:
+                d = self._distance(k, qa + min(t, 1.0) * (qb - qa))
+                if d <= 0.0:
+                    return True
+                if t >= 1.0 or rate == 0.0:
+                    break
+                t = min(1.0, t + max(d, self.floor) / rate)
+        return False
+
+    def path_collides(self, path) -> bool:
+        return any(self.segment_collides(a, b) for a, b in zip(path[:-1], path[1:]))
+
+
+@pytest.fixture(scope="module")
+def fence():
+    return fence_world()
+
+
+@pytest.fixture(scope="module")
+def fence_oracle(fence):
+    return DenseOracle(fence, FENCE_THINNEST)
+
+
+# ----------------------------------------------------------------------------- A-SBL / SBL
+def solve(world, start, goal, kind="asbl", seed=0, time_limit=10.0, resolution=0.01, **cfg):
+    ss = make_ss(world, start, goal)
+    si = ss.getSpaceInformation()
+    config = planners.ASBLConfig(seed=seed, **cfg)
+    if kind == "asbl":
+        planner = planners.ASBL(si, config=config)
+    else:
+        planner = planners.SBL(si, resolution, config=config, world=world)
+    ss.setPlanner(planner)
+    t0 = time.perf_counter()
+    status = ss.solve(time_limit)
+    elapsed = time.perf_counter() - t0
+    path = path_of(ss, world.nq) if ss.haveExactSolutionPath() else None
+    return status.getStatus(), path, planner, elapsed
+
+
+def test_asbl_solves_thin_fence_on_9_of_10_seeds_and_every_path_is_certified(fence, fence_oracle):
+    solved = 0
+    for seed in range(10):
+        status, path, planner, elapsed = solve(fence, FENCE_START, FENCE_GOAL, seed=seed, time_limit=10.0)
+        if status != ob.PlannerStatus.EXACT_SOLUTION:
+            continue
+        solved += 1
+        assert elapsed < 10.0 * 1.1
+        assert np.allclose(path[0], FENCE_START) and np.allclose(path[-1], FENCE_GOAL)
+        assert planner.last_audit is not None and planner.last_audit.valid
+        assert planners.audit(fence, path).valid
+        assert not fence_oracle.path_collides(path), f"seed {seed}: oracle found a collision"
+    assert solved >= 9
+
+
+def test_sbl_with_coarse_resolution_returns_paths_the_exact_checker_rejects(fence, fence_oracle):
+    rejected = []
+    for seed in range(6):
+        status, path, planner, _ = solve(fence, FENCE_START, FENCE_GOAL, "sbl", seed=seed, resolution=0.05)
+        assert status == ob.PlannerStatus.EXACT_SOLUTION        # the baseline returns its path anyway
+        assert planner.last_audit is not None
+        if not planner.last_audit.valid:
+            rejected.append(path)
+            assert planner.last_audit.contact is not None
+    assert rejected, "expected SBL at a coarse resolution to return an uncertified path"
+    # The oracle agrees that at least one of them really collides (not only closer than δ).
+    assert any(fence_oracle.path_collides(p) for p in rejected[:2])
+
+
+def test_asbl_and_sbl_differ_only_in_the_checker(fence):
+    ss = make_ss(fence, FENCE_START, FENCE_GOAL)
+    si = ss.getSpaceInformation()
+    a = planners.ASBL(si, config=planners.ASBLConfig(seed=1))
+    s = planners.SBL(si, 0.02, config=planners.ASBLConfig(seed=1), world=fence)
+    a.setup()
+    s.setup()
+    assert a.resolved == s.resolved
+    assert type(a).__mro__[1] is type(s).__mro__[1] is planners.SBLCore
+    assert isinstance(a.checker, oe.PathChecker) and isinstance(s.checker, DiscretePathChecker)
+    assert s.checker.epsilon == pytest.approx(0.02 * si.getMaximumExtent())
+
+
+def test_window_world_tree_bookkeeping_transfers_and_safe_edges():
+    world = window_world()
+    fresh = oe.PathChecker(world, cache_size=0)
+    transfers = 0
+    for seed in range(2):
+        status, path, planner, _ = solve(world, WINDOW_START, WINDOW_GOAL, seed=seed, time_limit=20.0)
+        assert status == ob.PlannerStatus.EXACT_SOLUTION
+        assert planner.check_trees() == []
+        transfers += planner.last_stats.transfers
+        edges = planner.safe_edges()
+        assert edges
+        for a, b in edges[:: max(1, len(edges) // 15)]:
+            assert fresh.check([a, b]).free          # a safe flag is a proof
+        assert planner.last_audit.valid
+    assert transfers > 0
+
+
+def test_same_seed_gives_same_path(fence):
+    _, p1, _, _ = solve(fence, FENCE_START, FENCE_GOAL, seed=7)
+    _, p2, _, _ = solve(fence, FENCE_START, FENCE_GOAL, seed=7)
+    assert len(p1) == len(p2) and all(np.array_equal(a, b) for a, b in zip(p1, p2))
+
+
+def test_seed_from_ompl_rng_is_used_when_config_has_none(fence):
+    ss = make_ss(fence, FENCE_START, FENCE_GOAL)
+    p = planners.ASBL(ss.getSpaceInformation())
+    assert isinstance(p.seed, int) and p.config.seed is None
+
+
+# ----------------------------------------------------------------------------- termination
+def test_solve_returns_within_time_limit_plus_10_percent():
+    world = blocked_world()
+    for kind in ("asbl", "sbl"):
+        status, path, planner, elapsed = solve(world, BLOCKED_START, BLOCKED_GOAL, kind, seed=0, time_limit=1.0)
+        assert status == ob.PlannerStatus.TIMEOUT and path is None
+        assert elapsed <= 1.1, f"{kind}: solve took {elapsed:.3f} s for a 1 s limit"
+        assert planner.last_stats.iterations > 100
+
+
+def test_termination_condition_object_and_seconds():
+    world = blocked_world()
+    ss = make_ss(world, BLOCKED_START, BLOCKED_GOAL)
+    planner = planners.ASBL(ss.getSpaceInformation(), config=planners.ASBLConfig(seed=0))
+    ss.setPlanner(planner)
+    ss.setup()
+    t0 = time.perf_counter()
+    deadline = t0 + 0.4
+    status = planner.solve(ob.PlannerTerminationCondition(lambda: time.perf_counter() > deadline))
+    assert status.getStatus() == ob.PlannerStatus.TIMEOUT
+    assert time.perf_counter() - t0 < 0.4 * 1.1 + 0.02
+    t0 = time.perf_counter()
+    assert planner.solve(0.3).getStatus() == ob.PlannerStatus.TIMEOUT
+    assert time.perf_counter() - t0 < 0.3 * 1.1 + 0.02
+
+
+# ----------------------------------------------------------------------------- OMPL integration
+def _benchmark_runs(text: str) -> dict[str, list[dict]]:
+    """Runs per planner from an OMPL benchmark log: {planner: [{property: value}, ...]}."""
+    lines = text.splitlines()
+    out, i = {}, 0
+    while i < len(lines):
+        if lines[i].startswith("geometric_"):
+            name = lines[i][len("geometric_"):]
+            i += 1
+            n_common = int(lines[i].split()[0])
+            i += 1 + n_common
+            n_props = int(lines[i].split()[0])
+            props = [lines[i + 1 + k].strip() for k in range(n_props)]
+            i += 1 + n_props
+            n_runs = int(lines[i].split()[0])
+            out[name] = [dict(zip(props, lines[i + 1 + r].rstrip("; ").split("; "))) for r in range(n_runs)]
+            i += 1 + n_runs
+        else:
+            i += 1
+    return out
+
+
+def test_works_in_simple_setup_and_benchmark(tmp_path, fence):
+    from ompl import tools as ot
+    ss = make_ss(fence, FENCE_START, FENCE_GOAL)
+    si = ss.getSpaceInformation()
+    bench = ot.Benchmark(ss, "tiny")
+    bench.addPlanner(planners.ASBL(si, config=planners.ASBLConfig(seed=3)))
+    bench.addPlanner(planners.SBL(si, 0.02, config=planners.ASBLConfig(seed=3), world=fence, name="SBL_0.02"))
+    req = ot.Benchmark.Request(5.0, 1000.0, 2) if hasattr(ot.Benchmark, "Request") else ot.Request(5.0, 1000.0, 2)
+    req.displayProgress = False
+    req.saveConsoleOutput = False          # would write ompl_<host>_<date>.console into the cwd
+    req.simplify = False
+    bench.benchmark(req)
+    log = tmp_path / "bench.log"
+    bench.saveResultsToFile(str(log))
+    runs = _benchmark_runs(log.read_text())
+    assert set(runs) == {"ASBL", "SBL_0.02"}
+    for name, rs in runs.items():
+        assert len(rs) == 2
+        for r in rs:
+            assert r["status ENUM"] == "6" and r["solved BOOLEAN"] == "1"     # 6 = Exact solution
+            assert float(r["time REAL"]) < 5.0 * 1.1
+    # the benchmark checks the paths with the SpaceInformation's exact validator too
+    assert all(r["correct solution BOOLEAN"] == "1" for r in runs["ASBL"])
+
+
+def test_exception_inside_solve_returns_crash(fence):
+    ss = make_ss(fence, FENCE_START, FENCE_GOAL)
+    planner = planners.ASBL(ss.getSpaceInformation(), config=planners.ASBLConfig(seed=0))
+
+    def progress(stats):
+        raise RuntimeError("progress callback exploded")
+
+    planner.progress, planner.progress_interval = progress, 0.0
+    ss.setPlanner(planner)
+    status = ss.solve(5.0)
+    assert status.getStatus() == ob.PlannerStatus.CRASH
+    assert "progress callback exploded" in planner.last_error
+    assert not ss.haveSolutionPath()
+
+
+def test_failing_audit_of_an_exact_planner_is_a_crash_not_a_solution(fence):
+    # SBLCore flagged exact but given a discrete checker: the audit catches the uncertified path.
+    for seed in range(6):
+        ss = make_ss(fence, FENCE_START, FENCE_GOAL)
+        si = ss.getSpaceInformation()
+        planner = planners.SBLCore(si, DiscretePathChecker(fence, 0.05), planners.ASBLConfig(seed=seed),
+                                   "not-really-exact", exact=True)
+        ss.setPlanner(planner)
+        status = ss.solve(5.0).getStatus()
+        if planner.last_audit is not None and not planner.last_audit.valid:
+            assert status == ob.PlannerStatus.CRASH
+            assert "AUDIT FAILED" in planner.last_error
+            assert not ss.haveSolutionPath()
+            return
+        assert status == ob.PlannerStatus.EXACT_SOLUTION
+    pytest.fail("no uncertified path produced")
+
+
+def test_goal_region_without_sampling_grows_start_tree_only(fence):
+    target = FENCE_GOAL[0]
+
+    class PanGoal(ob.GoalRegion):
+        def __init__(self, si):
+            super().__init__(si)
+            self.setThreshold(1e-9)   # threshold 0 is never satisfied through the 2.0.1 bindings
+
+        def distanceGoal(self, s):  # noqa: N802
+            return max(0.0, abs(s[0] - target) - 0.3)
+
+    ss = oe.make_setup(fence)
+    si = ss.getSpaceInformation()
+    ss.setStartState(array_to_state(si, FENCE_START))
+    goal = PanGoal(si)
+    ss.setGoal(goal)
+    planner = planners.ASBL(si, config=planners.ASBLConfig(seed=0))
+    ss.setPlanner(planner)
+    assert ss.solve(10.0).getStatus() == ob.PlannerStatus.EXACT_SOLUTION
+    path = path_of(ss, 6)
+    assert abs(path[-1][0] - target) <= 0.3 + 1e-12
+    assert planner.last_stats.milestones_goal == 0
+    assert planner.last_audit.valid and planners.audit(fence, path).valid
+
+
+def test_sampleable_goal_region_feeds_the_goal_tree(fence):
+    class BoxGoal(ob.GoalSampleableRegion):
+        def __init__(self, si):
+            super().__init__(si)
+            self.setThreshold(1e-9)   # threshold 0 is never satisfied through the 2.0.1 bindings
+            self.rng = np.random.default_rng(5)
+
+        def distanceGoal(self, s):  # noqa: N802
+            return float(np.max(np.maximum(np.abs(np.array(s[0:6]) - FENCE_GOAL) - 0.1, 0.0)))
+
+        def sampleGoal(self, s):  # noqa: N802
+            q = FENCE_GOAL + self.rng.uniform(-0.1, 0.1, size=6)
+            for i in range(6):
+                s[i] = float(q[i])
+
+        def maxSampleCount(self):  # noqa: N802
+            return 100
+
+    ss = oe.make_setup(fence)
+    si = ss.getSpaceInformation()
+    ss.setStartState(array_to_state(si, FENCE_START))
+    ss.setGoal(BoxGoal(si))
+    planner = planners.ASBL(si, config=planners.ASBLConfig(seed=0))
+    ss.setPlanner(planner)
+    assert ss.solve(10.0).getStatus() == ob.PlannerStatus.EXACT_SOLUTION
+    path = path_of(ss, 6)
+    assert np.all(np.abs(path[-1] - FENCE_GOAL) <= 0.1 + 1e-12)
+    assert planner.last_stats.goal_samples >= 1
+    assert planner.last_audit.valid
+
+
+def test_invalid_start_and_goal(fence):
+    inside = FENCE_START + 0.5 * (FENCE_GOAL - FENCE_START)     # arm inside the plate
+    assert not fence.is_valid(inside)
+    for start, goal, expected in [(inside, FENCE_GOAL, ob.PlannerStatus.INVALID_START),
+                                  (FENCE_START, inside, ob.PlannerStatus.INVALID_GOAL)]:
+        status, path, planner, elapsed = solve(fence, start, goal, seed=0, time_limit=2.0)
+        assert status == expected and path is None
+        name = "INVALID_START" if expected == ob.PlannerStatus.INVALID_START else "INVALID_GOAL"
+        assert planner.last_error.startswith(name)
+        assert elapsed < 2.2
+
+
+def test_start_within_clearance_is_invalid_for_asbl():
+    def plate_at(z):
+        w = oe.CollisionWorld.from_robot("ur5")
+        w.add_obstacle("floor", coal.Box(3.0, 3.0, 0.002), [0.0, 0.0, z])
+        return w
+
+    probe = plate_at(-1.0)
+    floor_pairs = [k for k, p in enumerate(probe.pairs) if "floor" in p]
+    gap = min(probe.pair_distances(FENCE_START)[floor_pairs])
+    world = plate_at(-1.0 + gap - 0.0005)          # floor 0.5 mm below the lowest link
+    assert world.is_valid(FENCE_START)               # statically free ...
+    assert 0.0 < world.distance(FENCE_START).distance < 0.001   # ... but within δ = 1 mm
+    status, path, planner, _ = solve(world, FENCE_START, FENCE_GOAL, seed=0, time_limit=2.0)
+    assert status == ob.PlannerStatus.INVALID_START
+    assert "clearance" in planner.last_error
+
+
+def test_planner_data_export_and_clear(fence):
+    ss = make_ss(fence, FENCE_START, FENCE_GOAL)
+    planner = planners.ASBL(ss.getSpaceInformation(), config=planners.ASBLConfig(seed=2))
+    ss.setPlanner(planner)
+    assert ss.solve(10.0).getStatus() == ob.PlannerStatus.EXACT_SOLUTION
+    n = planner.last_stats.milestones_start + planner.last_stats.milestones_goal
+    data = planner.export_planner_data()
+    assert data.numVertices() == n
+    assert data.numStartVertices() == 1 and data.numGoalVertices() == 1
+    trees = planner.trees()
+    json.dumps(trees)
+    assert len(trees["start"]["vertices"]) + len(trees["goal"]["vertices"]) == n
+    planner.clear()
+    assert planner.trees()["start"]["vertices"] == []
+    ss.getProblemDefinition().clearSolutionPaths()
+    assert ss.solve(10.0).getStatus() == ob.PlannerStatus.EXACT_SOLUTION
+
+
+def test_config_validation():
+    with pytest.raises(InvalidArgumentError, match="radius_fraction"):
+        planners.ASBLConfig(radius_fraction=0.0)
+    with pytest.raises(InvalidArgumentError, match="tries"):
+        planners.ASBLConfig(tries=0)
+    with pytest.raises(InvalidArgumentError, match="projection"):
+        planners.ASBLConfig(projection="pca")
+    with pytest.raises(InvalidArgumentError, match="clearance"):
+        planners.ASBLConfig(clearance=-1e-3)
+    with pytest.raises(InvalidArgumentError, match="radius"):
+        planners.ASBLConfig(radius=math.inf)
+    with pytest.raises(InvalidArgumentError, match="seed"):
+        planners.ASBLConfig(seed=-1)
+    cfg = planners.ASBLConfig()
+    with pytest.raises(Exception):
+        cfg.tries = 3                                    # frozen
+    r = cfg.resolve(6, 28.8)
+    assert r.radius == pytest.approx(cfg.radius_fraction * 28.8) and r.projection_dims == 2
+    assert planners.ASBLConfig(projection_dims=3).resolve(6, 1.0).projection_dims == 3
+    with pytest.raises(InvalidArgumentError, match="exceeds"):
+        planners.ASBLConfig(projection_dims=8).resolve(6, 1.0)
+    assert cfg.replace(tries=9).tries == 9
+
+
+def test_bad_constructor_arguments(fence):
+    ss = oe.make_setup(fence, "discrete")
+    si = ss.getSpaceInformation()
+    with pytest.raises(InvalidArgumentError, match="collision world"):
+        planners.ASBL(si)                                # no world reachable
+    with pytest.raises(InvalidArgumentError, match="PathChecker"):
+        planners.ASBL(si, checker=DiscretePathChecker(fence, 0.01))
+    with pytest.raises(InvalidArgumentError, match="resolution"):
+        planners.SBL(si, 0.0, world=fence)
+    with pytest.raises(InvalidArgumentError, match="ASBLConfig"):
+        planners.ASBL(si, world=fence, config={"tries": 3})
+    other = oe.CollisionWorld.from_robot("panda")
+    with pytest.raises(InvalidArgumentError, match="dimension"):
+        planners.ASBL(si, world=other)
+
+
+def test_random_projection_planner_solves(fence):
+    status, path, planner, _ = solve(fence, FENCE_START, FENCE_GOAL, seed=4, projection="random", projection_dims=3)
+    assert status == ob.PlannerStatus.EXACT_SOLUTION and planner.last_audit.valid
+
+
+# ----------------------------------------------------------------------------- smoothing
+@pytest.fixture(scope="module")
+def window_path():
+    world = window_world()
+    status, path, planner, _ = solve(world, WINDOW_START, WINDOW_GOAL, seed=1, time_limit=20.0)
+    assert status == ob.PlannerStatus.EXACT_SOLUTION
+    return world, path
+
+
+def test_smoother_never_longer_never_invalid(window_path):
+    world, path = window_path
+    checker = oe.PathChecker(world)
+    before = planners.path_length(path)
+    current = path
+    for seed in range(3):
+        r = planners.smooth(current, checker, steps=60, rng=seed)
+        assert r.length_before == pytest.approx(planners.path_length(current))
+        assert r.length_after <= r.length_before + 1e-12
+        assert planners.path_length(r.path) == pytest.approx(r.length_after)
+        assert np.array_equal(r.path[0], path[0]) and np.array_equal(r.path[-1], path[-1])
+        assert planners.audit(world, r.path).valid
+        assert r.steps <= 60 and r.shortcuts + r.rejected <= r.steps
+        current = r.path
+    assert planners.path_length(current) < 0.9 * before
+
+
+def test_smoother_convergence_trivial_paths_and_bad_arguments(window_path):
+    world, path = window_path
+    checker = oe.PathChecker(world)
+    straight = [path[0], path[0] + 0.01]
+    r = planners.smooth(straight, checker, steps=500, patience=20)
+    assert r.stopped == "converged" and r.shortcuts == 0 and r.steps == 20
+    assert planners.smooth([path[0]], checker, steps=10).stopped == "trivial"
+    with pytest.raises(InvalidArgumentError, match="exact"):
+        planners.smooth(path, DiscretePathChecker(world, 0.01))
+    with pytest.raises(InvalidArgumentError, match="window"):
+        planners.smooth(path, checker, window=0.0)
+    with pytest.raises(InvalidArgumentError, match="steps"):
+        planners.smooth(path, checker, steps=-1)
+    with pytest.raises(InvalidConfigurationError):
+        planners.smooth([path[0], path[0] + 100.0], checker)
+
+
+# ----------------------------------------------------------------------------- random walk
+def test_random_walk_leaves_the_ring():
+    world = ring_world()
+    in_goal = ring_in_goal(world)
+    start = np.zeros(3)
+    assert not in_goal(start) and world.distance(start).distance < 0.08
+    assert not oe.PathChecker(world).check([start, np.array([math.pi, 0.0, 0.0])]).free
+    r = planners.random_walk(world, start, in_goal, rng=4, max_steps=20_000, step=0.3)
+    assert r.reached and in_goal(r.path[-1])
+    assert r.segments == r.free_segments + r.colliding_segments and r.colliding_segments > 0
+    assert len(r.path) == r.free_segments + 1
+    assert all(np.count_nonzero(b - a) == 1 for a, b in zip(r.path[:-1], r.path[1:]))
+    assert planners.audit(world, r.path).valid
+    assert planners.smooth(r.path, oe.PathChecker(world), steps=100, rng=0).ratio < 1.0
+
+
+def test_random_walk_bad_input():
+    world = ring_world()
+    hit = next(q for q in (np.array([a, 0.0, 0.0]) for a in np.linspace(0.1, 0.3, 81)) if not world.is_valid(q))
+    with pytest.raises(InvalidConfigurationError, match="collision"):
+        planners.random_walk(world, hit, lambda q: True)
+    with pytest.raises(InvalidConfigurationError, match="limits"):
+        planners.random_walk(world, np.array([4.0, 0.0, 0.0]), lambda q: True)
+    with pytest.raises(InvalidArgumentError, match="step"):
+        planners.random_walk(world, np.zeros(3), lambda q: True, step=0.0)
+    assert planners.random_walk(world, np.zeros(3), lambda q: True).segments == 0
+
+
+def test_random_walk_leaves_tori_scene():
+    scenes = pytest.importorskip("scenes")
+    if not hasattr(scenes, "load") or "tori" not in scenes.names():
+        pytest.skip("scenes.load('tori') not available yet")
+    scene = scenes.load("tori")
+    # Paper Table 5: ~86k segments, 898 s. With 1 rad steps the walk drifts out in a few
+    # thousand segments (seed 0: 3725 segments, ~15 s here).
+    r = planners.random_walk(scene.world, scene.start, scene.in_goal, rng=0, max_steps=20_000, step=1.0,
+                             time_limit=90.0)
+    assert r.reached and scene.in_goal(r.path[-1])
+    assert planners.audit(scene.world, r.path).valid
