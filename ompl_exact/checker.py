@@ -26,6 +26,7 @@ once its λ drops below a fixed positive amount; λ halves at each level, so the
 from __future__ import annotations
 
 import heapq
+import logging
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -34,10 +35,36 @@ import numpy as np
 
 from ._kernel import Point, PythonKernel
 from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
-from .errors import InvalidArgumentError, UnknownNameError, WorldChangedError
+from .errors import InvalidArgumentError, OmplExactError, UnknownNameError, WorldChangedError
 from .motion import MotionBounds
 
-__all__ = ["SegmentChecker", "SegmentResult", "LastFreeResult", "CheckStats", "CheckerConfig"]
+__all__ = ["SegmentChecker", "SegmentResult", "LastFreeResult", "CheckStats", "CheckerConfig", "BACKENDS"]
+
+_log = logging.getLogger("ompl_exact")
+
+#: Implementations of the checkers: ``"python"`` (this module, the readable reference),
+#: ``"native"`` (:mod:`ompl_exact.native`, the same algorithm compiled; identical verdicts,
+#: witnesses and statistics except ``fk_evaluations``), ``"auto"`` (native when it builds and
+#: supports the world's geometry, else Python; ``OMPL_EXACT_BACKEND=python`` forces Python).
+BACKENDS = ("auto", "python", "native")
+
+
+def resolve_backend(backend: str, world, engine: "_Engine", cache_size: int):
+    """The native engine to delegate to, or None for the Python reference."""
+    if backend not in BACKENDS:
+        raise UnknownNameError("backend", backend, BACKENDS)
+    if backend == "python":
+        return None
+    from . import native  # imported lazily: it compiles on first use
+    if backend == "native":
+        return native.NativeEngine(world, engine.config, cache_size, engine=engine)
+    if not native.available():
+        return None
+    try:
+        return native.NativeEngine(world, engine.config, cache_size, engine=engine)
+    except OmplExactError as exc:  # e.g. a geometry type the compiled engine does not rebuild
+        _log.info("ompl_exact: using the Python checker for this world (%s)", exc)
+        return None
 
 
 @dataclass(frozen=True)
@@ -321,16 +348,23 @@ class SegmentChecker:
         pair_clearance: per-pair δ overrides {(body_a, body_b): δ}.
         break_distance: coal traversal break distance [m].
         probe_depth: static all-pair probes before the bisection (see :class:`CheckerConfig`).
+        backend: ``"auto"``, ``"python"`` or ``"native"`` (see :data:`BACKENDS`).
 
     Not thread-safe: it owns mutable Pinocchio/coal data. Use one checker per thread.
     """
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4):
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, backend: str = "auto"):
         self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth)
         self._engine = _Engine(world, self.config)
+        self._native = resolve_backend(backend, world, self._engine, 0)
         self.world = world
+
+    @property
+    def backend(self) -> str:
+        """The implementation in use: ``"native"`` or ``"python"``."""
+        return "native" if self._native is not None else "python"
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
@@ -355,6 +389,8 @@ class SegmentChecker:
         self._engine.ensure_current()
         a = self.world.validate(qa, "qa")
         b = self.world.validate(qb, "qb")
+        if self._native is not None:
+            return self._native.check_segment(a, b)
         return self._check(a, b)
 
     def last_free(self, qa: object, qb: object, tolerance: float = 1e-3) -> LastFreeResult:
@@ -370,6 +406,8 @@ class SegmentChecker:
         self._engine.ensure_current()
         a = self.world.validate(qa, "qa")
         b = self.world.validate(qb, "qb")
+        if self._native is not None:
+            return self._native.last_free(a, b, float(tolerance))
         return self._last_free(a, b, float(tolerance))
 
     # -------------------------------------------------------------- internals

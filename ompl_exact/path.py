@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .checker import CheckerConfig, CheckStats, _Engine, _Segment
+from .checker import CheckerConfig, CheckStats, _Engine, _Segment, resolve_backend
 from .distance import DEFAULT_BREAK_DISTANCE
 from .errors import EmptyPathError, InvalidArgumentError
 
@@ -80,13 +80,15 @@ class PathChecker:
         clearance, strict, pair_clearance, break_distance, probe_depth: as for :class:`SegmentChecker`;
             probes run level by level across all new segments of the path, longest first.
         cache_size: number of segments whose state is kept (>= 0; 0 disables caching).
+        backend: ``"auto"``, ``"python"`` or ``"native"`` (see :data:`ompl_exact.checker.BACKENDS`).
 
     Not thread-safe; use one checker per thread.
     """
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, cache_size: int = 1024):
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, cache_size: int = 1024,
+                 backend: str = "auto"):
         if not isinstance(cache_size, int) or isinstance(cache_size, bool) or cache_size < 0:
             raise InvalidArgumentError(f"cache_size must be an integer >= 0, got {cache_size!r}")
         self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth)
@@ -96,6 +98,12 @@ class PathChecker:
         self._segments: OrderedDict[tuple[bytes, bytes], _Segment] = OrderedDict()
         self._vertices: OrderedDict[bytes, _Vertex] = OrderedDict()
         self.cache_hits = 0
+        self._native = resolve_backend(backend, world, self._engine, cache_size)
+
+    @property
+    def backend(self) -> str:
+        """The implementation in use: ``"native"`` or ``"python"``."""
+        return "native" if self._native is not None else "python"
 
     @property
     def pairs(self) -> list[tuple[str, str]]:
@@ -105,6 +113,8 @@ class PathChecker:
         """Forget all cached segment states and vertex bounds."""
         self._segments.clear()
         self._vertices.clear()
+        if self._native is not None:
+            self._native.clear_cache()
 
     def check_segment(self, qa: object, qb: object) -> PathResult:
         """Shorthand for ``check([qa, qb])`` (uses and feeds the caches)."""
@@ -125,6 +135,8 @@ class PathChecker:
         if path is None or len(path) == 0:
             raise EmptyPathError("a path needs at least one configuration, got none")
         qs = [self.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
+        if self._native is not None:
+            return self._native.check_path(qs)
         start = eng.counters()
         n_seg = len(qs) - 1
         status: list[bool | None] = [None] * n_seg
@@ -152,7 +164,14 @@ class PathChecker:
                 return self._collision(i, seg, flip, status, start, reused, segs)
             if seg.status is True:
                 status[i] = True
-        fresh = [i for i in range(n_seg) if segs[i] is None]
+        # A segment repeated within the path (same endpoints, either direction) is one state:
+        # later occurrences alias the first and never enter the queues themselves.
+        first_of: dict[tuple[bytes, bytes], int] = {}
+        alias = list(range(n_seg))
+        for i in range(n_seg):
+            key = self._cache_key(qs[i], qs[i + 1])[0]
+            alias[i] = first_of.setdefault(key, i)
+        fresh = [i for i in range(n_seg) if segs[i] is None and alias[i] == i]
 
         # Probes on new segments: level by level, longest segments first (the most likely to
         # collide), so a "fat" collision anywhere on the path is found before any bound.
@@ -181,11 +200,15 @@ class PathChecker:
                     return PathResult(False, i, t, qs[j].copy(), eng.pair_names[v.hit],
                                       eng.kernel.margins[v.hit], tuple(status), eng.stats_since(start, 0), reused)
             segs[i], flipped[i] = self._new_segment(qs[i], qs[i + 1], verts[i], verts[i + 1], probed[i])
+        for i in range(n_seg):
+            if segs[i] is None:  # a repeat of a new segment: share its state
+                segs[i] = segs[alias[i]]
+                flipped[i] = self._cache_key(qs[i], qs[i + 1])[1]
             if segs[i].status is True:
                 status[i] = True
 
-        # The path queue: one entry per undecided segment, keyed by its first entry.
-        path_heap = [(-segs[i].top(), i) for i in range(n_seg) if segs[i].status is None]
+        # The path queue: one entry per undecided segment state, keyed by its first entry.
+        path_heap = [(-segs[i].top(), i) for i in range(n_seg) if segs[i].status is None and alias[i] == i]
         heapq.heapify(path_heap)
         while path_heap:
             _, i = heapq.heappop(path_heap)
@@ -193,16 +216,22 @@ class PathChecker:
             st = seg.step(eng)
             if st is False:
                 return self._collision(i, seg, flipped[i], status, start, reused, segs)
-            if st is True:
-                status[i] = True
-            else:
+            if st is None:
                 heapq.heappush(path_heap, (-seg.top(), i))
+        for i in range(n_seg):
+            if segs[i].status is True:
+                status[i] = True
         depth = max((s.max_depth for s in segs if s is not None), default=0)
         return PathResult(True, segment_status=tuple(status), stats=eng.stats_since(start, depth), reused=reused)
 
     # ------------------------------------------------------------------ internals
     def _collision(self, i, seg, flip, status, start, reused, segs) -> PathResult:
         eng = self._engine
+        for j, other in enumerate(segs):  # proven parts of the path, and every copy of this segment
+            if other is not None and other.status is True:
+                status[j] = True
+            elif other is seg:
+                status[j] = False
         status[i] = False
         t, q, k, margin = seg.witness
         depth = max((s.max_depth for s in segs if s is not None), default=0)

@@ -24,6 +24,7 @@ distance, for tests and tools, not for the checker's inner loop.
 from __future__ import annotations
 
 import math
+import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -527,6 +528,11 @@ class CollisionWorld:
             req = gd.collisionRequests[k]
             req.security_margin = max(float(margin), MIN_MARGIN)
             req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+            # Pinocchio's GeometryData constructor turns on the deprecated cached-guess switch,
+            # which overrides gjk_initial_guess; turn it off (assigning it warns, hence the filter).
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", DeprecationWarning)
+                req.enable_cached_gjk_guess = False
             req.enable_contact = False
             req.num_max_contacts = 1
         return gd

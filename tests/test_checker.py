@@ -119,14 +119,17 @@ def _segments(world, rng, n_local, n_long):
     return segs
 
 
-@pytest.mark.parametrize("robot, n_local, n_long", [("ur5", 1100, 60), ("panda", 900, 40)])
-def test_exact_against_dense_oracle(request, robot, n_local, n_long):
+# The Python reference on the UR5, the default backend (compiled when it builds) on the Panda;
+# tests/test_native.py shows the two agree bit for bit.
+@pytest.mark.parametrize("robot, n_local, n_long, backend", [("ur5", 1100, 60, "python"),
+                                                             ("panda", 900, 40, "auto")])
+def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
     world = request.getfixturevalue(f"{robot}_thin")
     rng = np.random.default_rng(2024)
     segs = _segments(world, rng, n_local, n_long)
     oracle = Oracle(world)
-    pseudo = oe.SegmentChecker(world, 1e-3)
-    strict = oe.SegmentChecker(world, 2e-3, strict=True)
+    pseudo = oe.SegmentChecker(world, 1e-3, backend=backend)
+    strict = oe.SegmentChecker(world, 2e-3, strict=True, backend=backend)
     counts = {"free": 0, "collision": 0}
     for qa, qb in segs:
         r = pseudo.check(qa, qb)

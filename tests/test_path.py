@@ -125,3 +125,22 @@ def test_deterministic_statistics(panda_thin):
     for x, y in zip(a, b):
         assert (x.free, x.segment, x.t, x.pair, x.segment_status, x.stats) == \
                (y.free, y.segment, y.t, y.pair, y.segment_status, y.stats)
+
+
+def test_repeated_segment_in_one_path_shares_its_state(ur5_thin):
+    """Regression: a cached undecided segment appearing twice in one path (a -> b -> a)."""
+    rng = np.random.default_rng(21)
+    checked = 0
+    for path in _paths(ur5_thin, rng, 40, 4):
+        chk = oe.PathChecker(ur5_thin, 1e-3, probe_depth=0)
+        r = chk.check(path)
+        if r.free or None not in r.segment_status:
+            continue
+        i = r.segment_status.index(None)
+        a, b = path[i], path[i + 1]
+        again = chk.check([a, b, a, b])
+        cold = oe.PathChecker(ur5_thin, 1e-3, probe_depth=0, cache_size=0).check([a, b])
+        assert again.free == cold.free
+        assert len(set(again.segment_status)) == 1  # every copy has the same verdict
+        checked += 1
+    assert checked >= 3

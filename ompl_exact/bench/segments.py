@@ -93,9 +93,9 @@ def ground_truth(world, segments: SegmentSet, progress: bool = True) -> np.ndarr
 
 
 def time_exact(world, segments: SegmentSet, clearance: float, break_distance: float,
-               progress: bool = True) -> dict:
+               progress: bool = True, backend: str = "auto") -> dict:
     """Per-segment wall time [s], verdicts and pair queries of the exact checker."""
-    chk = SegmentChecker(world, clearance, break_distance=break_distance)
+    chk = SegmentChecker(world, clearance, break_distance=break_distance, backend=backend)
     times, free, queries = [], [], []
     t0 = time.perf_counter()
     for i, (qa, qb) in enumerate(zip(segments.starts, segments.ends)):
@@ -106,7 +106,8 @@ def time_exact(world, segments: SegmentSet, clearance: float, break_distance: fl
         queries.append(r.stats.pair_queries)
         if progress:
             _progress(f"exact δ={clearance:g}", i + 1, len(segments), t0)
-    return {"times": np.array(times), "free": np.array(free), "queries": np.array(queries)}
+    return {"times": np.array(times), "free": np.array(free), "queries": np.array(queries),
+            "backend": chk.backend}
 
 
 def time_discrete(world, segments: SegmentSet, resolution: float, clearance: float = 0.0,
@@ -164,8 +165,8 @@ class _TimedKernel(PythonKernel):
 
 
 def kernel_share(world, segments: SegmentSet, clearance: float, break_distance: float) -> float:
-    """Fraction of the exact checker's wall time spent inside Pinocchio/coal calls."""
-    chk = SegmentChecker(world, clearance, break_distance=break_distance)
+    """Fraction of the Python checker's wall time spent inside Pinocchio/coal calls."""
+    chk = SegmentChecker(world, clearance, break_distance=break_distance, backend="python")
     eng = chk._engine
     eng.kernel = _TimedKernel(world, np.array(eng.kernel.margins), break_distance)
     t0 = time.perf_counter()
@@ -189,12 +190,22 @@ class SegmentBenchmark:
 
 
 def run(world, world_label: str, segments: SegmentSet, clearances: Sequence[float],
-        resolutions: Sequence[float], break_distance: float, progress: bool = True) -> SegmentBenchmark:
-    """Measure everything on ``segments`` (see the module docstring)."""
+        resolutions: Sequence[float], break_distance: float, progress: bool = True,
+        backends: Sequence[str] = ("python", "native")) -> SegmentBenchmark:
+    """Measure everything on ``segments`` (see the module docstring).
+
+    Each backend of ``backends`` that is available is timed (the compiled one is skipped when it
+    does not build here).
+    """
+    from .. import native
+
     bench = SegmentBenchmark(world_label, segments, ground_truth(world, segments, progress),
                              break_distance=break_distance)
     for c in clearances:
-        bench.exact[c] = time_exact(world, segments, c, break_distance, progress)
+        for backend in backends:
+            if backend == "native" and not native.available():
+                continue
+            bench.exact[(c, backend)] = time_exact(world, segments, c, break_distance, progress, backend)
         bench.kernel_share[c] = kernel_share(world, segments, c, break_distance)
     for r in sorted(resolutions, reverse=True):
         bench.discrete[r] = time_discrete(world, segments, r, 0.0, progress)
@@ -218,9 +229,9 @@ def format_report(b: SegmentBenchmark) -> str:
              "| checker | free ms (median / p95) | colliding ms (median / p95) | missed collisions | "
              "pair queries / segment (median) |",
              "|---|---|---|---|---|"]
-    for c, e in b.exact.items():
+    for (c, backend), e in b.exact.items():
         wrong = int(np.sum(e["free"] & col))
-        lines.append(f"| exact δ={c:g} m | {_ms(e['times'][free])} | {_ms(e['times'][col])} | {wrong} | "
+        lines.append(f"| exact δ={c:g} m ({backend}) | {_ms(e['times'][free])} | {_ms(e['times'][col])} | {wrong} | "
                      f"{int(np.median(e['queries']))} |")
     needed = None
     for r, d in sorted(b.discrete.items(), reverse=True):
@@ -230,24 +241,24 @@ def format_report(b: SegmentBenchmark) -> str:
         lines.append(f"| discrete ε={r:g} | {_ms(d['times'][free])} | {_ms(d['times'][col])} | {missed} | – |")
     lines.append("")
     for c, share in b.kernel_share.items():
-        lines.append(f"- exact δ={c:g}: {100 * share:.0f}% of the time inside Pinocchio/coal calls "
-                     "(instrumented run), the rest is Python bookkeeping.")
+        lines.append(f"- exact δ={c:g}, Python backend: {100 * share:.0f}% of the time inside Pinocchio/coal "
+                     "calls (instrumented run), the rest is Python bookkeeping.")
     if needed is None:
         lines.append("- every discrete resolution on the ladder misses collisions: extend the ladder.")
     else:
         d = b.discrete[needed]
         lines.append(f"- coarsest discrete resolution missing no collision on this set: ε = {needed:g}.")
-        for c, e in b.exact.items():
+        for (c, backend), e in b.exact.items():
             if free.any():
                 ratio = np.median(d["times"][free]) / np.median(e["times"][free])
-                lines.append(f"- free segments: exact δ={c:g} is {ratio:.1f}× faster than discrete ε={needed:g} "
-                             "(ratio of medians).")
+                lines.append(f"- free segments: exact δ={c:g} ({backend}) is {ratio:.2f}× faster than discrete "
+                             f"ε={needed:g} (ratio of medians).")
     if 0.01 in b.discrete and col.any():
         d = b.discrete[0.01]
-        for c, e in b.exact.items():
+        for (c, backend), e in b.exact.items():
             ratio = np.median(d["times"][col]) / np.median(e["times"][col])
-            lines.append(f"- colliding segments: exact δ={c:g} takes {1 / ratio:.2f}× the time of discrete "
-                         "ε=0.01 (OMPL default), ratio of medians.")
+            lines.append(f"- colliding segments: exact δ={c:g} ({backend}) takes {1 / ratio:.2f}× the time of "
+                         "discrete ε=0.01 (OMPL default), ratio of medians.")
     return "\n".join(lines)
 
 

@@ -1,0 +1,182 @@
+"""Experiment ``smoothing`` (paper Table 5, §4.3): random walk out of the linkage scenes, then
+randomized shortcut smoothing, both certified by the exact checker.
+
+Per scene (``tori`` = Fig. 1, ``lattice`` = Fig. 8, ``lattice-9`` = the 180-DOF example (*)) and run:
+
+1. :func:`planners.random_walk` from the scene's start (chains threaded through the obstacles),
+   one DOF per step by at most ``step`` rad, with a fresh exact :class:`~ompl_exact.PathChecker`
+   (δ = ``clearance``), until every chain is below the base plate (``scene.in_goal``) or
+   ``max_segments`` segments were tested — the paper's "# segs." counts free and colliding ones;
+2. :func:`planners.smooth` on the walk's path (even when the goal was not reached, flagged) with
+   another fresh checker, for exactly the paper's number of steps (10,000 / 2,000 / 20,000; no
+   early stop), σ = length after / length before (c-space, Euclidean);
+3. optionally (``audit``) :func:`planners.audit` of the smoothed path with a third checker.
+
+With ``time_limit`` unset the run is a pure function of the seed (no wall-clock decision).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import InvalidArgumentError
+from . import paper, report
+from .executors import Task, item_rng
+from .experiments import Experiment, load_scene, records
+
+__all__ = ["EXPERIMENTS", "Smoothing", "run_trial", "SMOOTH_STEPS"]
+
+#: The paper's number of smoothing steps per scene.
+SMOOTH_STEPS = {"tori": 10_000, "lattice": 2_000, "lattice-9": 20_000}
+
+
+def run_trial(task: Task) -> list[dict]:
+    import planners  # noqa: PLC0415
+    from ..path import PathChecker  # noqa: PLC0415
+
+    p = task.params
+    scene = load_scene(task.scene)
+    world = scene.world
+    clearance = float(p["clearance"])
+    steps = int(p["smooth_steps"] if p["smooth_steps"] is not None else SMOOTH_STEPS.get(task.scene, 2000))
+    out = []
+    for i in range(*task.items):
+        walk = planners.random_walk(world, scene.start, scene.in_goal, PathChecker(world, clearance),
+                                    rng=item_rng(task.seed, task.experiment, task.scene, i, "walk"),
+                                    max_steps=int(p["max_segments"]), step=float(p["step"]),
+                                    time_limit=p["time_limit"])
+        sm = planners.smooth(walk.path, PathChecker(world, clearance), steps,
+                             rng=item_rng(task.seed, task.experiment, task.scene, i, "smooth"),
+                             patience=max(1, steps), time_limit=p["time_limit"])
+        audit = None
+        if p["audit"] and len(sm.path) > 1:
+            a = planners.audit(world, sm.path, clearance=clearance)
+            audit = (bool(a.valid), a.seconds)
+        out.append({"item": i, "data": {
+            "walk_segments": walk.segments, "walk_free": walk.free_segments, "reached": bool(walk.reached),
+            "walk_vertices": len(walk.path), "walk_pair_queries": walk.pair_queries,
+            "smooth_steps": sm.steps, "shortcuts": sm.shortcuts, "rejected": sm.rejected, "stopped": sm.stopped,
+            "length_before": sm.length_before, "length_after": sm.length_after, "sigma": sm.ratio,
+            "smoothed_vertices": len(sm.path), "audit_valid": None if audit is None else audit[0],
+            "goal_after_smoothing": bool(scene.in_goal(sm.path[-1]))},
+            "timing": {"walk_s": walk.seconds, "smooth_s": sm.seconds,
+                       "audit_s": None if audit is None else audit[1]}})
+    return out
+
+
+class Smoothing(Experiment):
+    def scene_names(self) -> list[str]:
+        import scenes  # noqa: PLC0415
+
+        return [s for s in scenes.names() if "goal_region" in scenes.builtin_spec(s)]
+
+    def default_scenes(self) -> list[str]:
+        return [s for s in ("tori", "lattice", "lattice-9") if s in self.scene_names()]
+
+    def tiny_scenes(self) -> list[str]:
+        return ["lattice"]
+
+    def check_params(self, p: dict) -> None:
+        if not (isinstance(p["max_segments"], int) and p["max_segments"] > 0):
+            raise InvalidArgumentError(f"max_segments must be a positive integer, got {p['max_segments']!r}")
+        if not (isinstance(p["step"], (int, float)) and math.isfinite(p["step"]) and p["step"] > 0):
+            raise InvalidArgumentError(f"step must be > 0 rad, got {p['step']!r}")
+        s = p["smooth_steps"]
+        if s is not None and not (isinstance(s, int) and s >= 0):
+            raise InvalidArgumentError(f"smooth_steps must be an integer >= 0 or null, got {s!r}")
+        t = p["time_limit"]
+        if t is not None and not (isinstance(t, (int, float)) and t > 0):
+            raise InvalidArgumentError(f"time_limit must be > 0 s or null, got {t!r}")
+
+    def summarize(self, doc: dict) -> dict:
+        out = {}
+        for scene in doc["scenes"]:
+            recs = records(doc, "main", scene)
+            d = [r["data"] for r in recs]
+            t = [r["timing"] for r in recs]
+            mean = lambda xs: float(np.mean(xs)) if xs else None  # noqa: E731
+            out[scene] = {
+                "paper": load_scene(scene).paper, "runs": len(recs), "reached": sum(x["reached"] for x in d),
+                "walk_segments": mean([x["walk_segments"] for x in d]), "walk_s": mean([x["walk_s"] for x in t]),
+                "smooth_steps": mean([x["smooth_steps"] for x in d]), "smooth_s": mean([x["smooth_s"] for x in t]),
+                "sigma": mean([x["sigma"] for x in d]), "shortcuts": mean([x["shortcuts"] for x in d]),
+                "audit_valid": [x["audit_valid"] for x in d],
+                "ms_per_walk_segment": report.ratio(1e3 * sum(x["walk_s"] for x in t),
+                                                    sum(x["walk_segments"] for x in d)),
+                "ms_per_smooth_step": report.ratio(1e3 * sum(x["smooth_s"] for x in t),
+                                                   sum(x["smooth_steps"] for x in d)),
+            }
+        return out
+
+    def write(self, doc: dict, out):
+        s = doc["summary"]
+        rows = []
+        for scene, r in s.items():
+            pr = paper.row(paper.TABLE5, r["paper"])
+            rows.append([f"{scene} ({r['paper']})", f"{r['reached']}/{r['runs']}", r["walk_segments"], r["walk_s"],
+                         r["smooth_steps"], r["smooth_s"], report.fmt(r["sigma"], pct=True),
+                         pr["walk_segments"] if pr else None, pr["walk_s"] if pr else None,
+                         pr["smooth_steps"] if pr else None, pr["smooth_s"] if pr else None,
+                         f"{pr['sigma']}%" if pr else "–",
+                         report.ratio(r["ms_per_walk_segment"], 1e3 * pr["walk_s"] / pr["walk_segments"]) if pr else None])
+        p = doc["params"]
+        lines = [f"# {self.title}", "",
+                 f"{doc['n']} run(s) per scene, seed {doc['seed']}; random walk: one DOF per step by ≤ {p['step']:g} rad, "
+                 f"at most {p['max_segments']:,} segments; smoothing: the paper's number of steps unless set "
+                 f"(`smooth_steps`={p['smooth_steps']}); exact checker δ = {p['clearance']:g} m throughout. "
+                 "σ = path length after smoothing / before.", "",
+                 report.md_table(["scene (paper)", "goal reached", "walk # segs", "walk s", "smooth # steps",
+                                  "smooth s", "σ", "paper # segs", "paper walk s", "paper # steps", "paper smooth s",
+                                  "paper σ", "our/paper ms per segment"], rows), "",
+                 "- ms per walk segment / per smoothing step: " + ", ".join(
+                     f"{sc} {report.fmt(r['ms_per_walk_segment'])} / {report.fmt(r['ms_per_smooth_step'])}"
+                     for sc, r in s.items()) + ".",
+                 "- smoothed paths re-certified by a fresh exact checker: " + ", ".join(
+                     f"{sc} {sum(1 for v in r['audit_valid'] if v)}/{len([v for v in r['audit_valid'] if v is not None])}"
+                     for sc, r in s.items()) + "."]
+        md = out / f"{self.name}.md"
+        md.write_text("\n".join(lines) + "\n")
+        csv_rows = [{"scene": sc, **{k: v for k, v in r.items() if k != "audit_valid"}} for sc, r in s.items()]
+        return [md, report.write_csv(out / f"{self.name}.csv", csv_rows), self._plot(doc, out / f"{self.name}.png")]
+
+    def _plot(self, doc, path):
+        s = doc["summary"]
+        names = list(s)
+        fig, (ax1, ax2) = report.figure(1, 2, figsize=(10, 4))
+        x = np.arange(len(names))
+        pv = [paper.row(paper.TABLE5, s[n]["paper"]) for n in names]
+        ax1.bar(x - 0.2, [s[n]["ms_per_walk_segment"] or np.nan for n in names], 0.4, label="ours")
+        ax1.bar(x + 0.2, [1e3 * p["walk_s"] / p["walk_segments"] if p else np.nan for p in pv], 0.4,
+                color="0.6", label="paper (1 GHz PIII)")
+        ax1.set_yscale("log")
+        ax1.set_xticks(x, names)
+        ax1.set_ylabel("ms per random-walk segment")
+        ax1.set_title("(a) random walk")
+        ax1.legend(fontsize=7)
+        ax2.bar(x - 0.2, [100 * (s[n]["sigma"] or np.nan) for n in names], 0.4, label="ours")
+        ax2.bar(x + 0.2, [p["sigma"] if p else np.nan for p in pv], 0.4, color="0.6", label="paper")
+        ax2.set_xticks(x, names)
+        ax2.set_ylabel("σ = length after / before [%]")
+        ax2.set_title("(b) smoothing")
+        ax2.legend(fontsize=7)
+        return report.save_png(fig, path)
+
+    def headline(self, doc: dict) -> list[str]:
+        s = doc["summary"]
+        return ["Table 5 (walk + smoothing): " + ", ".join(
+            f"{sc}: {report.fmt(r['walk_segments'])} segs, σ {report.fmt(r['sigma'], pct=True)}" for sc, r in s.items())]
+
+
+EXPERIMENTS = {
+    "smoothing": Smoothing(
+        name="smoothing",
+        title="Table 5 — random walk and smoothing on the linkage scenes",
+        n_meaning="random walks (each followed by smoothing) per scene",
+        default_n=1, tiny_n=1, chunk=1,
+        defaults={"step": 0.3, "max_segments": 300_000, "smooth_steps": None, "clearance": 1e-3,
+                  "time_limit": None, "audit": True},
+        tiny_params={"max_segments": 200, "smooth_steps": 20},
+    ),
+}
