@@ -84,14 +84,18 @@ class PythonKernel:
         self._probe_results = [self._probe_data.collisionResults[k] for k in range(len(pairs))]
         geoms = [go.geometry for go in self.geometry_model.geometryObjects]
         self.pair_bodies = pairs
-        # Per pair, one tuple: (via_pinocchio, body_a, body_b, functor, request, result, margin, tol)
+        # Per pair, one tuple: (via_pinocchio, body_a, body_b, functor, request, result, margin, tol);
+        # ``request`` is the request object the query uses (ours, or Pinocchio's for mesh pairs).
         self._pair_data = []
         for k, (i, j) in enumerate(pairs):
             if is_mesh(geoms[i]) and is_mesh(geoms[j]):
-                self._pair_data.append((True, i, j, None, None, self._gd_results[k], self.margins[k], self._tols[k]))
+                self._pair_data.append((True, i, j, None, self.geometry_data.collisionRequests[k],
+                                        self._gd_results[k], self.margins[k], self._tols[k]))
             else:
                 self._pair_data.append((False, i, j, coal.ComputeCollision(geoms[i], geoms[j]), self._requests[k],
                                         coal.CollisionResult(), self.margins[k], self._tols[k]))
+        self.break_distance = float(break_distance)
+        self._break = [self.break_distance] * len(pairs)  # break distance currently set per pair
         # Static bodies never move: their transforms go into every point's template once.
         self._template: list = [None] * len(geoms)
         pin.forwardKinematics(self.model, self.data, pin.neutral(self.model))
@@ -129,10 +133,18 @@ class PythonKernel:
         point.tfs[body] = tf
         return tf
 
-    def eta(self, pair: int, point: Point) -> float | None:
-        """Lower bound η [m] on the distance of ``pair`` at ``point``; ``None`` = within its margin."""
+    def eta(self, pair: int, point: Point, break_distance: float | None = None) -> float | None:
+        """Lower bound η [m] on the distance of ``pair`` at ``point``; ``None`` = within its margin.
+
+        ``break_distance`` [m] overrides the traversal's break distance for this query (default:
+        the kernel's); any value >= 0 gives a valid bound (see :mod:`ompl_exact.distance`).
+        """
         # Hot path (~10^5 calls per second): one tuple lookup for everything about the pair.
         via_pin, a, b, functor, request, res, margin, tol = self._pair_data[pair]
+        brk = self.break_distance if break_distance is None else break_distance
+        if brk != self._break[pair]:
+            request.break_distance = brk
+            self._break[pair] = brk
         if via_pin:
             if self._fk_point is not point:
                 self._place(point)

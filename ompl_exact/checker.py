@@ -151,6 +151,10 @@ class CheckerConfig:
             call each (0..8; 0 disables). Colliding segments are mostly caught there, at the
             cost of a few static checks on free ones. A collision found there is a real
             witness (a pair within its margin), so exactness is unaffected.
+        probe_resolution: probes stop at the level where their spacing along the segment drops
+            below this fraction of the joint-limit box's diagonal (the metric of OMPL's state
+            validity checking resolution; 0 = always ``probe_depth`` levels). Short segments —
+            a planner's edges — then get few or no probes.
     """
 
     clearance: float = 1e-3
@@ -158,6 +162,7 @@ class CheckerConfig:
     pair_clearance: Mapping[tuple[str, str], float] = field(default_factory=dict)
     break_distance: float = DEFAULT_BREAK_DISTANCE
     probe_depth: int = 4
+    probe_resolution: float = 0.01
 
     def __post_init__(self) -> None:
         for name, v in [("clearance", self.clearance), ("break_distance", self.break_distance)]:
@@ -167,6 +172,9 @@ class CheckerConfig:
             raise InvalidArgumentError(f"strict must be True or False, got {self.strict!r}")
         if not isinstance(self.probe_depth, int) or isinstance(self.probe_depth, bool) or not 0 <= self.probe_depth <= 8:
             raise InvalidArgumentError(f"probe_depth must be an integer in [0, 8], got {self.probe_depth!r}")
+        r = self.probe_resolution
+        if not isinstance(r, (int, float)) or isinstance(r, bool) or not math.isfinite(r) or not 0 <= r <= 1:
+            raise InvalidArgumentError(f"probe_resolution must be in [0, 1], got {r!r}")
         for key, v in dict(self.pair_clearance).items():
             if not (isinstance(key, tuple) and len(key) == 2 and all(isinstance(s, str) for s in key)):
                 raise InvalidArgumentError(f"pair_clearance keys must be (body_a, body_b) name pairs, got {key!r}")
@@ -210,6 +218,19 @@ class _Engine:
         self.n_pairs = len(names)
 
         self.probe_ts = probe_parameters(config.probe_depth)
+        # Spacing below which no further probe level is added [rad or m, c-space length].
+        self.probe_spacing = float(config.probe_resolution) * float(np.linalg.norm(world.upper - world.lower))
+
+    def probe_levels(self, length: float) -> int:
+        """Probe levels for a segment of c-space ``length``: up to ``probe_depth``, and none
+        beyond the level whose spacing ``length / 2**level`` reaches the probe spacing."""
+        depth, spacing = self.config.probe_depth, self.probe_spacing
+        if spacing <= 0.0:
+            return depth
+        levels = 0
+        while levels < depth and length > spacing * 2.0 ** levels:
+            levels += 1
+        return levels
 
     def counters(self) -> tuple[int, int, int, int]:
         k = self.kernel
@@ -245,7 +266,7 @@ class _Segment:
     """
 
     __slots__ = ("qa", "qb", "dq", "lam", "heap", "points", "pa", "pb", "status", "witness",
-                 "clearance", "max_depth", "started")
+                 "clearance", "max_depth", "started", "break_cap")
 
     def __init__(self, engine: _Engine, qa: np.ndarray, qb: np.ndarray, pa: Point, pb: Point,
                  points: dict[float, Point] | None = None):
@@ -261,6 +282,7 @@ class _Segment:
         self.clearance = math.inf
         self.max_depth = 0
         self.started = False
+        self.break_cap = engine.config.break_distance
 
     @classmethod
     def collided(cls, qa: np.ndarray, qb: np.ndarray, witness: tuple) -> "_Segment":
@@ -271,6 +293,7 @@ class _Segment:
         seg.pa = seg.pb = None
         seg.status, seg.witness = False, witness
         seg.clearance, seg.max_depth, seg.started = math.inf, 0, True
+        seg.break_cap = 0.0
         return seg
 
     def start(self, engine: _Engine, etas_a: list, etas_b: list) -> None:
@@ -308,7 +331,12 @@ class _Segment:
         if pm is None:
             pm = kernel.point(self.qa + tm * self.dq)
             self.points[tm] = pm
-        em = kernel.eta(k, pm)
+        half = 0.5 * (tb - ta) * lam[k]
+        sk = s2[k]
+        # Adaptive break distance: the traversal need not refine beyond the bound that covers
+        # both halves, η_m > half + s − min(η_a, η_b) (same verdicts, cheaper queries).
+        need = half + sk - (ea if ea < eb else eb)
+        em = kernel.eta(k, pm, 0.0 if need < 0.0 else (need if need < self.break_cap else self.break_cap))
         depth += 1
         if depth > self.max_depth:
             self.max_depth = depth
@@ -316,8 +344,6 @@ class _Segment:
             self.status = False
             self.witness = (tm, pm.q, k, kernel.margins[k])
             return False
-        half = 0.5 * (tb - ta) * lam[k]
-        sk = s2[k]
         nc = half - (ea + em - sk)
         if nc < 0.0:
             c = 0.5 * (ea + em - half)
@@ -347,7 +373,8 @@ class SegmentChecker:
         strict: guarantee > δ along the whole segment instead of at evaluated points only.
         pair_clearance: per-pair δ overrides {(body_a, body_b): δ}.
         break_distance: coal traversal break distance [m].
-        probe_depth: static all-pair probes before the bisection (see :class:`CheckerConfig`).
+        probe_depth, probe_resolution: static all-pair probes before the bisection (see
+            :class:`CheckerConfig`).
         backend: ``"auto"``, ``"python"`` or ``"native"`` (see :data:`BACKENDS`).
 
     Not thread-safe: it owns mutable Pinocchio/coal data. Use one checker per thread.
@@ -355,8 +382,10 @@ class SegmentChecker:
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, backend: str = "auto"):
-        self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth)
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, probe_resolution: float = 0.01,
+                 backend: str = "auto"):
+        self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth,
+                                    probe_resolution)
         self._engine = _Engine(world, self.config)
         self._native = resolve_backend(backend, world, self._engine, 0)
         self.world = world
@@ -437,7 +466,9 @@ class SegmentChecker:
         eng = self._engine
         start = self._counters()
         kernel = eng.kernel
-        probed, hit = eng.probe(a, b - a, eng.probe_ts)
+        dq = b - a
+        n_probes = 2 ** eng.probe_levels(float(np.linalg.norm(dq))) - 1
+        probed, hit = eng.probe(a, dq, eng.probe_ts[:n_probes])
         if hit is not None:
             t, q, k = hit
             return self._collision(t, q, k, start, 0, 0)

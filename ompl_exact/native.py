@@ -63,7 +63,7 @@ log = logging.getLogger(__name__)
 
 _SOURCE_DIR = Path(__file__).resolve().parent / "_native"
 _LIB_NAME = "libompl_exact_native.so"
-_ABI_VERSION = 1
+_ABI_VERSION = 2
 
 #: Compiler flags (the include and library flags are added from the installed wheels).
 CXXFLAGS = ("-O2", "-std=c++17", "-fPIC", "-shared", "-DNDEBUG", "-ffp-contract=off", "-fvisibility=hidden",
@@ -231,10 +231,10 @@ def _declare(lib: ctypes.CDLL) -> None:
         "oe_set_mesh": ([vp, i32, vp, i64, vp, i64], i32),
         "oe_set_shape": ([vp, i32, i32, vp, d], i32),
         "oe_set_pair": ([vp, i32, i32, i32, d, d, d, vp, vp], i32),
-        "oe_set_config": ([vp, vp, vp, i32, i64], i32),
+        "oe_set_config": ([vp, vp, vp, i32, i64, d], i32),
         "oe_finalize": ([vp], i32),
         "oe_eta_all": ([vp, vp, vp], i32), "oe_probe": ([vp, vp], i32), "oe_placements": ([vp, vp, vp], i32),
-        "oe_check_segment": ([vp, vp, vp, vp, res, vp], i32),
+        "oe_check_segment": ([vp, vp, vp, vp, i64, res, vp], i32),
         "oe_last_free": ([vp, vp, vp, d, vp, res, vp], i32),
         "oe_check_path": ([vp, vp, i64, vp, vp, res, vp, vp], i32),
         "oe_clear_cache": ([vp], i32), "oe_counters": ([vp, vp], i32),
@@ -486,7 +486,8 @@ class NativeEngine:
             raise UnsupportedModelError(f"motion bound matrix has shape {W.shape}, expected (n_pairs, nq)")
         ts = _f64(eng.probe_ts) if eng.probe_ts else np.zeros(1)
         self._keep = (W, ts)
-        self._call(lib.oe_set_config(h, _ptr(W), _ptr(ts), len(eng.probe_ts), int(self.cache_size)))
+        self._call(lib.oe_set_config(h, _ptr(W), _ptr(ts), len(eng.probe_ts), int(self.cache_size),
+                                     float(eng.probe_spacing)))
         self._call(lib.oe_finalize(h))
 
     def __del__(self) -> None:
@@ -531,9 +532,12 @@ class NativeEngine:
         """As ``SegmentChecker.check`` (no caching)."""
         self._engine.ensure_current()
         a, b = self._config(qa, "qa"), self._config(qb, "qb")
-        lam = self._W @ np.abs(b - a)
-        self._call(self._lib.oe_check_segment(self._h, a.ctypes.data, b.ctypes.data, lam.ctypes.data, self._res,
-                                              self._q.ctypes.data))
+        dq = b - a
+        lam = self._W @ np.abs(dq)
+        # Probe count decided in Python with the reference's rule (same numpy norm).
+        n_probe = 2 ** self._engine.probe_levels(float(np.linalg.norm(dq))) - 1
+        self._call(self._lib.oe_check_segment(self._h, a.ctypes.data, b.ctypes.data, lam.ctypes.data, n_probe,
+                                              self._res, self._q.ctypes.data))
         return self._segment_result()
 
     def last_free(self, qa, qb, tol: float = 1e-3) -> LastFreeResult:

@@ -77,8 +77,9 @@ class PathChecker:
 
     Args:
         world: the :class:`~ompl_exact.world.CollisionWorld`.
-        clearance, strict, pair_clearance, break_distance, probe_depth: as for :class:`SegmentChecker`;
-            probes run level by level across all new segments of the path, longest first.
+        clearance, strict, pair_clearance, break_distance, probe_depth, probe_resolution: as for
+            :class:`SegmentChecker`; probes run level by level across all new segments of the
+            path, longest first.
         cache_size: number of segments whose state is kept (>= 0; 0 disables caching).
         backend: ``"auto"``, ``"python"`` or ``"native"`` (see :data:`ompl_exact.checker.BACKENDS`).
 
@@ -87,11 +88,12 @@ class PathChecker:
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, cache_size: int = 1024,
-                 backend: str = "auto"):
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, probe_resolution: float = 0.01,
+                 cache_size: int = 1024, backend: str = "auto"):
         if not isinstance(cache_size, int) or isinstance(cache_size, bool) or cache_size < 0:
             raise InvalidArgumentError(f"cache_size must be an integer >= 0, got {cache_size!r}")
-        self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth)
+        self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth,
+                                    probe_resolution)
         self._engine = _Engine(world, self.config)
         self.world = world
         self.cache_size = cache_size
@@ -176,9 +178,13 @@ class PathChecker:
         # Probes on new segments: level by level, longest segments first (the most likely to
         # collide), so a "fat" collision anywhere on the path is found before any bound.
         probed: dict[int, dict] = {i: {} for i in fresh}
-        by_length = sorted(fresh, key=lambda i: -float(np.linalg.norm(qs[i + 1] - qs[i])))
-        for level_ts in self._probe_levels():
+        lengths = {i: float(np.linalg.norm(qs[i + 1] - qs[i])) for i in fresh}
+        levels = {i: eng.probe_levels(lengths[i]) for i in fresh}
+        by_length = sorted(fresh, key=lambda i: -lengths[i])
+        for level, level_ts in enumerate(self._probe_levels()):
             for i in by_length:
+                if level >= levels[i]:
+                    continue
                 pts, hit = eng.probe(qs[i], qs[i + 1] - qs[i], level_ts)
                 probed[i].update(pts)
                 if hit is not None:

@@ -1,9 +1,9 @@
 """Independent certification of a returned path.
 
 A planner's own bookkeeping (edge flags, cached verdicts) decides which segments it *believes*
-are free. :func:`audit` does not look at any of it: it re-checks the path from scratch with a fresh
-exact :class:`~ompl_exact.PathChecker` whose cache is disabled, so no state is shared with the
-planner's checker. This is the verdict every path returned as a solution must pass:
+are free. :func:`audit` does not look at any of it: it re-checks the path from scratch with an
+exact :class:`~ompl_exact.PathChecker` whose cache is disabled (so it keeps nothing between
+calls) and which is not the planner's checker. This is the verdict every path returned as a solution must pass:
 
 * :class:`planners.ASBL` (exact checker): a failing audit is a bug; the planner logs it and returns
   CRASH instead of the path;
@@ -18,6 +18,7 @@ checker proved free with the same settings always passes.
 from __future__ import annotations
 
 import time
+import weakref
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -96,19 +97,39 @@ def audit_settings(checker) -> dict:
            "pair_clearance": dict(cfg.pair_clearance), "break_distance": float(cfg.break_distance)}
     if hasattr(cfg, "probe_depth"):
         out["probe_depth"] = int(cfg.probe_depth)
+    if hasattr(cfg, "probe_resolution"):
+        out["probe_resolution"] = float(cfg.probe_resolution)
     return out
+
+
+# Audit checkers per world and settings. They are built with cache_size=0, so they keep no
+# state between calls: reusing one is the same as building a fresh one, minus the set-up cost
+# (the compiled backend rebuilds every mesh, ~10–30 ms per world).
+_checkers: "weakref.WeakKeyDictionary[object, dict]" = weakref.WeakKeyDictionary()
+
+
+def _stateless_checker(world, clearance: float, **settings) -> PathChecker:
+    key = (world.revision, float(clearance),
+           tuple(sorted((k, tuple(sorted(v.items())) if isinstance(v, dict) else v) for k, v in settings.items())))
+    per_world = _checkers.setdefault(world, {})
+    checker = per_world.get(key)
+    if checker is None:
+        checker = PathChecker(world, clearance, cache_size=0, **settings)
+        per_world[key] = checker
+    return checker
 
 
 def audit(world, path: Sequence[object], clearance: float = 1e-3, *, strict: bool = False,
           pair_clearance: Mapping[tuple[str, str], float] | None = None,
           break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int | None = None,
-          classify: bool = True) -> AuditResult:
+          probe_resolution: float | None = None, classify: bool = True) -> AuditResult:
     """Re-check ``path`` with a fresh exact :class:`PathChecker` (cache off).
 
     Args:
         world: the :class:`~ompl_exact.CollisionWorld`.
         path: configurations (at least one).
-        clearance, strict, pair_clearance, break_distance, probe_depth: exact checker settings
+        clearance, strict, pair_clearance, break_distance, probe_depth, probe_resolution: exact
+            checker settings
             (use :func:`audit_settings` to copy a planner checker's; None = the checker's default).
             A segment's verdict is a function of its endpoints and these settings only.
 
@@ -120,15 +141,17 @@ def audit(world, path: Sequence[object], clearance: float = 1e-3, *, strict: boo
         raise EmptyPathError("audit needs a path with at least one configuration")
     t0 = time.perf_counter()
     extra = {} if probe_depth is None else {"probe_depth": probe_depth}
-    checker = PathChecker(world, clearance, strict=strict, pair_clearance=pair_clearance,
-                          break_distance=break_distance, cache_size=0, **extra)
+    if probe_resolution is not None:
+        extra["probe_resolution"] = probe_resolution
+    checker = _stateless_checker(world, clearance, strict=strict, pair_clearance=dict(pair_clearance or {}),
+                                 break_distance=break_distance, **extra)
     r: PathResult = checker.check([np.asarray(q, dtype=float) for q in path])
     contact = None
     if not r.free:
         if clearance <= MIN_MARGIN and not strict and not pair_clearance:
             contact = True
         elif classify:
-            bare = PathChecker(world, 0.0, break_distance=break_distance, cache_size=0, **extra)
+            bare = _stateless_checker(world, 0.0, break_distance=break_distance, **extra)
             contact = not bare.check([np.asarray(q, dtype=float) for q in path]).free
     seconds = time.perf_counter() - t0
     return AuditResult(r.free, r.segment, r.t, r.q, r.pair, max(len(path) - 1, 0), float(clearance),

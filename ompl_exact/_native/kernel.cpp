@@ -95,6 +95,7 @@ using PointPtr = std::shared_ptr<Point>;
 struct Pair {
   int a = 0, b = 0;
   double margin = 0, tol = 0, s2 = 0;
+  double break_cap = 0;          // the configured break distance (η requests)
   coal::CollisionRequest req;    // η queries
   coal::CollisionRequest preq;   // static probes
   std::unique_ptr<coal::ComputeCollision> functor, probe_functor;
@@ -330,13 +331,16 @@ class Engine {
     P.tol = tol;
     P.s2 = s2;
     fill_request(P.req, req);
+    P.break_cap = P.req.break_distance;
     fill_request(P.preq, preq);
   }
 
-  void set_config(const double* W, const double* probe_ts, int n_probe, int64_t cache_size) {
+  void set_config(const double* W, const double* probe_ts, int n_probe, int64_t cache_size,
+                  double probe_spacing) {
     std::copy(W, W + W_.size(), W_.begin());
     probe_ts_.assign(probe_ts, probe_ts + n_probe);
     cache_size_ = cache_size;
+    probe_spacing_ = probe_spacing;
     // Probe levels for the path checker: 1, 2, 4, ... parameters per level.
     levels_.clear();
     size_t i = 0, n = 1;
@@ -426,9 +430,11 @@ class Engine {
     return p.tf[(size_t)G.slot];
   }
 
-  // η of pair k at p; false when within the margin (Python: None).
-  bool eta(int k, Point& p, double& out) {
+  // η of pair k at p; false when within the margin (Python: None). brk < 0: the configured
+  // break distance; otherwise this query's (adaptive, see Python _Segment.step).
+  bool eta(int k, Point& p, double& out, double brk = -1.0) {
     Pair& P = pairs_[(size_t)k];
+    P.req.break_distance = brk < 0.0 ? P.break_cap : brk;
     const Transform3s& ta = tf(p, P.a);
     const Transform3s& tb = tf(p, P.b);
     P.res.clear();  // a stale contact would make the query return at once
@@ -484,11 +490,14 @@ class Engine {
   // ------------------------------------------------------------------ segment checks
   // lam_in: λ of every pair (n_pairs) as the Python side computes it (numpy's W @ |Δq|, whose
   // BLAS rounding differs from a plain loop), or null to compute it here.
-  void check_segment(const double* a_, const double* b_, const double* lam_in, oe_result& r, double* q_out) {
+  void check_segment(const double* a_, const double* b_, const double* lam_in, int64_t n_probe, oe_result& r,
+                     double* q_out) {
     const Counters start = cnt_;
     std::vector<double> a(a_, a_ + nq_), b(b_, b_ + nq_), dq = diff(a, b);
     std::unordered_map<double, PointPtr> probed;
-    for (double t : probe_ts_) {
+    if (n_probe < 0 || n_probe > (int64_t)probe_ts_.size()) n_probe = (int64_t)probe_ts_.size();
+    for (int64_t ip = 0; ip < n_probe; ++ip) {
+      const double t = probe_ts_[(size_t)ip];
       PointPtr p = point_on(a, dq, t);
       probed[t] = p;
       int k = probe(*p);
@@ -677,6 +686,7 @@ class Engine {
     std::vector<std::vector<double>> dqs((size_t)n_seg);
     std::vector<std::unordered_map<double, PointPtr>> probed((size_t)n_seg);
     std::vector<std::pair<double, int64_t>> by_length;
+    std::vector<int> seg_levels((size_t)n_seg, 0);
     for (int64_t i : fresh) {
       dqs[(size_t)i] = diff(qs[(size_t)i], qs[(size_t)i + 1]);
       double len;
@@ -688,14 +698,17 @@ class Engine {
         len = std::sqrt(s);
       }
       by_length.emplace_back(-len, i);
+      seg_levels[(size_t)i] = probe_levels(len);
     }
     std::stable_sort(by_length.begin(), by_length.end(),
                      [](const std::pair<double, int64_t>& x, const std::pair<double, int64_t>& y) {
                        return x.first < y.first;
                      });
-    for (const std::vector<double>& level : levels_) {
+    for (size_t lv = 0; lv < levels_.size(); ++lv) {
+      const std::vector<double>& level = levels_[lv];
       for (const auto& li : by_length) {
         const int64_t i = li.second;
+        if ((int)lv >= seg_levels[(size_t)i]) continue;
         for (double t : level) {
           PointPtr p = point_on(qs[(size_t)i], dqs[(size_t)i], t);
           probed[(size_t)i][t] = p;
@@ -1016,8 +1029,15 @@ class Engine {
     } else {
       pm = it->second.get();
     }
+    const size_t K = (size_t)e.k;
+    const double half = 0.5 * (e.tb - e.ta) * s.lam[K];
+    const double sk = pairs_[K].s2;
+    // Adaptive break distance, as the Python reference: refine only to the bound that covers
+    // both halves, η_m > half + s − min(η_a, η_b).
+    const double need = half + sk - (e.ea < e.eb ? e.ea : e.eb);
+    const double cap = pairs_[K].break_cap;
     double em;
-    const bool ok = eta(e.k, *pm, em);
+    const bool ok = eta(e.k, *pm, em, need < 0.0 ? 0.0 : (need < cap ? need : cap));
     const int depth = e.depth + 1;
     if (depth > s.max_depth) s.max_depth = depth;
     if (!ok) {
@@ -1028,9 +1048,6 @@ class Engine {
       s.witness.margin = pairs_[(size_t)e.k].margin;
       return 0;
     }
-    const size_t K = (size_t)e.k;
-    const double half = 0.5 * (e.tb - e.ta) * s.lam[K];
-    const double sk = pairs_[K].s2;
     double nc = half - (e.ea + em - sk);
     if (nc < 0.0) {
       const double c = 0.5 * (e.ea + em - half);
@@ -1156,6 +1173,17 @@ class Engine {
   std::vector<Pair> pairs_;
   std::vector<double> W_;
   std::vector<double> probe_ts_;
+  double probe_spacing_ = 0.0;
+
+  // Probe levels of a segment of c-space length len: as the Python _Engine.probe_levels
+  // (the same loop and products, so both take the same decision).
+  int probe_levels(double len) const {
+    const int depth = (int)levels_.size();
+    if (probe_spacing_ <= 0.0) return depth;
+    int levels = 0;
+    while (levels < depth && len > probe_spacing_ * std::ldexp(1.0, levels)) ++levels;
+    return levels;
+  }
   std::vector<std::vector<double>> levels_;
   int64_t cache_size_ = 0;
   int n_moving_ = 0;
@@ -1191,7 +1219,7 @@ struct Handle {
     return -1;                                  \
   } while (0)
 
-OE_API int oe_abi_version() { return 1; }
+OE_API int oe_abi_version() { return 2; }
 
 OE_API int oe_result_size() { return (int)sizeof(oe_result); }
 
@@ -1240,9 +1268,10 @@ OE_API int oe_set_pair(void* hp, int k, int a, int b, double margin, double tol,
   OE_TRY(h, h->engine->set_pair(k, a, b, margin, tol, s2, req, probe_req));
 }
 
-OE_API int oe_set_config(void* hp, const double* W, const double* probe_ts, int n_probe, int64_t cache_size) {
+OE_API int oe_set_config(void* hp, const double* W, const double* probe_ts, int n_probe, int64_t cache_size,
+                         double probe_spacing) {
   auto* h = static_cast<oe::Handle*>(hp);
-  OE_TRY(h, h->engine->set_config(W, probe_ts, n_probe, cache_size));
+  OE_TRY(h, h->engine->set_config(W, probe_ts, n_probe, cache_size, probe_spacing));
 }
 
 OE_API int oe_finalize(void* hp) {
@@ -1273,10 +1302,10 @@ OE_API int oe_placements(void* hp, const double* q, double* out) {
   OE_TRY(h, h->engine->placements(q, out));
 }
 
-OE_API int oe_check_segment(void* hp, const double* qa, const double* qb, const double* lam, oe_result* r,
-                            double* q_out) {
+OE_API int oe_check_segment(void* hp, const double* qa, const double* qb, const double* lam, int64_t n_probe,
+                            oe_result* r, double* q_out) {
   auto* h = static_cast<oe::Handle*>(hp);
-  OE_TRY(h, h->engine->check_segment(qa, qb, lam, *r, q_out));
+  OE_TRY(h, h->engine->check_segment(qa, qb, lam, n_probe, *r, q_out));
 }
 
 OE_API int oe_last_free(void* hp, const double* qa, const double* qb, double tol, const double* lam, oe_result* r,
