@@ -1,3 +1,11 @@
-"""Benchmarks of the exact checker and planners (logic here; scripts/ and the CLI are thin wrappers)."""
+"""Benchmarks of the exact checker and planners: the paper's experiments (Tables 1–5, Fig. 5).
 
-__all__ = ["segments"]
+Logic lives here; ``ompl-exact bench`` and ``scripts/`` are thin wrappers. One module per idea:
+``segments`` (exact vs OMPL's discrete validator on one segment set), ``greedy_dist``
+(Table 1), ``bounds`` (Fig. 5), ``segments_tables`` (Tables 2 and 3), ``planners_table``
+(Table 4), ``smoothing`` (Table 5), ``experiments`` (registry and runner), ``executors`` (local
+processes or Dask), ``report`` (Markdown, CSV, PNG), ``paper`` (the paper's numbers).
+"""
+
+__all__ = ["segments", "greedy_dist", "bounds", "segments_tables", "planners_table", "smoothing",
+           "experiments", "executors", "report", "paper", "cli"]

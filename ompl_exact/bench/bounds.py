@@ -32,7 +32,7 @@ import pinocchio as pin
 
 from . import paper, report
 from .executors import item_rng
-from .experiments import Context, Experiment, records
+from .experiments import Experiment, records
 
 __all__ = ["EXPERIMENTS", "Bounds", "run_trial", "planar_length", "planar_weights", "CASES"]
 

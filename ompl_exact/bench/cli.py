@@ -45,7 +45,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenes", nargs="+", metavar="NAME", default=None,
                         help="scenes (default: the paper's scenes of the experiment; bounds: planar ur5 panda)")
     parser.add_argument("--n", type=int, default=None, metavar="N",
-                        help="items per scene (configurations, segments, runs; see 'list'); default: the paper's")
+                        help="items per scene (configurations, segments, runs; see 'list'); default: the paper's "
+                             "(with 'all' it applies to every experiment: usually leave it out)")
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="base random seed (default 0)")
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--workers", type=int, default=1, metavar="K",

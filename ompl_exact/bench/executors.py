@@ -28,6 +28,7 @@ import os
 import re
 import socket
 import sys
+import threading
 import time
 import traceback
 import zlib
@@ -226,6 +227,12 @@ class DaskExecutor(SerialExecutor):
             raise ExecutorUnavailableError(
                 f"cannot reach a Dask scheduler at {self.address!r} within {self.timeout:g} s "
                 f"({type(exc).__name__}; waited {time.monotonic() - t0:.1f} s)") from None
+        try:
+            self._client.wait_for_workers(1, timeout=self.timeout)
+        except (TimeoutError, OSError) as exc:
+            self._client.close()
+            raise ExecutorUnavailableError(
+                f"the Dask scheduler at {self.address!r} has no workers (waited {self.timeout:g} s)") from exc
         self.workers = max(1, len(self._client.scheduler_info().get("workers", {})))
 
     def map_unordered(self, fn: Callable, tasks: Sequence[Task]) -> Iterator[tuple[int, object]]:
@@ -262,32 +269,58 @@ def make_executor(workers: int | None = None, dask: str | None = None,
 
 # ---------------------------------------------------------------------------- running
 class Progress:
-    """A one-line progress indicator on stderr (at most ~2 updates per second)."""
+    """A one-line progress indicator on stderr: tasks done, elapsed time, estimate of the time left.
 
-    def __init__(self, label: str, total: int, enabled: bool = True, stream=None):
+    Redrawn on every completion (at most ~2 per second) and, while tasks run, every
+    ``heartbeat`` seconds from a background thread, so long single trials show the clock moving.
+    """
+
+    def __init__(self, label: str, total: int, enabled: bool = True, stream=None, heartbeat: float = 5.0):
         self.label, self.total, self.enabled = label, total, enabled
         self.stream = stream or sys.stderr
         self.t0 = time.perf_counter()
         self._last = 0.0
         self.done = 0
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._thread = None
+        if enabled and heartbeat > 0:
+            self._thread = threading.Thread(target=self._beat, args=(heartbeat,), daemon=True)
+            self._thread.start()
+
+    def _beat(self, every: float) -> None:
+        while not self._stop.wait(every):
+            self._draw(force=True)
 
     def update(self, done: int) -> None:
         self.done = done
+        self._draw(force=done >= self.total)
+        if done >= self.total:
+            self.close()
+
+    def close(self) -> None:
+        self._stop.set()
+
+    def _draw(self, force: bool) -> None:
         if not self.enabled:
             return
-        now = time.perf_counter()
-        if done < self.total and now - self._last < 0.5:
-            return
-        self._last = now
-        elapsed = now - self.t0
-        eta = "" if done == 0 or done >= self.total else f", ~{elapsed / done * (self.total - done):.0f} s left"
-        width = 24
-        filled = int(width * done / self.total) if self.total else width
-        bar = "#" * filled + "." * (width - filled)
-        self.stream.write(f"\r  {self.label} [{bar}] {done}/{self.total} tasks, {elapsed:.0f} s{eta}   ")
-        if done >= self.total:
-            self.stream.write("\n")
-        self.stream.flush()
+        with self._lock:
+            now = time.perf_counter()
+            done = self.done
+            if not force and now - self._last < 0.5:
+                return
+            if self._stop.is_set() and done < self.total:
+                return
+            self._last = now
+            elapsed = now - self.t0
+            eta = "" if done == 0 or done >= self.total else f", ~{elapsed / done * (self.total - done):.0f} s left"
+            width = 24
+            filled = int(width * done / self.total) if self.total else width
+            bar = "#" * filled + "." * (width - filled)
+            self.stream.write(f"\r  {self.label} [{bar}] {done}/{self.total} tasks, {elapsed:.0f} s{eta}   ")
+            if done >= self.total:
+                self.stream.write("\n")
+            self.stream.flush()
 
 
 def run_tasks(executor: SerialExecutor, tasks: Sequence[Task], label: str = "",
@@ -298,10 +331,13 @@ def run_tasks(executor: SerialExecutor, tasks: Sequence[Task], label: str = "",
     bar = Progress(label or (tasks[0].experiment if tasks else ""), len(tasks), progress)
     bar.update(0)
     done = 0
-    for i, res in executor.map_unordered(execute, tasks):
-        results[i] = res
-        done += 1
-        bar.update(done)
+    try:
+        for i, res in executor.map_unordered(execute, tasks):
+            results[i] = res
+            done += 1
+            bar.update(done)
+    finally:
+        bar.close()
     missing = [tasks[i].label for i, r in enumerate(results) if r is None]
     if missing:
         raise TrialError(f"{len(missing)} trials returned no result (first: {missing[0]})")

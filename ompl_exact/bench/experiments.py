@@ -139,7 +139,7 @@ class Experiment:
 def experiment(name: str) -> Experiment:
     """The :class:`Experiment` registered as ``name``."""
     if name not in EXPERIMENTS:
-        raise UnknownNameError("experiment", name, [*EXPERIMENTS, "all", "report"])
+        raise UnknownNameError("experiment", name, [*EXPERIMENTS, "all", "report", "list"])
     module = importlib.import_module(EXPERIMENTS[name])
     return module.EXPERIMENTS[name]
 
@@ -222,6 +222,7 @@ def run_experiment(name: str, *, scenes: Sequence[str] | None = None, n: int | N
     exp = experiment(name)
     if write:
         report.check_output_dir(ctx.out)
+        _check_matplotlib()
     executor = executor or SerialExecutor()
     t0 = time.perf_counter()
     phases: dict[str, list[dict]] = {}
@@ -250,6 +251,13 @@ def run_experiment(name: str, *, scenes: Sequence[str] | None = None, n: int | N
         files += exp.write(doc, ctx.out)
         doc["files"] = [str(f) for f in files]
     return doc
+
+
+def _check_matplotlib() -> None:
+    try:
+        import matplotlib  # noqa: F401, PLC0415
+    except ImportError:
+        raise InvalidArgumentError("the benchmark plots need matplotlib: pip install 'ompl-exact[bench]'") from None
 
 
 def render(path: Path | str) -> list[Path]:
@@ -299,6 +307,8 @@ def results_page(out: Path, docs: Sequence[dict], command: str) -> Path:
             text = md.read_text().strip()
             # demote the experiment's own title one level
             lines += ["#" + text if text.startswith("# ") else text, ""]
+        if (out / f"{doc['experiment']}.png").exists():
+            lines += [f"![{doc['experiment']}]({doc['experiment']}.png)", ""]
     path = out / "RESULTS.md"
     path.write_text("\n".join(lines) + "\n")
     return path

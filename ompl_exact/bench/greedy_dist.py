@@ -45,7 +45,7 @@ import pinocchio as pin
 from ..distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN, make_request
 from . import paper, report
 from .executors import item_rng
-from .experiments import Context, Experiment, load_scene, records
+from .experiments import Experiment, load_scene, records
 
 __all__ = ["EXPERIMENTS", "GreedyDist", "run_trial", "link_obstacle_pairs", "METHODS"]
 

@@ -48,7 +48,7 @@ import numpy as np
 from ..errors import InvalidArgumentError, UnknownNameError
 from . import paper, report
 from .executors import Task, item_seed
-from .experiments import Context, Experiment, load_scene, records
+from .experiments import Context, Experiment, load_scene
 
 __all__ = ["EXPERIMENTS", "PlannersTable", "run_trial", "CONFIGS", "merge_logs", "build_database", "split_log"]
 
@@ -96,6 +96,8 @@ def _child(spec: dict) -> dict:
     bench.addExperimentParameter("discrete_resolution", "REAL", repr(float(spec["setup_resolution"])))
     bench.addExperimentParameter("discrete_step_rad", "REAL", repr(float(spec["eps_rad"])))
     bench.addExperimentParameter("clearance", "REAL", repr(clearance))
+    backend = PathChecker(world, clearance, cache_size=0).backend      # what "exact" runs on here
+    bench.addExperimentParameter("exact_backend", "TEXT", backend)
     bench.addPlanner(planner)
     runs: list[dict] = []
     n = world.nq
@@ -130,7 +132,7 @@ def _child(spec: dict) -> dict:
     # Drop the references held by Python objects before the interpreter exits (clean nanobind exit).
     bench.setPostRunEvent(lambda p, r: None)
     del bench, planner, ss, si, obj
-    return {"runs": runs, "log": text, "seconds": elapsed}
+    return {"runs": runs, "log": text, "seconds": elapsed, "backend": backend}
 
 
 def _float(x) -> float | None:
@@ -184,7 +186,7 @@ def run_trial(task: Task) -> dict:
                                          "planner_seed": spec["planner_seed"]},
                      "timing": dict(run, crashed=False)})
     return {"records": recs, "attachments": {"log": result["log"], "error": None, "wall_s": wall,
-                                             "bench_s": result["seconds"]}}
+                                             "bench_s": result["seconds"], "backend": result.get("backend")}}
 
 
 # ---------------------------------------------------------------------------- logs and database
@@ -405,6 +407,8 @@ class PlannersTable(Experiment):
         lines += ["All configurations (\"really collision-free\": the returned path has no contact at the 10 µm "
                   "margin; \"certified\": it also keeps the clearance δ at the evaluated configurations):", "",
                   report.md_table(heads, rows), "",
+                  "- exact checker backend: " + (", ".join(sorted({str((r.get("attachments") or {}).get("backend"))
+                                                                   for r in doc["phases"]["main"]})) or "–") + ".",
                   f"- OMPL benchmark logs: {', '.join(p.name for p in logs) or '–'}; Planner Arena database: "
                   + ("`planners.db` (columns `exact_audit_certified`, `really_collision_free` added to `runs`)."
                      if logs else "–")]
@@ -428,9 +432,13 @@ class PlannersTable(Experiment):
         for k, sc in enumerate(names):
             ax1.bar(x + (k - (len(names) - 1) / 2) * w, [s[sc]["configs"].get(c, {}).get("mean_s") or np.nan
                                                         for c in configs], w, label=sc)
-            ax2.bar(x + (k - (len(names) - 1) / 2) * w,
-                    [(s[sc]["configs"][c]["collision_free"] / s[sc]["configs"][c]["solved"])
-                     if s[sc]["configs"].get(c, {}).get("solved") else np.nan for c in configs], w, label=sc)
+            frac = [(s[sc]["configs"][c]["collision_free"] / s[sc]["configs"][c]["solved"])
+                    if s[sc]["configs"].get(c, {}).get("solved") else np.nan for c in configs]
+            xs = x + (k - (len(names) - 1) / 2) * w
+            bars = ax2.bar(xs, frac, w, label=sc)
+            zero = [xx for xx, f in zip(xs, frac) if f == 0]           # paths returned, none collision-free
+            ax2.plot(zero, [0.02] * len(zero), "x", color=bars.patches[0].get_facecolor() if bars.patches else "r",
+                     markersize=8, markeredgewidth=2)
         for ax in (ax1, ax2):
             ax.set_xticks(x, configs, rotation=45, ha="right", fontsize=7)
             ax.legend(fontsize=7)
@@ -439,7 +447,7 @@ class PlannersTable(Experiment):
         ax1.set_title("(a) Table 4: time to first solution")
         ax2.set_ylim(0, 1.05)
         ax2.set_ylabel("fraction of returned paths")
-        ax2.set_title("(b) returned paths really collision-free")
+        ax2.set_title("(b) returned paths really collision-free (x: none of them)")
         return report.save_png(fig, path)
 
     def headline(self, doc: dict) -> list[str]:

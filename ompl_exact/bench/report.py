@@ -195,8 +195,18 @@ def environment() -> dict:
         "python": sys.version.split()[0],
         "versions": {d: _version(d) for d in ("ompl-exact", "ompl", "pin", "coal", "numpy", "dask", "distributed",
                                               "matplotlib")},
-        "command": " ".join([Path(sys.argv[0]).name, *sys.argv[1:]]) if sys.argv else "",
+        "command": _command_line(),
     }
+
+
+def _command_line() -> str:
+    """The command as a user would type it (``ompl-exact bench ...`` also for ``python -m``)."""
+    if not sys.argv:
+        return ""
+    prog = Path(sys.argv[0]).name
+    if prog in ("ompl-exact", "cli.py", "__main__.py") and "bench" in sys.argv[1:2]:
+        prog = "ompl-exact"
+    return " ".join([prog, *sys.argv[1:]])
 
 
 def check_output_dir(out: Path | str) -> Path:

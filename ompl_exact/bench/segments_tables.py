@@ -234,7 +234,8 @@ def _trial_colliding(task: Task) -> list[dict]:
     sc = _scene(task.scene, p)
     segs, tries, dists = _colliding_items(task, sc)
     S = _set(segs)
-    exact = seglib.time_exact(sc.world, S, 0.0, float(p["break_distance"]), progress=False)
+    exact = seglib.time_exact(sc.world, S, 0.0, float(p["break_distance"]), progress=False, backend=p["backend"])
+    ref = _python_reference(sc, S, 0.0, p, exact)
     disc = seglib.time_discrete(sc.world, S, float(p["default_resolution"]), progress=False)
     bis = DiscretePathChecker(sc.world, 0.0, cache_size=0)
     out = []
@@ -253,8 +254,19 @@ def _trial_colliding(task: Task) -> list[dict]:
             "bisection_found": found, "bisection_checks": checks,
             "discrete_default_missed": bool(disc["free"][k])},
             "timing": {"exact_s": float(exact["times"][k]), "bisection_s": t_bis,
-                       "discrete_default_s": float(disc["times"][k])}})
+                       "discrete_default_s": float(disc["times"][k]), "backend": exact["backend"],
+                       "exact_python_s": None if ref is None else float(ref["times"][k])}})
     return out
+
+
+def _python_reference(sc: _Scene, S, clearance: float, p, primary: dict) -> dict | None:
+    """The Python backend's timing on the same segments when the primary backend is another one."""
+    if not p["python_reference"] or primary.get("backend") == "python":
+        return None
+    ref = seglib.time_exact(sc.world, S, clearance, float(p["break_distance"]), progress=False, backend="python")
+    if not np.array_equal(ref["free"], primary["free"]):
+        raise AssertionError("the Python and the compiled backend disagree on a segment")
+    return ref
 
 
 def _trial_ladder(task: Task) -> list[dict]:
@@ -285,8 +297,9 @@ def _trial_timing(task: Task) -> list[dict]:
     SA, SB = _set(A), _set(B)
     eps = float(p["needed"][task.scene]["eps"])
     default = float(p["default_resolution"])
-    ea = seglib.time_exact(sc.world, SA, c1, bd, progress=False)
-    eb = seglib.time_exact(sc.world, SB, c2, bd, progress=False)
+    ea = seglib.time_exact(sc.world, SA, c1, bd, progress=False, backend=p["backend"])
+    eb = seglib.time_exact(sc.world, SB, c2, bd, progress=False, backend=p["backend"])
+    ra, rb = _python_reference(sc, SA, c1, p, ea), _python_reference(sc, SB, c2, p, eb)
     dn = seglib.time_discrete(sc.world, SA, eps, progress=False)
     dd = seglib.time_discrete(sc.world, SA, default, progress=False)
     return [{"item": i, "data": {
@@ -295,7 +308,9 @@ def _trial_timing(task: Task) -> list[dict]:
         "discrete_free": [bool(dn["free"][k]), bool(dd["free"][k])],
         "length": [float(np.linalg.norm(A[k][1] - A[k][0])), float(np.linalg.norm(B[k][1] - B[k][0]))]},
         "timing": {"exact_s": [float(ea["times"][k]), float(eb["times"][k])],
-                   "discrete_needed_s": float(dn["times"][k]), "discrete_default_s": float(dd["times"][k])}}
+                   "discrete_needed_s": float(dn["times"][k]), "discrete_default_s": float(dd["times"][k]),
+                   "backend": ea["backend"],
+                   "exact_python_s": None if ra is None else [float(ra["times"][k]), float(rb["times"][k])]}}
         for k, i in enumerate(range(*task.items))]
 
 
@@ -315,6 +330,11 @@ def _ms(xs) -> float | None:
 def _median_ms(xs) -> float | None:
     xs = [x for x in xs if x is not None]
     return 1e3 * float(np.median(xs)) if xs else None
+
+
+def _backend(timings: list[dict]) -> str:
+    names = sorted({x.get("backend") or "?" for x in timings})
+    return "/".join(names) if names else "?"
 
 
 def _extent(world) -> float:
@@ -341,6 +361,10 @@ class _SegmentsBase(Experiment):
         r = p.get("default_resolution")
         if not (isinstance(r, (int, float)) and 0 < r <= 1):
             raise InvalidArgumentError(f"default_resolution must be in (0, 1], got {r!r}")
+        if p.get("backend") not in ("auto", "python", "native"):
+            raise InvalidArgumentError(f"backend must be auto, python or native, got {p.get('backend')!r}")
+        if not isinstance(p.get("python_reference"), bool):
+            raise InvalidArgumentError(f"python_reference must be true or false, got {p.get('python_reference')!r}")
         if p.get("bounds") not in BOUNDS:
             raise InvalidArgumentError(f"bounds must be one of {', '.join(BOUNDS)}, got {p.get('bounds')!r}")
 
@@ -355,8 +379,10 @@ class CollidingSegments(_SegmentsBase):
             out[scene] = {
                 "paper": load_scene(scene).paper,
                 "segments": len(recs),
+                "backend": _backend(t),
                 "exact_ms": _ms([x["exact_s"] for x in t]),
                 "exact_median_ms": _median_ms([x["exact_s"] for x in t]),
+                "exact_python_ms": _ms([x.get("exact_python_s") for x in t]),
                 "bisection_ms": _ms([x["bisection_s"] for x, y in zip(t, d) if y["bisection_found"]]),
                 "bisection_median_ms": _median_ms([x["bisection_s"] for x, y in zip(t, d) if y["bisection_found"]]),
                 "discrete_default_ms": _ms([x["discrete_default_s"] for x in t]),
@@ -377,7 +403,7 @@ class CollidingSegments(_SegmentsBase):
         for scene, r in s.items():
             pr = paper.row(paper.TABLE2, r["paper"])
             rows.append([f"{scene} ({r['paper']})", str(r["segments"]), r["bisection_ms"], r["exact_ms"],
-                         report.ratio(r["exact_ms"], r["bisection_ms"]),
+                         r["exact_python_ms"], report.ratio(r["exact_ms"], r["bisection_ms"]),
                          pr["simple"] if pr else None, pr["new"] if pr else None,
                          report.ratio(pr["new"], pr["simple"]) if pr else None,
                          r["discrete_default_ms"], f"{r['discrete_default_missed']}/{r['segments']}",
@@ -386,9 +412,12 @@ class CollidingSegments(_SegmentsBase):
                  f"{doc['n']} random colliding segments with free endpoints (≥ 1 cm) per scene, seed {doc['seed']}. "
                  "Mean ms per segment. Simple = static checks in bisection order until the collision is found "
                  "(ε = 0); new = exact checker with δ = 0 (10 µm margin).", "",
-                 report.md_table(["scene (paper)", "segments", "simple ε=0 ms", "new δ=0 ms", "new/simple",
+                 report.md_table(["scene (paper)", "segments", "simple ε=0 ms", "new δ=0 ms", "new (Python) ms",
+                                  "new/simple",
                                   "paper simple", "paper new", "paper new/simple",
                                   f"OMPL discrete ε={res:g} ms", f"its misses", "new/discrete"], rows), "",
+                 f"- exact checker backend: {', '.join(sorted({r['backend'] for r in s.values()}))}; \"new (Python)\" "
+                 "is the Python reference backend on the same segments (same verdicts, checked).",
                  "- every segment's collision was found by both checkers: "
                  + ", ".join(f"{sc}: exact {r['exact_found']}/{r['segments']}, simple {r['bisection_found']}/{r['segments']}"
                              for sc, r in s.items()) + ".",
@@ -477,8 +506,10 @@ class FreeSegments(_SegmentsBase):
             ms_needed = _ms([x["discrete_needed_s"] for x in t])
             ms_default = _ms([x["discrete_default_s"] for x in t])
             e1, e2 = _ms([x["exact_s"][0] for x in t]), _ms([x["exact_s"][1] for x in t])
+            py = [x.get("exact_python_s") for x in t]
             out[scene] = {
-                "paper": load_scene(scene).paper, "segments": len(recs),
+                "paper": load_scene(scene).paper, "segments": len(recs), "backend": _backend(t),
+                "exact_python_ms": [_ms([x[0] for x in py if x]), _ms([x[1] for x in py if x])],
                 "eps_needed": nd["eps"], "eps_found": nd["found"], "eps_needed_rad": nd["eps"] * _extent(world),
                 "ladder_misses": dict(zip([f"{e:g}" for e in ladder], nd["misses"])),
                 "ladder_segments": nd["segments"],
@@ -504,6 +535,7 @@ class FreeSegments(_SegmentsBase):
             eps = f"{r['eps_needed']:g}" + ("" if r["eps_found"] else " (all miss)")
             rows.append([f"{scene} ({r['paper']})", eps, f"{r['eps_needed_rad']:.3g}", r["discrete_needed_ms"],
                          r["exact_1_ms"], r["speedup_1"], r["exact_2_ms"], r["speedup_2"],
+                         r["exact_python_ms"][0], r["exact_python_ms"][1],
                          f"{pr['eps']:g}" if pr else "–", pr["simple"] if pr else None,
                          pr["new_1e-3"] if pr else None, report.ratio(pr["simple"], pr["new_1e-3"]) if pr else None,
                          pr["new_1e-2"] if pr else None, report.ratio(pr["simple"], pr["new_1e-2"]) if pr else None])
@@ -517,11 +549,14 @@ class FreeSegments(_SegmentsBase):
                  f"of the ladder that misses no collision on the {doc['n']} colliding segments of Table 2 "
                  "(same seed). ε as OMPL's fraction of the maximum extent, and in rad.", "",
                  report.md_table(["scene (paper)", "needed ε", "ε [rad]", "discrete ms", f"new δ={c1:g} ms",
-                                  "speed-up", f"new δ={c2:g} ms", "speed-up", "paper ε", "paper simple",
+                                  "speed-up", f"new δ={c2:g} ms", "speed-up", f"Python δ={c1:g} ms",
+                                  f"Python δ={c2:g} ms", "paper ε", "paper simple",
                                   "paper new 1e-3", "paper speed-up", "paper new 1e-2", "paper speed-up"], rows), "",
                  "Misses of each ladder resolution on the colliding set (a miss = the discrete validator accepts a "
                  "segment the ground truth proves colliding):", "",
                  report.md_table(["scene", "colliding segments", *[f"ε={e:g}" for e in lad]], miss_rows), "",
+                 f"- exact checker backend: {', '.join(sorted({r['backend'] for r in s.values()}))}; \"Python\" "
+                 "columns: the Python reference backend on the same segments (same verdicts, checked).",
                  f"- OMPL default ε={res:g} on the δ={c1:g} set: " + ", ".join(
                      f"{sc} {report.fmt(r['discrete_default_ms'])} ms" for sc, r in s.items()) + ".",
                  "- the exact checker proved every segment of both sets free again when timed: "
@@ -574,7 +609,8 @@ class FreeSegments(_SegmentsBase):
             for sc, r in s.items())]
 
 
-_COMMON = {"break_distance": DEFAULT_BREAK_DISTANCE, "default_resolution": 0.01, "bounds": "joint-limits"}
+_COMMON = {"break_distance": DEFAULT_BREAK_DISTANCE, "default_resolution": 0.01, "bounds": "joint-limits",
+           "backend": "auto", "python_reference": True}
 
 EXPERIMENTS = {
     "colliding-segments": CollidingSegments(
