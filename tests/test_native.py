@@ -26,6 +26,7 @@ from conftest import free_configurations, rot, tube_mesh
 from ompl_exact import native
 from ompl_exact.checker import CheckerConfig, _Engine
 from oracle import Oracle
+from test_path import _paths
 
 REQUIRE = os.environ.get("OMPL_EXACT_REQUIRE_NATIVE") == "1"
 
@@ -289,18 +290,6 @@ def test_exact_against_oracle(request, native_ok):
 
 
 # ------------------------------------------------------------------ paths
-def _paths(world, rng, n_paths, n_vertices):
-    qs = free_configurations(world, n_paths * n_vertices, rng)
-    paths = []
-    for p in range(n_paths):
-        base = qs[p * n_vertices]
-        path = [base]
-        for i in range(1, n_vertices):  # short hops so that many paths are free
-            step = 0.3 * (qs[p * n_vertices + i] - base)
-            q = np.clip(path[-1] + step * rng.uniform(0.2, 1.0), world.lower, world.upper)
-            path.append(q if world.is_valid(q) else qs[p * n_vertices + i])
-        paths.append(path)
-    return paths
 
 
 @pytest.mark.parametrize("cache_size, probe_depth", [(0, 4), (3, 4), (256, 0), (256, 4)])

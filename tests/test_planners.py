@@ -3,8 +3,8 @@ smoother and the random walk — on real OMPL / Pinocchio / coal objects (UR5 am
 1 mm wires, a UR5 behind a thin wall with a window, small linkages), no mocks.
 
 Every path A-SBL returns is judged twice: by :func:`planners.audit` (fresh exact checker) and by
-:class:`DenseOracle`, which shares nothing with the checker but the world's geometry (its own crude
-motion bound and coal's exact distance query).
+:class:`DenseOracle` (the shared tests/oracle.py), which shares nothing with the checker but the
+world's geometry (its own crude motion bound and coal's exact distance query).
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from ompl import base as ob
 from ompl import util as ou
 
 import ompl_exact as oe
+from oracle import Oracle
 import planners
 from ompl_exact.discrete import DiscretePathChecker
 from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
@@ -130,68 +131,15 @@ def path_of(ss, n: int) -> list[np.ndarray]:
 
 # ----------------------------------------------------------------------------- oracle
 class DenseOracle:
-    """Collision oracle independent of the checker: exact coal distances at dense samples.
-
-    Motion bound (crude, our own): a point of body b moves at most ``Σ_k |Δq_k| r_{b,k}`` along a
-    segment, where ``r_{b,k}`` is the sum of the joint offsets from joint k down to b's joint plus
-    the distance from that joint to the farthest point of b's bounding sphere (no axis projections,
-    no common-ancestor savings; revolute joints only). For each pair, samples are spaced by
-    ``max(d, floor) / rate``: no point moves more than the pair's current distance (so nothing is
-    skipped where the bodies are far) and never more than ``floor`` = a quarter of the thinnest
-    obstacle near contact. A sample at exact distance <= 0 is a collision.
-    """
+    """The shared independent oracle (tests/oracle.py) with dense sampling near contact spaced by
+    a quarter of the thinnest obstacle."""
 
     def __init__(self, world, thinnest: float):
-        self.world = world
-        self.model = world.model
-        self.gm = world.collision_model
-        self.data = self.model.createData()
-        self.gdata = pin.GeometryData(self.gm)
-        self.pairs = world.pair_indices
+        self.oracle = Oracle(world)
         self.floor = thinnest / 4
-        nq = self.model.nq
-        self.weights = np.zeros((len(self.gm.geometryObjects), nq))
-        for g, go in enumerate(self.gm.geometryObjects):
-            geo = go.geometry
-            geo.computeLocalAABB()
-            reach = float(np.linalg.norm(go.placement.translation) + np.linalg.norm(geo.aabb_center)
-                          + geo.aabb_radius)
-            j = int(go.parentJoint)
-            while j != 0:
-                assert self.model.joints[j].shortname().startswith("JointModelR"), "revolute joints only"
-                self.weights[g, self.model.joints[j].idx_q] = reach
-                reach += float(np.linalg.norm(self.model.jointPlacements[j].translation))
-                j = self.model.parents[j]
-        self.req, self.res = coal.DistanceRequest(), coal.DistanceResult()
-        self.samples = 0
-
-    def _distance(self, k: int, q: np.ndarray) -> float:
-        pin.forwardKinematics(self.model, self.data, q)
-        pin.updateGeometryPlacements(self.model, self.data, self.gm, self.gdata)
-        i, j = self.pairs[k]
-        self.res.clear()
-        coal.distance(self.gm.geometryObjects[i].geometry, coal.Transform3s(self.gdata.oMg[i]),
-                      self.gm.geometryObjects[j].geometry, coal.Transform3s(self.gdata.oMg[j]), self.req, self.res)
-        self.samples += 1
-        return float(self.res.min_distance)
-
-    def segment_collides(self, qa, qb) -> bool:
-        qa, qb = np.asarray(qa, float), np.asarray(qb, float)
-        dq = np.abs(qb - qa)
-        for k, (i, j) in enumerate(self.pairs):
-            rate = float((self.weights[i] + self.weights[j]) @ dq)
-            t = 0.0
-            while True:
-                d = self._distance(k, qa + min(t, 1.0) * (qb - qa))
-                if d <= 0.0:
-                    return True
-                if t >= 1.0 or rate == 0.0:
-                    break
-                t = min(1.0, t + max(d, self.floor) / rate)
-        return False
 
     def path_collides(self, path) -> bool:
-        return any(self.segment_collides(a, b) for a, b in zip(path[:-1], path[1:]))
+        return any(self.oracle.check(a, b, floor=self.floor).collides for a, b in zip(path[:-1], path[1:]))
 
 
 @pytest.fixture(scope="module")
