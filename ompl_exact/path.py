@@ -151,17 +151,18 @@ class PathChecker:
 
         # Cached segments first: a known collision ends the check at once.
         segs: list[_Segment | None] = [None] * n_seg
-        flipped = [False] * n_seg
+        keys = [self._cache_key(qs[i], qs[i + 1]) for i in range(n_seg)]
+        flipped = [flip for _, flip in keys]
         reused = 0
         for i in range(n_seg):
-            key, flip = self._cache_key(qs[i], qs[i + 1])
+            key, flip = keys[i]
             seg = self._segments.get(key)
             if seg is None:
                 continue
             self._segments.move_to_end(key)
             self.cache_hits += 1
             reused += 1
-            segs[i], flipped[i] = seg, flip
+            segs[i] = seg
             if seg.status is False:
                 return self._collision(i, seg, flip, status, start, reused, segs)
             if seg.status is True:
@@ -171,8 +172,7 @@ class PathChecker:
         first_of: dict[tuple[bytes, bytes], int] = {}
         alias = list(range(n_seg))
         for i in range(n_seg):
-            key = self._cache_key(qs[i], qs[i + 1])[0]
-            alias[i] = first_of.setdefault(key, i)
+            alias[i] = first_of.setdefault(keys[i][0], i)
         fresh = [i for i in range(n_seg) if segs[i] is None and alias[i] == i]
 
         # Probes on new segments: level by level, longest segments first (the most likely to
@@ -205,11 +205,10 @@ class PathChecker:
                     status[i] = False
                     return PathResult(False, i, t, qs[j].copy(), eng.pair_names[v.hit],
                                       eng.kernel.margins[v.hit], tuple(status), eng.stats_since(start, 0), reused)
-            segs[i], flipped[i] = self._new_segment(qs[i], qs[i + 1], verts[i], verts[i + 1], probed[i])
+            segs[i] = self._new_segment(qs[i], qs[i + 1], verts[i], verts[i + 1], probed[i])
         for i in range(n_seg):
             if segs[i] is None:  # a repeat of a new segment: share its state
                 segs[i] = segs[alias[i]]
-                flipped[i] = self._cache_key(qs[i], qs[i + 1])[1]
             if segs[i].status is True:
                 status[i] = True
 
@@ -295,7 +294,8 @@ class PathChecker:
         flip = kb < ka
         return ((kb, ka) if flip else (ka, kb)), flip
 
-    def _new_segment(self, qa, qb, va: _Vertex, vb: _Vertex, probed: dict) -> tuple[_Segment, bool]:
+    def _new_segment(self, qa, qb, va: _Vertex, vb: _Vertex, probed: dict) -> _Segment:
+        """A fresh segment state, stored in canonical orientation (see :meth:`_cache_key`)."""
         key, flip = self._cache_key(qa, qb)
         if flip:
             qa, qb, va, vb = qb, qa, vb, va
@@ -303,4 +303,4 @@ class PathChecker:
         seg = _Segment(self._engine, qa, qb, va.point, vb.point, probed)
         seg.start(self._engine, va.etas, vb.etas)
         self._store(key, seg)
-        return seg, flip
+        return seg

@@ -6,6 +6,8 @@ from __future__ import annotations
 import math
 
 import coal
+import functools
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -28,28 +30,37 @@ def slider_world(obstacle, placement, body=None):
 
 
 # ------------------------------------------------------------------ the certificate's two cases
-def test_covered_without_bisection():
+
+
+@pytest.fixture(params=["python", "auto"])
+def SC(request):
+    """The checker class bound to a backend: every test runs on the Python reference and on the
+    default backend (compiled when it builds here)."""
+    return functools.partial(oe.SegmentChecker, backend=request.param)
+
+
+def test_covered_without_bisection(SC):
     w = slider_world(coal.Box(0.1, 0.1, 0.1), [0.0, 0.5, 0.0])  # 0.44 m beside the path
-    r = oe.SegmentChecker(w, 1e-3, probe_depth=0).check([-0.2], [0.2])
+    r = SC(w, 1e-3, probe_depth=0).check([-0.2], [0.2])
     assert r.free
     assert r.stats.points == 2 and r.stats.pair_queries == 2 and r.stats.max_depth == 0
     assert r.clearance_bound > 0.2  # (η_a + η_b − λ)/2 with η ≈ 0.44 m, λ = 0.4 m
     # With the default probes: 15 static tests first (t = 1/2, 1/4, 3/4, 1/8, ...), same verdict.
-    r = oe.SegmentChecker(w, 1e-3).check([-0.2], [0.2])
+    r = SC(w, 1e-3).check([-0.2], [0.2])
     assert r.free and r.stats.probes == 15 and r.stats.pair_queries == 2
 
 
-def test_bisection_needed_then_free():
+def test_bisection_needed_then_free(SC):
     w = slider_world(coal.Box(0.1, 0.1, 0.1), [0.0, 0.08, 0.0])  # 2 cm gap at the closest
-    r = oe.SegmentChecker(w, 1e-3, probe_depth=0).check([-0.8], [0.8])
+    r = SC(w, 1e-3, probe_depth=0).check([-0.8], [0.8])
     assert r.free
     assert r.stats.max_depth >= 3 and r.stats.points > 3
     assert 0 < r.clearance_bound <= 0.02
 
 
-def test_collision_witness_and_stop_at_first():
+def test_collision_witness_and_stop_at_first(SC):
     w = slider_world(coal.Box(0.002, 0.3, 0.3), [0.3, 0.0, 0.0])  # a 2 mm plate across the path
-    r = oe.SegmentChecker(w, 1e-3, probe_depth=0).check([-0.9], [0.9])
+    r = SC(w, 1e-3, probe_depth=0).check([-0.9], [0.9])
     assert not r.free
     assert r.pair == ("ball", "obstacle")
     assert 0 < r.t < 1 and r.distance_bound == pytest.approx(1e-3)
@@ -68,13 +79,13 @@ def pass_by_world(gap):
     return slider_world(coal.Sphere(1e-4), [0.0, 2e-4 + gap, 0.0], body=coal.Sphere(1e-4))
 
 
-def test_pseudo_collision_vs_strict_clearance():
+def test_pseudo_collision_vs_strict_clearance(SC):
     # Closest approach 0.5 mm, at a non-dyadic point of the segment.
     w = pass_by_world(5e-4)
     qa, qb = [-0.3], [0.275]
-    pseudo = oe.SegmentChecker(w, 1e-3).check(qa, qb)
-    strict = oe.SegmentChecker(w, 1e-3, strict=True).check(qa, qb)
-    strict_small = oe.SegmentChecker(w, 3e-4, strict=True).check(qa, qb)
+    pseudo = SC(w, 1e-3).check(qa, qb)
+    strict = SC(w, 1e-3, strict=True).check(qa, qb)
+    strict_small = SC(w, 3e-4, strict=True).check(qa, qb)
     # §3.1: δ only tests the evaluated configurations; the segment is collision-free.
     assert pseudo.free
     # §5, eq. 3: δ must hold along the whole segment, and it does not (0.5 mm < 1 mm).
@@ -87,21 +98,21 @@ def test_pseudo_collision_vs_strict_clearance():
     assert min(w.distance([x]).distance for x in xs[::20]) > 3e-4
 
 
-def test_pseudo_collision_at_an_evaluated_point():
+def test_pseudo_collision_at_an_evaluated_point(SC):
     w = pass_by_world(5e-4)
     for depth in (0, 4):  # found by the bisection, or by the first probe
-        r = oe.SegmentChecker(w, 1e-3, probe_depth=depth).check([-0.5], [0.5])  # closest approach at t = 1/2
+        r = SC(w, 1e-3, probe_depth=depth).check([-0.5], [0.5])  # closest approach at t = 1/2
         assert not r.free and r.t == 0.5 and w.distance(r.q).distance < 1e-3
         assert r.stats.probes == (1 if depth else 0)
 
 
-def test_per_pair_clearance_override():
+def test_per_pair_clearance_override(SC):
     w = pass_by_world(5e-4)
     qa, qb = [-0.3], [0.275]
-    loose = oe.SegmentChecker(w, 1e-3, strict=True, pair_clearance={("obstacle", "ball"): 2e-4})
+    loose = SC(w, 1e-3, strict=True, pair_clearance={("obstacle", "ball"): 2e-4})
     assert loose.check(qa, qb).free
     with pytest.raises(oe.UnknownNameError, match="collision pair"):
-        oe.SegmentChecker(w, pair_clearance={("ball", "nothing"): 1e-3})
+        SC(w, pair_clearance={("ball", "nothing"): 1e-3})
 
 
 # ------------------------------------------------------------------ exactness vs the oracle
@@ -149,11 +160,11 @@ def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
     assert counts["free"] > 200 and counts["collision"] > 60, counts
 
 
-def test_collisions_the_checker_must_find(ur5_thin):
+def test_collisions_the_checker_must_find(SC, ur5_thin):
     """Segments the oracle shows colliding are never called free (long segments sweeping the wires)."""
     rng = np.random.default_rng(99)
     oracle = Oracle(ur5_thin)
-    chk = oe.SegmentChecker(ur5_thin, 1e-3)
+    chk = SC(ur5_thin, 1e-3)
     found = 0
     qs = free_configurations(ur5_thin, 120, rng)
     for i in range(60):
@@ -166,9 +177,9 @@ def test_collisions_the_checker_must_find(ur5_thin):
 
 
 # ------------------------------------------------------------------ last_free
-def test_last_free(ur5_thin):
+def test_last_free(SC, ur5_thin):
     rng = np.random.default_rng(4)
-    chk = oe.SegmentChecker(ur5_thin, 1e-3)
+    chk = SC(ur5_thin, 1e-3)
     oracle = Oracle(ur5_thin)
     qs = free_configurations(ur5_thin, 80, rng)
     seen = 0
@@ -193,10 +204,10 @@ def test_last_free(ur5_thin):
 
 
 # ------------------------------------------------------------------ determinism and bad input
-def test_determinism(panda_thin):
+def test_determinism(SC, panda_thin):
     rng = np.random.default_rng(8)
     qs = free_configurations(panda_thin, 60, rng)
-    a, b = oe.SegmentChecker(panda_thin, 1e-3), oe.SegmentChecker(panda_thin, 1e-3)
+    a, b = SC(panda_thin, 1e-3), SC(panda_thin, 1e-3)
     for i in range(30):
         ra = a.check(qs[2 * i], qs[2 * i + 1])
         rb = b.check(qs[2 * i], qs[2 * i + 1])
@@ -212,13 +223,13 @@ def test_determinism(panda_thin):
     ({"break_distance": -1.0}, "break_distance"),
     ({"strict": "yes"}, "strict"),
 ])
-def test_bad_settings(kwargs, match):
+def test_bad_settings(SC, kwargs, match):
     w = slider_world(coal.Sphere(0.1), [0.5, 0.5, 0])
     with pytest.raises(oe.InvalidArgumentError, match=match):
-        oe.SegmentChecker(w, **kwargs)
+        SC(w, **kwargs)
 
 
-def test_bad_last_free_tolerance():
+def test_bad_last_free_tolerance(SC):
     w = slider_world(coal.Sphere(0.1), [0.5, 0.5, 0])
     with pytest.raises(oe.InvalidArgumentError, match="tolerance"):
-        oe.SegmentChecker(w).last_free([0.0], [0.1], tolerance=0)
+        SC(w).last_free([0.0], [0.1], tolerance=0)

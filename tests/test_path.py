@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -23,10 +25,19 @@ def _paths(world, rng, n_paths, n_vertices):
     return paths
 
 
-def test_path_checker_agrees_with_segment_checks(ur5_thin):
+
+
+@pytest.fixture(params=["python", "auto"])
+def PC(request):
+    """The checker class bound to a backend: every test runs on the Python reference and on the
+    default backend (compiled when it builds here)."""
+    return functools.partial(oe.PathChecker, backend=request.param)
+
+
+def test_path_checker_agrees_with_segment_checks(PC, ur5_thin):
     rng = np.random.default_rng(12)
     seg = oe.SegmentChecker(ur5_thin, 1e-3)
-    path_checker = oe.PathChecker(ur5_thin, 1e-3, cache_size=0)
+    path_checker = PC(ur5_thin, 1e-3, cache_size=0)
     n_free = n_col = 0
     for path in _paths(ur5_thin, rng, 60, 5):
         verdicts = [seg.check(a, b).free for a, b in zip(path[:-1], path[1:])]
@@ -47,16 +58,16 @@ def test_path_checker_agrees_with_segment_checks(ur5_thin):
     assert n_free > 5 and n_col > 5
 
 
-def test_cache_reuse_reduces_queries_on_repeated_segment(ur5_thin):
+def test_cache_reuse_reduces_queries_on_repeated_segment(PC, ur5_thin):
     rng = np.random.default_rng(1)
     qs = free_configurations(ur5_thin, 40, rng)
-    chk = oe.PathChecker(ur5_thin, 1e-3, cache_size=64)
+    chk = PC(ur5_thin, 1e-3, cache_size=64)
     # A path whose first segment is long and free-ish, second colliding: the first is left
     # undecided (or decided) and a later path sharing it resumes instead of restarting.
     done = False
     for i in range(0, 38, 2):
         a, b = qs[i], qs[i + 1]
-        cold = oe.PathChecker(ur5_thin, 1e-3, cache_size=0).check([a, b])
+        cold = PC(ur5_thin, 1e-3, cache_size=0).check([a, b])
         first = chk.check([a, b])
         again = chk.check([a, b])
         reverse = chk.check([b, a])
@@ -70,30 +81,30 @@ def test_cache_reuse_reduces_queries_on_repeated_segment(ur5_thin):
     assert done
 
 
-def test_undecided_segments_resume(ur5_thin):
+def test_undecided_segments_resume(PC, ur5_thin):
     """A colliding path leaves other segments undecided; checking one of them later costs less
     than from scratch, and the verdict is the same."""
     rng = np.random.default_rng(21)
     resumed = 0
     for path in _paths(ur5_thin, rng, 60, 4):
         # Without probes every segment gets a queue before the first collision is found.
-        chk = oe.PathChecker(ur5_thin, 1e-3, probe_depth=0)
+        chk = PC(ur5_thin, 1e-3, probe_depth=0)
         r = chk.check(path)
         if r.free or None not in r.segment_status or not 0 < r.t < 1:
             continue  # (a vertex closer than δ is a pseudo-collision found before any queue)
         i = r.segment_status.index(None)
         later = chk.check([path[i], path[i + 1]])
-        fresh = oe.PathChecker(ur5_thin, 1e-3, cache_size=0, probe_depth=0).check([path[i], path[i + 1]])
+        fresh = PC(ur5_thin, 1e-3, cache_size=0, probe_depth=0).check([path[i], path[i + 1]])
         assert later.free == fresh.free
         assert later.reused == 1 and later.stats.pair_queries < fresh.stats.pair_queries
         resumed += 1
     assert resumed >= 3
 
 
-def test_single_configuration_and_vertex_collision(ur5_thin):
+def test_single_configuration_and_vertex_collision(PC, ur5_thin):
     rng = np.random.default_rng(3)
     q = free_configurations(ur5_thin, 1, rng)[0]
-    chk = oe.PathChecker(ur5_thin)
+    chk = PC(ur5_thin)
     assert chk.check([q]).free
     bad = None
     while bad is None:
@@ -102,44 +113,44 @@ def test_single_configuration_and_vertex_collision(ur5_thin):
             bad = c
     r = chk.check([q, q, bad])
     assert not r.free and r.segment == 1 and r.t > 0  # a probe or the vertex itself
-    r = oe.PathChecker(ur5_thin, probe_depth=0).check([q, q, bad])
+    r = PC(ur5_thin, probe_depth=0).check([q, q, bad])
     assert not r.free and r.segment == 1 and r.t == 1.0
     assert not chk.check([bad]).free
 
 
-def test_bad_paths(ur5_thin):
-    chk = oe.PathChecker(ur5_thin)
+def test_bad_paths(PC, ur5_thin):
+    chk = PC(ur5_thin)
     with pytest.raises(oe.EmptyPathError):
         chk.check([])
     with pytest.raises(oe.InvalidConfigurationError, match=r"path\[1\]"):
         chk.check([np.zeros(6), np.full(6, np.nan)])
     with pytest.raises(oe.InvalidArgumentError, match="cache_size"):
-        oe.PathChecker(ur5_thin, cache_size=-1)
+        PC(ur5_thin, cache_size=-1)
 
 
-def test_deterministic_statistics(panda_thin):
+def test_deterministic_statistics(PC, panda_thin):
     rng = np.random.default_rng(5)
     paths = _paths(panda_thin, rng, 10, 4)
-    a = [oe.PathChecker(panda_thin).check(p) for p in paths]
-    b = [oe.PathChecker(panda_thin).check(p) for p in paths]
+    a = [PC(panda_thin).check(p) for p in paths]
+    b = [PC(panda_thin).check(p) for p in paths]
     for x, y in zip(a, b):
         assert (x.free, x.segment, x.t, x.pair, x.segment_status, x.stats) == \
                (y.free, y.segment, y.t, y.pair, y.segment_status, y.stats)
 
 
-def test_repeated_segment_in_one_path_shares_its_state(ur5_thin):
+def test_repeated_segment_in_one_path_shares_its_state(PC, ur5_thin):
     """Regression: a cached undecided segment appearing twice in one path (a -> b -> a)."""
     rng = np.random.default_rng(21)
     checked = 0
     for path in _paths(ur5_thin, rng, 40, 4):
-        chk = oe.PathChecker(ur5_thin, 1e-3, probe_depth=0)
+        chk = PC(ur5_thin, 1e-3, probe_depth=0)
         r = chk.check(path)
         if r.free or None not in r.segment_status:
             continue
         i = r.segment_status.index(None)
         a, b = path[i], path[i + 1]
         again = chk.check([a, b, a, b])
-        cold = oe.PathChecker(ur5_thin, 1e-3, probe_depth=0, cache_size=0).check([a, b])
+        cold = PC(ur5_thin, 1e-3, probe_depth=0, cache_size=0).check([a, b])
         assert again.free == cold.free
         assert len(set(again.segment_status)) == 1  # every copy has the same verdict
         checked += 1
