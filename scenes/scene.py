@@ -267,19 +267,13 @@ class Scene:
         ``validator`` and ``kwargs`` go to :func:`ompl_exact.make_setup`.
         """
         from ompl_exact import make_setup  # noqa: PLC0415 (keeps import of scenes light)
+        from ompl_exact.validator import array_to_state  # noqa: PLC0415
 
+        kwargs.setdefault("lower", self.lower)
+        kwargs.setdefault("upper", self.upper)
         ss = make_setup(self.world, validator, **kwargs)
-        space = ss.getStateSpace()
-        bounds = ob.RealVectorBounds(self.world.nq)
-        for i, (lo, hi) in enumerate(zip(self.lower, self.upper)):
-            bounds.setLow(i, float(lo))
-            bounds.setHigh(i, float(hi))
-        space.setBounds(bounds)
         si = ss.getSpaceInformation()
-        s = si.allocState()
-        for i, x in enumerate(self.start):
-            s[i] = float(x)
-        ss.setStartState(s)
+        ss.setStartState(array_to_state(si, self.start))
         ss.setGoal(self.make_goal(si))
         return ss
 
