@@ -137,7 +137,7 @@ def run(args) -> int:
                 print(f"{name}: " + ", ".join(str(f) for f in files))
         if not docs:
             raise InvalidArgumentError(f"--out {str(out)!r} holds no benchmark JSON files to report on")
-        print(ex.results_page(out, docs, _command(docs)))
+        print(ex.results_page(out, docs, report.environment()["command"]))
         return 0
     plans = _plan(args)
     if args.workers is not None and args.workers < 1:

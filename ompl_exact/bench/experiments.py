@@ -289,12 +289,23 @@ def records(doc: dict, phase: str = "main", scene: str | None = None) -> list[di
 
 
 def results_page(out: Path, docs: Sequence[dict], command: str) -> Path:
-    """``<out>/RESULTS.md``: every experiment's table and plot, the command and the date."""
+    """``<out>/RESULTS.md``: every experiment's table and plot, and each one's command and date.
+
+    Args:
+        command: the command that builds this page (``ompl-exact bench all ...`` or ``... report``).
+    """
     out = Path(out)
+    # Each experiment records the command and date of its own run; list them all (a results
+    # directory may hold experiments run one by one, rebuilt with `ompl-exact bench report`).
+    env = docs[0]["environment"] if docs else {}
     lines = ["# Benchmark results", "",
-             f"Produced by `{command}` on {docs[0]['environment']['date'] if docs else '?'} "
-             f"({docs[0]['environment']['host'] if docs else '?'}, {docs[0]['environment']['cpu_count'] if docs else '?'} "
-             "CPUs). The paper's numbers are from a 1 GHz Pentium III: compare ratios, not absolute times.", ""]
+             f"Rebuilt by `{command}`; machine: {env.get('host', '?')}, {env.get('cpu_count', '?')} CPUs. "
+             "The paper's numbers are from a 1 GHz Pentium III: compare ratios, not absolute times.", "",
+             "| experiment | command | date |", "|:---|:---|:---|"]
+    for doc in docs:
+        e = doc["environment"]
+        lines.append(f"| {doc['experiment']} | `{e.get('command', '?')}` | {e.get('date', '?')} |")
+    lines.append("")
     heads = []
     for doc in docs:
         exp = experiment(doc["experiment"])
