@@ -13,7 +13,10 @@ cost that grows like 1/ε, and a suitable ε depends on the scene (paper §4.2).
 
 Algorithm (paper §3.4 first paragraph, and [22]):
 
-* every vertex of the path is checked first (static check, ``world.static_checker()``);
+* every vertex of the path is checked first (static check, ``world.static_checker(clearance)``:
+  a configuration is accepted when every pair is farther apart than ``max(clearance, 10 µm)`` —
+  the state validity checker :func:`~ompl_exact.make_setup` installs, which OMPL's
+  DiscreteMotionValidator calls);
 * sub-segments of *all* segments of the path share one priority queue ordered by c-space length,
   longest first: a segment that collides is usually caught before much work is spent on the others
   (the prior probability of collision grows with length);
@@ -83,6 +86,8 @@ class DiscretePathChecker:
     Args:
         world: the :class:`~ompl_exact.CollisionWorld`.
         resolution: fraction of the maximum extent (>= 0, <= 1); ε = resolution × extent.
+        clearance: δ in [m] (>= 0) demanded at every checked configuration (0: contact at the
+            10 µm floor). Says nothing about the configurations between samples.
         cache_size: segments kept in the cache (>= 0; 0 disables caching).
         max_depth: bisection depth cap for ``resolution = 0`` (1..200).
 
@@ -94,7 +99,7 @@ class DiscretePathChecker:
     Not thread-safe (it owns Pinocchio data through the static checker).
     """
 
-    def __init__(self, world, resolution: float = 0.01, *, cache_size: int = 1024,
+    def __init__(self, world, resolution: float = 0.01, *, clearance: float = 0.0, cache_size: int = 1024,
                  max_depth: int = DEFAULT_MAX_DEPTH):
         if isinstance(resolution, bool) or not isinstance(resolution, (int, float)) \
                 or not math.isfinite(resolution) or not 0 <= resolution <= 1:
@@ -110,7 +115,8 @@ class DiscretePathChecker:
         self.epsilon = self.resolution * self.extent
         self.cache_size = cache_size
         self.max_depth = max_depth
-        self._static = world.static_checker()
+        self._static = world.static_checker(clearance)       # validates clearance
+        self.clearance = float(clearance)
         self._revision = world.revision
         self._segments: OrderedDict[tuple[bytes, bytes], _DSeg] = OrderedDict()
         self._vertices: OrderedDict[bytes, bool] = OrderedDict()
@@ -118,7 +124,8 @@ class DiscretePathChecker:
         self.cache_hits = 0
 
     def __repr__(self) -> str:
-        return f"DiscretePathChecker(resolution={self.resolution}, epsilon={self.epsilon:.4g})"
+        return (f"DiscretePathChecker(resolution={self.resolution}, epsilon={self.epsilon:.4g}, "
+                f"clearance={self.clearance})")
 
     @property
     def pairs(self) -> list[tuple[str, str]]:

@@ -39,9 +39,11 @@ roots (``pis.nextGoal``; more goal milestones are sampled while the number drawn
 every new milestone; a colliding edge then deletes the cut-off subtree (there is no other tree).
 
 Validity of milestones: one static all-pair check in C++ (``world.static_checker``) at the
-checker's margin (δ for the exact checker — its vertex test rejects configurations closer than δ —
-and the 10 µm floor for the discrete one); the SpaceInformation's StateValidityChecker is not
-called (``make_setup`` installs the same static check there). Roots (start and goal milestones)
+checker's margin: δ for both (the exact checker's vertex test rejects configurations closer than
+δ; the discrete checker tests its samples at δ, as OMPL's DiscreteMotionValidator does with the
+validity checker of ``make_setup``), so A-SBL and SBL accept the same milestones. The
+SpaceInformation's StateValidityChecker is not called (``make_setup`` installs the same static
+check there). Roots (start and goal milestones)
 also pass the checker's own vertex test. Should the checker's vertex test reject a milestone the
 static check accepted (borderline distances, or per-pair clearances), the path test reports it at
 t = 0/1 and the milestone is deleted with its subtree.
@@ -242,8 +244,8 @@ def _chain(node: _Node) -> list[_Node]:
 def _static_margin(checker) -> float:
     """Margin of the milestone prefilter: the smallest margin the checker uses at a vertex."""
     cfg = getattr(checker, "config", None)
-    if cfg is None:                                      # discrete checker: plain static checks
-        return 0.0
+    if cfg is None:                                      # discrete checker: its sample clearance
+        return float(checker.clearance)
     deltas = [float(cfg.clearance)] + [float(v) for v in dict(cfg.pair_clearance).values()]
     d = min(deltas)
     return d + MIN_MARGIN if cfg.strict else max(d, MIN_MARGIN)
@@ -819,7 +821,9 @@ class SBL(SBLCore):
     Args:
         si: the SpaceInformation.
         resolution: ε as a fraction of the maximum extent (OMPL's meaning; 0.01 = OMPL default), in (0, 1].
-        config: :class:`~planners.config.ASBLConfig`.
+        config: :class:`~planners.config.ASBLConfig`; its ``clearance`` δ [m] is demanded at the
+            milestones and at every sampled configuration of an edge (as A-SBL demands it at its
+            milestones and OMPL's discrete validator at its samples).
         world: the collision world when ``si`` has no ExactMotionValidator.
         checker: an existing :class:`~ompl_exact.discrete.DiscretePathChecker` (overrides resolution).
         name: planner name.
@@ -838,7 +842,8 @@ class SBL(SBLCore):
                     or not 0 < resolution <= 1:
                 raise InvalidArgumentError(
                     f"resolution must be in (0, 1] (fraction of the maximum extent), got {resolution!r}")
-            checker = DiscretePathChecker(_world_of(si, None, world), resolution, cache_size=config.cache_size)
+            checker = DiscretePathChecker(_world_of(si, None, world), resolution, clearance=config.clearance,
+                                          cache_size=config.cache_size)
         elif not isinstance(checker, DiscretePathChecker):
             raise InvalidArgumentError(f"SBL needs a DiscretePathChecker, got {type(checker).__name__}")
         self.resolution = checker.resolution

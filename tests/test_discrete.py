@@ -166,3 +166,17 @@ def test_world_change_is_detected():
 def test_check_segment_is_two_vertex_path(world):
     c = DiscretePathChecker(world, 0.01)
     assert c.check_segment(A, B).free == c.check([A, B]).free is False
+
+
+def test_clearance_is_demanded_at_checked_configurations(world):
+    # A keeps some clearance d to the plate (exact distance): a checker demanding more than d
+    # rejects A, one demanding less accepts it; the default (0) is contact at the 10 µm floor.
+    d = world.distance(A).distance
+    assert 0.002 < d < 0.5
+    assert DiscretePathChecker(world, 0.01).check([A]).free
+    assert DiscretePathChecker(world, 0.01, clearance=0.5 * d).check([A]).free
+    tight = DiscretePathChecker(world, 0.01, clearance=d + 1e-3)
+    assert tight.clearance == d + 1e-3 and not tight.check([A]).free
+    for bad in (-1e-3, math.nan, "0.1"):
+        with pytest.raises(InvalidArgumentError, match="clearance"):
+            DiscretePathChecker(world, 0.01, clearance=bad)

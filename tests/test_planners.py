@@ -209,6 +209,10 @@ def test_asbl_and_sbl_differ_only_in_the_checker(fence):
     assert type(a).__mro__[1] is type(s).__mro__[1] is planners.SBLCore
     assert isinstance(a.checker, oe.PathChecker) and isinstance(s.checker, DiscretePathChecker)
     assert s.checker.epsilon == pytest.approx(0.02 * si.getMaximumExtent())
+    # Same static test for milestones (δ = the config's clearance), and the discrete checker
+    # demands δ at its samples as OMPL's DiscreteMotionValidator does with make_setup's checker.
+    assert s.checker.clearance == a.checker.config.clearance == planners.ASBLConfig().clearance
+    assert s._milestone_check.margin == a._milestone_check.margin == planners.ASBLConfig().clearance
 
 
 def test_window_world_tree_bookkeeping_transfers_and_safe_edges():
