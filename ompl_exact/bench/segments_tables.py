@@ -386,6 +386,7 @@ class CollidingSegments(_SegmentsBase):
                 "bisection_ms": _ms([x["bisection_s"] for x, y in zip(t, d) if y["bisection_found"]]),
                 "bisection_median_ms": _median_ms([x["bisection_s"] for x, y in zip(t, d) if y["bisection_found"]]),
                 "discrete_default_ms": _ms([x["discrete_default_s"] for x in t]),
+                "discrete_default_median_ms": _median_ms([x["discrete_default_s"] for x in t]),
                 "discrete_default_missed": sum(y["discrete_default_missed"] for y in d),
                 "exact_found": sum(y["exact_found"] for y in d),
                 "bisection_found": sum(bool(y["bisection_found"]) for y in d),
@@ -421,8 +422,9 @@ class CollidingSegments(_SegmentsBase):
                  "- every segment's collision was found by both checkers: "
                  + ", ".join(f"{sc}: exact {r['exact_found']}/{r['segments']}, simple {r['bisection_found']}/{r['segments']}"
                              for sc, r in s.items()) + ".",
-                 f"- median ms (new / simple): " + ", ".join(
+                 f"- median ms (new / simple / OMPL discrete ε={res:g}): " + ", ".join(
                      f"{sc}: {report.fmt(r['exact_median_ms'])} / {report.fmt(r['bisection_median_ms'])}"
+                     f" / {report.fmt(r.get('discrete_default_median_ms'))}"
                      for sc, r in s.items()) + "."]
         md = out / f"{self.name}.md"
         md.write_text("\n".join(lines) + "\n")
@@ -451,8 +453,10 @@ class CollidingSegments(_SegmentsBase):
 
     def headline(self, doc: dict) -> list[str]:
         s = doc["summary"]
-        return ["Table 2 (colliding segments): new δ=0 vs OMPL discrete ε=0.01: " + ", ".join(
-            f"{sc} {report.fmt(r['exact_ms'])} vs {report.fmt(r['discrete_default_ms'])} ms "
+        res = doc["params"]["default_resolution"]
+        return [f"Table 2 (colliding segments): new δ=0 vs OMPL discrete ε={res:g}, mean (median) ms: " + ", ".join(
+            f"{sc} {report.fmt(r['exact_ms'])} ({report.fmt(r['exact_median_ms'])}) vs "
+            f"{report.fmt(r['discrete_default_ms'])} ({report.fmt(r.get('discrete_default_median_ms'))}) "
             f"({r['discrete_default_missed']} missed by discrete)" for sc, r in s.items())]
 
 
