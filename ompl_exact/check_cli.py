@@ -16,7 +16,10 @@ from .bench import segments as seg
 from .distance import DEFAULT_BREAK_DISTANCE
 from .errors import InvalidArgumentError
 
-__all__ = ["add_arguments", "run"]
+__all__ = ["add_arguments", "run", "MAX_CLEARANCE"]
+
+#: Largest ``--clearance`` [m] accepted (a robot cell has nothing farther than this from everything).
+MAX_CLEARANCE = 1.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -47,6 +50,12 @@ def run(args: argparse.Namespace, out=None) -> int:
         raise InvalidArgumentError(f"--segments must be positive, got {args.segments}")
     if not 0 < args.resolution <= 1:
         raise InvalidArgumentError(f"--resolution must be in (0, 1], got {args.resolution}")
+    # Endpoints are drawn at least this far from collision: a clearance of metres leaves no
+    # free configuration in any scene, so it is bounded here rather than by a long search.
+    if not 0 <= args.clearance <= MAX_CLEARANCE:
+        raise InvalidArgumentError(f"--clearance must be in [0, {MAX_CLEARANCE:g}] m, got {args.clearance}")
+    if not 0 <= args.seed < 2**63:
+        raise InvalidArgumentError(f"--seed must be an integer in [0, 2**63), got {args.seed}")
     world, label = _world(args)
     segments = seg.random_segments(world, args.segments, np.random.default_rng(args.seed),
                                    endpoint_clearance=max(args.clearance, 1e-3))

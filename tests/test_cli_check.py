@@ -28,6 +28,9 @@ def test_check_runs_and_reports(capsys):
     (["check", "--obstacles", "cage,moon"], "unknown obstacle set 'moon'"),
     (["check", "--segments", "0"], "--segments must be positive"),
     (["check", "--resolution", "0"], "--resolution must be in (0, 1]"),
+    (["check", "--clearance", "5"], "--clearance must be in [0, 1] m, got 5.0"),
+    (["check", "--clearance", "nan"], "--clearance must be in [0, 1] m"),
+    (["check", "--seed", "-1"], "--seed must be an integer in [0, 2**63), got -1"),
 ])
 def test_bad_input_exit_code_and_message(capsys, argv, match):
     assert cli.main(argv) == 2
@@ -37,3 +40,15 @@ def test_bad_input_exit_code_and_message(capsys, argv, match):
 def test_console_script_help():
     out = subprocess.run([sys.executable, "-m", "ompl_exact.cli", "--help"], capture_output=True, text=True)
     assert out.returncode == 0 and "check" in out.stdout
+
+
+def test_random_segments_gives_up_instead_of_hanging():
+    # Half a metre from everything is impossible for a UR5 inside the cage: a typed error, fast.
+    import numpy as np
+
+    from ompl_exact.bench.segments import random_segments
+    from ompl_exact.demo import demo_world
+    from ompl_exact.errors import InvalidArgumentError
+
+    with pytest.raises(InvalidArgumentError, match="endpoint_clearance=0.5 m: only 0 of 2 segments"):
+        random_segments(demo_world("ur5", "cage"), 2, np.random.default_rng(0), endpoint_clearance=0.5)

@@ -29,9 +29,10 @@ import numpy as np
 from .._kernel import PythonKernel
 from ..checker import SegmentChecker
 from ..distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
+from ..errors import InvalidArgumentError
 from ..validator import array_to_state, make_setup
 
-__all__ = ["SegmentSet", "random_segments", "ground_truth", "time_exact", "time_discrete",
+__all__ = ["SegmentSet", "random_segments", "MAX_DRAWS_PER_SEGMENT", "ground_truth", "time_exact", "time_discrete",
            "kernel_share", "SegmentBenchmark", "run", "format_report"]
 
 
@@ -47,15 +48,29 @@ class SegmentSet:
         return len(self.starts)
 
 
+#: Configurations drawn per requested segment before :func:`random_segments` gives up.
+MAX_DRAWS_PER_SEGMENT = 1000
+
+
 def random_segments(world, n: int, rng: np.random.Generator, *, endpoint_clearance: float = 1e-2,
                     scale: tuple[float, float] = (0.05, 1.0)) -> SegmentSet:
     """``n`` segments: ``qa`` uniform and free, ``qb = qa + u (q_rand − qa)`` free, ``u ~ U(scale)``.
 
     Endpoints keep ``endpoint_clearance`` [m] so that every checker setting accepts them.
     Shrinking towards ``qa`` mixes short (mostly free) and long (mostly colliding) segments.
+
+    Raises:
+        InvalidArgumentError: fewer than ``n`` segments after ``MAX_DRAWS_PER_SEGMENT × n`` draws
+            (the clearance leaves (almost) no free configuration) — instead of looping forever.
     """
     a, b = [], []
+    budget = MAX_DRAWS_PER_SEGMENT * max(1, n)
     while len(a) < n:
+        budget -= 1
+        if budget < 0:
+            raise InvalidArgumentError(
+                f"endpoint_clearance={endpoint_clearance!r} m: only {len(a)} of {n} segments with both ends "
+                f"that far from collision in {MAX_DRAWS_PER_SEGMENT * max(1, n):,} draws; use a smaller clearance")
         qa = world.random_configuration(rng)
         if not world.is_valid(qa, endpoint_clearance):
             continue
