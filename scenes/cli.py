@@ -6,7 +6,8 @@
     ompl-exact scenes cage --export cage.toml           # write it as a scene file
 
 The main CLI (``ompl_exact.cli``) calls :func:`add_arguments` and :func:`run`. Exit codes: 0 ok,
-1 a scene could not be built or written, 2 bad usage (unknown scene name or option).
+2 bad input of any kind (unknown scene name or option, malformed scene file, missing mesh,
+unreadable file, unwritable ``--export`` path), with a one-line error naming it.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import tomllib
 
 import numpy as np
 
-from ompl_exact.errors import InvalidArgumentError, ModelFileError, OmplExactError, SceneFileError, UnknownNameError
+from ompl_exact.errors import InvalidArgumentError, OmplExactError
 
 __all__ = ["add_arguments", "run", "main"]
 
@@ -126,18 +127,15 @@ def run(args: argparse.Namespace, out=None, err=None) -> int:
             return 0
         _details(scene, dt, out)
         return 0
-    except UnknownNameError as exc:
+    except OmplExactError as exc:
+        # Bad input of any kind (unknown name, bad option, malformed file, missing mesh): exit
+        # code 2, as every other ompl-exact subcommand.
         print(f"error: {exc}", file=err)
         return 2
-    except InvalidArgumentError as exc:
-        print(f"error: {exc}", file=err)
-        return 2
-    except (SceneFileError, ModelFileError, OmplExactError) as exc:
-        print(f"error: {exc}", file=err)
-        return 1
     except OSError as exc:
-        print(f"error: cannot write {args.export}: {exc}", file=err)
-        return 1
+        what = f"cannot write {args.export}" if args.export else f"cannot read {args.scene}"
+        print(f"error: {what}: {exc.strerror or exc}", file=err)
+        return 2
 
 
 def main(argv: list[str] | None = None) -> int:

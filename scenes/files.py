@@ -105,6 +105,8 @@ def load_file(path: str | os.PathLike):
         ModelFileError: the file, a mesh, URDF or SRDF it references does not exist.
     """
     p = Path(path)
+    if p.is_dir():
+        raise SceneFileError(f"{p}: is a directory, expected a TOML scene file")
     if not p.is_file():
         raise ModelFileError("scene file not found:", p)
     size = p.stat().st_size

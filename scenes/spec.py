@@ -280,6 +280,8 @@ def _check_builtin_args(ctx: _Ctx, name: str, args: dict, key: str) -> dict:
         # Wire count of scenes.meshes.cage_wire_axes: posts, rings and roof wires.
         size = out.get("size", params["size"].default)
         spacing = out.get("spacing", params["spacing"].default)
+        if isinstance(spacing, (int, float)) and not isinstance(spacing, bool) and not spacing > 0:
+            raise ctx.fail(f"{key}.spacing", f"must be > 0 m, got {spacing!r}")
         try:
             n = np.maximum(1.0, np.round(np.asarray(size, dtype=float).reshape(3) / float(spacing)))
             wires = float(3 * (n[0] + n[1]) + 4 * n[2])

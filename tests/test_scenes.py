@@ -340,9 +340,19 @@ def test_cli_details_export_and_errors(tmp_path):
     assert code == 2 and "valid choices" in err
     code, _, err = _cli(["cage", "-o", "bogus=1"])
     assert code == 2 and "wire_radius" in err
+    # Malformed file, a directory, an unwritable export path: all bad input, exit code 2.
+    (tmp_path / "bad.toml").write_text("[[robots]]\nrobot = 'ur42'\n")
+    code, _, err = _cli([str(tmp_path / "bad.toml")])
+    assert code == 2 and "bad.toml" in err and "ur42" in err
+    code, _, err = _cli([str(tmp_path)])
+    assert code == 2 and "is a directory" in err
+    code, _, err = _cli(["cage", "--export", str(tmp_path / "no" / "such" / "dir" / "c.toml")])
+    assert code == 2 and "error:" in err and "None" not in err
 
 
 def test_cli_table(monkeypatch):
+    for name in scenes.names():      # fill the cache first: scene() calls scenes.load itself
+        scene(name)
     monkeypatch.setattr(scenes, "load", lambda name, **kw: scene(name))
     code, out, _ = _cli([])
     assert code == 0
