@@ -13,6 +13,7 @@ from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
 from .errors import (
     EmptyPathError,
     InvalidArgumentError,
+    InvalidTypeError,
     InvalidConfigurationError,
     InvalidGeometryError,
     ModelFileError,
@@ -57,6 +58,7 @@ __all__ = [
     "UnknownNameError",
     "InvalidConfigurationError",
     "InvalidArgumentError",
+    "InvalidTypeError",
     "ModelFileError",
     "UnsupportedModelError",
     "InvalidGeometryError",

@@ -3,7 +3,7 @@
 Every error derives from :class:`OmplExactError`, so ``except OmplExactError`` catches anything
 this library raises on bad input. Messages name the offending value and, where a closed set of
 choices exists, list the valid ones. The subclasses also derive from the matching built-in
-exception (``ValueError``, ``KeyError``, ``FileNotFoundError``) so generic handlers keep working.
+exception (``ValueError``, ``TypeError``, ``KeyError``, ``FileNotFoundError``) so generic handlers keep working.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ __all__ = [
     "UnknownNameError",
     "InvalidConfigurationError",
     "InvalidArgumentError",
+    "InvalidTypeError",
     "ModelFileError",
     "UnsupportedModelError",
     "InvalidGeometryError",
@@ -52,6 +53,10 @@ class InvalidConfigurationError(OmplExactError, ValueError):
 
 class InvalidArgumentError(OmplExactError, ValueError):
     """A numeric or categorical argument is outside its valid range."""
+
+
+class InvalidTypeError(OmplExactError, TypeError):
+    """An argument has the wrong type (e.g. a geometry the viewer cannot draw, a non-Mesh to merge)."""
 
 
 class ModelFileError(OmplExactError, FileNotFoundError):

@@ -39,6 +39,8 @@ from typing import Sequence
 
 import numpy as np
 
+from .errors import InvalidArgumentError, InvalidTypeError
+
 __all__ = ["ViewerBody", "write_html", "tessellate", "THREE_JS_VERSION"]
 
 #: Version of the inlined three.js build (npm package ``three``).
@@ -55,14 +57,14 @@ def _as_vertices(vertices, what: str) -> np.ndarray:
     try:
         v = np.array(vertices, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{what} must be a numeric (n, 3) array: {exc}") from None
+        raise InvalidArgumentError(f"{what} must be a numeric (n, 3) array: {exc}") from None
     if v.size == 0:
         v = v.reshape(0, 3)
     if v.ndim != 2 or v.shape[1] != 3:
-        raise ValueError(f"{what} must have shape (n, 3), got {v.shape}")
+        raise InvalidArgumentError(f"{what} must have shape (n, 3), got {v.shape}")
     if not np.all(np.isfinite(v)):
         bad = np.argwhere(~np.isfinite(v))[0]
-        raise ValueError(f"{what} has a non-finite value {float(v[tuple(bad)])} at index {tuple(bad.tolist())}")
+        raise InvalidArgumentError(f"{what} has a non-finite value {float(v[tuple(bad)])} at index {tuple(bad.tolist())}")
     return v
 
 
@@ -71,15 +73,15 @@ def _as_triangles(triangles, n_vertices: int, what: str) -> np.ndarray:
     if t.size == 0:
         t = t.reshape(0, 3)
     if t.ndim != 2 or t.shape[1] != 3:
-        raise ValueError(f"{what} must have shape (m, 3), got {t.shape}")
+        raise InvalidArgumentError(f"{what} must have shape (m, 3), got {t.shape}")
     if t.dtype.kind not in "iu":
         # Accept integer-valued floats (e.g. from a loader) but never silently truncate.
         if t.dtype.kind != "f" or not np.all(np.isfinite(t)) or not np.all(t == np.round(t)):
-            raise ValueError(f"{what} must contain integer vertex indices, got dtype {t.dtype}")
+            raise InvalidArgumentError(f"{what} must contain integer vertex indices, got dtype {t.dtype}")
     t = t.astype(np.int64)
     if t.size and (t.min() < 0 or t.max() >= n_vertices):
         bad = t[(t < 0) | (t >= n_vertices)][0]
-        raise ValueError(f"{what} has vertex index {int(bad)} outside [0, {n_vertices}) (number of vertices)")
+        raise InvalidArgumentError(f"{what} has vertex index {int(bad)} outside [0, {n_vertices}) (number of vertices)")
     return t
 
 
@@ -101,7 +103,7 @@ class ViewerBody:
         opacity: in [0, 1]; below 1 the body is drawn transparent.
 
     The arrays are copied and made read-only on construction; invalid input raises
-    ``ValueError``.
+    :class:`~ompl_exact.errors.InvalidArgumentError` (a ``ValueError``).
     """
 
     name: str
@@ -112,22 +114,22 @@ class ViewerBody:
 
     def __post_init__(self):
         if not isinstance(self.name, str):
-            raise ValueError(f"ViewerBody name must be a str, got {type(self.name).__name__}")
+            raise InvalidArgumentError(f"ViewerBody name must be a str, got {type(self.name).__name__}")
         what = f"ViewerBody {self.name!r}"
         v = _as_vertices(self.vertices, f"{what} vertices")
         t = _as_triangles(self.triangles, len(v), f"{what} triangles")
         try:
             c = tuple(float(x) for x in self.color)
         except (TypeError, ValueError):
-            raise ValueError(f"{what} color must be 3 numbers in [0, 1], got {self.color!r}") from None
+            raise InvalidArgumentError(f"{what} color must be 3 numbers in [0, 1], got {self.color!r}") from None
         if len(c) != 3 or not all(0.0 <= x <= 1.0 for x in c):  # also rejects NaN
-            raise ValueError(f"{what} color must be 3 numbers in [0, 1], got {self.color!r}")
+            raise InvalidArgumentError(f"{what} color must be 3 numbers in [0, 1], got {self.color!r}")
         try:
             o = float(self.opacity)
         except (TypeError, ValueError):
-            raise ValueError(f"{what} opacity must be a number in [0, 1], got {self.opacity!r}") from None
+            raise InvalidArgumentError(f"{what} opacity must be a number in [0, 1], got {self.opacity!r}") from None
         if not 0.0 <= o <= 1.0:
-            raise ValueError(f"{what} opacity must be in [0, 1], got {self.opacity!r}")
+            raise InvalidArgumentError(f"{what} opacity must be in [0, 1], got {self.opacity!r}")
         object.__setattr__(self, "vertices", _readonly(v))
         object.__setattr__(self, "triangles", _readonly(t))
         object.__setattr__(self, "color", c)
@@ -182,22 +184,22 @@ def _validate_placements(placements, n_bodies: int) -> np.ndarray:
     try:
         p = np.asarray(placements, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"placements must be a numeric (T, n_bodies, 4, 4) array: {exc}") from None
+        raise InvalidArgumentError(f"placements must be a numeric (T, n_bodies, 4, 4) array: {exc}") from None
     if p.ndim != 4 or p.shape[1:] != (n_bodies, 4, 4):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"placements must have shape (T, n_bodies={n_bodies}, 4, 4), got {p.shape}"
         )
     if p.shape[0] < 1:
-        raise ValueError(f"placements must have at least one frame (T >= 1), got T={p.shape[0]}")
+        raise InvalidArgumentError(f"placements must have at least one frame (T >= 1), got T={p.shape[0]}")
     if not np.all(np.isfinite(p)):
         f, b, i, j = np.argwhere(~np.isfinite(p))[0]
-        raise ValueError(
+        raise InvalidArgumentError(
             f"placements has a non-finite value {float(p[f, b, i, j])} at frame {f}, body {b}, entry ({i}, {j})"
         )
     err = np.abs(p[:, :, 3, :] - np.array([0.0, 0.0, 0.0, 1.0])).max(axis=-1)
     if np.any(err > _HOMOGENEOUS_TOL):
         f, b = np.argwhere(err > _HOMOGENEOUS_TOL)[0]
-        raise ValueError(
+        raise InvalidArgumentError(
             f"placements[{f}, {b}] is not homogeneous: last row is {p[f, b, 3].tolist()}, expected [0, 0, 0, 1]"
         )
     return p
@@ -250,26 +252,26 @@ def write_html(
         The path written, as ``pathlib.Path``.
 
     Raises:
-        ValueError: bad shapes, non-finite values, T < 1, non-homogeneous placements,
+        InvalidArgumentError: bad shapes, non-finite values, T < 1, non-homogeneous placements,
             fps <= 0, non-str title/info.
     """
     bodies = list(bodies)
     if not bodies:
-        raise ValueError("bodies is empty: the viewer needs at least one ViewerBody")
+        raise InvalidArgumentError("bodies is empty: the viewer needs at least one ViewerBody")
     for i, b in enumerate(bodies):
         if not isinstance(b, ViewerBody):
-            raise ValueError(f"bodies[{i}] must be a ViewerBody, got {type(b).__name__}")
+            raise InvalidArgumentError(f"bodies[{i}] must be a ViewerBody, got {type(b).__name__}")
     p = _validate_placements(placements, len(bodies))
     try:
         fps_f = float(fps)
     except (TypeError, ValueError):
-        raise ValueError(f"fps must be a positive number, got {fps!r}") from None
+        raise InvalidArgumentError(f"fps must be a positive number, got {fps!r}") from None
     if not (math.isfinite(fps_f) and fps_f > 0):
-        raise ValueError(f"fps must be a positive finite number, got {fps!r}")
+        raise InvalidArgumentError(f"fps must be a positive finite number, got {fps!r}")
     if not isinstance(title, str):
-        raise ValueError(f"title must be a str, got {type(title).__name__}")
+        raise InvalidArgumentError(f"title must be a str, got {type(title).__name__}")
     if not isinstance(info, str):
-        raise ValueError(f"info must be a str, got {type(info).__name__}")
+        raise InvalidArgumentError(f"info must be a str, got {type(info).__name__}")
 
     n_frames = p.shape[0]
     # 3x4 affine rows per body and frame (the last row is always 0 0 0 1).
@@ -403,14 +405,14 @@ def tessellate(geometry, *, segments: int = 32) -> tuple[np.ndarray, np.ndarray]
         ``(vertices, triangles)``: (n, 3) float64 in metres, (m, 3) int64.
 
     Raises:
-        TypeError: unsupported geometry type (the message lists the supported ones).
-        ValueError: ``segments`` < 3.
+        InvalidTypeError: unsupported geometry type (the message lists the supported ones).
+        InvalidArgumentError: ``segments`` < 3.
     """
     import coal  # local import: only tessellation needs coal
 
     segments = int(segments)
     if segments < 3:
-        raise ValueError(f"segments must be >= 3, got {segments}")
+        raise InvalidArgumentError(f"segments must be >= 3, got {segments}")
     lat = max(2, segments // 4)  # latitude steps per quarter circle
 
     if isinstance(geometry, coal.BVHModelBase):
@@ -462,7 +464,7 @@ def tessellate(geometry, *, segments: int = 32) -> tuple[np.ndarray, np.ndarray]
             idx = [int(poly[k]) for k in range(int(poly.size()))]
             tris.extend([idx[0], idx[k], idx[k + 1]] for k in range(1, len(idx) - 1))
         return v, np.array(tris, dtype=np.int64).reshape(-1, 3)
-    raise TypeError(f"tessellate: unsupported geometry type {type(geometry).__name__}; supported: {_SUPPORTED}")
+    raise InvalidTypeError(f"tessellate: unsupported geometry type {type(geometry).__name__}; supported: {_SUPPORTED}")
 
 
 # --------------------------------------------------------------------------------------

@@ -43,6 +43,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ompl_exact.errors import InvalidGeometryError, InvalidTypeError
+
 __all__ = [
     "Mesh",
     "merge",
@@ -100,20 +102,20 @@ class Mesh:
         if v.size == 0:
             v = v.reshape(0, 3)
         if v.ndim != 2 or v.shape[1] != 3:
-            raise ValueError(f"vertices must have shape (n, 3), got {v.shape}")
+            raise InvalidGeometryError(f"vertices must have shape (n, 3), got {v.shape}")
         if not np.all(np.isfinite(v)):
-            raise ValueError("vertices must be finite")
+            raise InvalidGeometryError("vertices must be finite")
         t_in = np.asarray(self.triangles)
         if t_in.size == 0:
             t = np.zeros((0, 3), dtype=np.int64)
         else:
             if not np.issubdtype(t_in.dtype, np.integer):
-                raise TypeError(f"triangles must be an integer array, got dtype {t_in.dtype}")
+                raise InvalidTypeError(f"triangles must be an integer array, got dtype {t_in.dtype}")
             t = np.array(t_in, dtype=np.int64, copy=True)
         if t.ndim != 2 or t.shape[1] != 3:
-            raise ValueError(f"triangles must have shape (m, 3), got {t.shape}")
+            raise InvalidGeometryError(f"triangles must have shape (m, 3), got {t.shape}")
         if t.size and (t.min() < 0 or t.max() >= v.shape[0]):
-            raise ValueError("triangle indices out of range [0, n_vertices)")
+            raise InvalidGeometryError("triangle indices out of range [0, n_vertices)")
         v = np.ascontiguousarray(v)
         t = np.ascontiguousarray(t)
         v.setflags(write=False)
@@ -147,9 +149,9 @@ class Mesh:
             return Mesh(self.vertices + t, self.triangles)
         r = np.asarray(rotation, dtype=np.float64)
         if r.shape != (3, 3) or not np.all(np.isfinite(r)):
-            raise ValueError("rotation must be a finite 3x3 matrix")
+            raise InvalidGeometryError("rotation must be a finite 3x3 matrix")
         if not np.allclose(r.T @ r, np.eye(3), atol=1e-9) or np.linalg.det(r) <= 0.0:
-            raise ValueError("rotation must be a proper rotation matrix (orthonormal, det +1)")
+            raise InvalidGeometryError("rotation must be a proper rotation matrix (orthonormal, det +1)")
         return Mesh(self.vertices @ r.T + t, self.triangles)
 
 
@@ -160,7 +162,7 @@ def merge(*meshes: Mesh) -> Mesh:
     """
     for m in meshes:
         if not isinstance(m, Mesh):
-            raise TypeError(f"merge() takes Mesh arguments, got {type(m).__name__}")
+            raise InvalidTypeError(f"merge() takes Mesh arguments, got {type(m).__name__}")
     if not meshes:
         return Mesh(np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64))
     offsets = np.cumsum([0] + [m.n_vertices for m in meshes[:-1]])
@@ -177,27 +179,27 @@ def merge(*meshes: Mesh) -> Mesh:
 def _vec3(v, name: str) -> np.ndarray:
     a = np.asarray(v, dtype=np.float64).reshape(-1)
     if a.shape != (3,) or not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be 3 finite numbers, got {v!r}")
+        raise InvalidGeometryError(f"{name} must be 3 finite numbers, got {v!r}")
     return a
 
 
 def _positive(x, name: str) -> float:
     x = float(x)
     if not np.isfinite(x) or x <= 0.0:
-        raise ValueError(f"{name} must be a positive finite number, got {x!r}")
+        raise InvalidGeometryError(f"{name} must be a positive finite number, got {x!r}")
     return x
 
 
 def _count(n, name: str, minimum: int) -> int:
     if int(n) != n or int(n) < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {n!r}")
+        raise InvalidGeometryError(f"{name} must be an integer >= {minimum}, got {n!r}")
     return int(n)
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
     n = float(np.linalg.norm(v))
     if n < 1e-15:
-        raise ValueError("zero-length direction")
+        raise InvalidGeometryError("zero-length direction")
     return v / n
 
 
@@ -317,7 +319,7 @@ def box(size, center=(0.0, 0.0, 0.0)) -> Mesh:
     """
     s = _vec3(size, "size")
     if np.any(s <= 0.0):
-        raise ValueError(f"box size must be positive, got {s}")
+        raise InvalidGeometryError(f"box size must be positive, got {s}")
     c = _vec3(center, "center")
     bits = np.array([[i & 1, (i >> 1) & 1, (i >> 2) & 1] for i in range(8)], dtype=np.float64)
     v = c + (bits - 0.5) * s
@@ -348,7 +350,7 @@ def cylinder(p0, p1, radius: float, segments: int = 8, caps: bool = True) -> Mes
     n = _count(segments, "segments", 3)
     axis = b - a
     if np.linalg.norm(axis) < 1e-12:
-        raise ValueError("cylinder end points coincide")
+        raise InvalidGeometryError("cylinder end points coincide")
     e1, e2 = _perp_frame(axis)
     th = _TWO_PI * np.arange(n) / n
     ring = r * (np.cos(th)[:, None] * e1 + np.sin(th)[:, None] * e2)
@@ -381,7 +383,7 @@ def torus(
     big = _positive(major_radius, "major_radius")
     small = _positive(minor_radius, "minor_radius")
     if small >= big:
-        raise ValueError("minor_radius must be smaller than major_radius")
+        raise InvalidGeometryError("minor_radius must be smaller than major_radius")
     nu = _count(n_major, "n_major", 3)
     nv = _count(n_minor, "n_minor", 3)
     u = _TWO_PI * np.arange(nu) / nu
@@ -408,19 +410,19 @@ def revolve(profile, segments: int = 32, base=(0.0, 0.0, 0.0), axis=(0.0, 0.0, 1
     """
     p = np.asarray(profile, dtype=np.float64)
     if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 2 or not np.all(np.isfinite(p)):
-        raise ValueError("profile must be a sequence of at least two finite (r, h) pairs")
+        raise InvalidGeometryError("profile must be a sequence of at least two finite (r, h) pairs")
     n = _count(segments, "segments", 3)
     if np.any(p[:, 0] < 0.0):
-        raise ValueError("profile radii must be >= 0")
+        raise InvalidGeometryError("profile radii must be >= 0")
     # Closing the ends with a disc is the same as extending the profile to the axis.
     if p[0, 0] > 0.0:
         p = np.vstack([[0.0, p[0, 1]], p])
     if p[-1, 0] > 0.0:
         p = np.vstack([p, [0.0, p[-1, 1]]])
     if len(p) < 3 or np.any(p[1:-1, 0] <= 0.0):
-        raise ValueError("profile must leave the axis, and may touch it only at its ends")
+        raise InvalidGeometryError("profile must leave the axis, and may touch it only at its ends")
     if np.any(np.linalg.norm(np.diff(p, axis=0), axis=1) < 1e-12):
-        raise ValueError("consecutive profile points coincide")
+        raise InvalidGeometryError("consecutive profile points coincide")
     th = _TWO_PI * np.arange(n) / n
     ct, st = np.cos(th), np.sin(th)
     rings = p[1:-1]
@@ -465,11 +467,11 @@ def _fillet_polyline(points: np.ndarray, bend_radius: float, bend_segments: int)
         if phi < 1e-9:
             continue
         if phi > np.pi - 1e-6:
-            raise ValueError("polyline reverses direction; cannot bend it")
+            raise InvalidGeometryError("polyline reverses direction; cannot bend it")
         tangent[k] = bend_radius * np.tan(phi / 2.0)
     for k in range(len(lengths)):
         if tangent[k] + tangent[k + 1] > lengths[k] + 1e-12:
-            raise ValueError(
+            raise InvalidGeometryError(
                 f"polyline segment {k} (length {lengths[k]:.4g} m) is too short for bend radius "
                 f"{bend_radius:.4g} m"
             )
@@ -514,19 +516,19 @@ def polyline_tube(
     The cross-section frame is parallel-transported along the path (no twist) and the rings at
     the corners lie in the mitre (bisector) planes, so consecutive rings share exact straight
     generators.  Both ends are closed by flat caps; all vertices lie at ``radius`` from the path.
-    Raises ValueError when a bend is too sharp for the radius (the tube would fold on itself).
+    Raises InvalidGeometryError (a ValueError) when a bend is too sharp for the radius (the tube would fold on itself).
     """
     p = np.asarray(points, dtype=np.float64)
     if p.ndim != 2 or p.shape[1] != 3 or p.shape[0] < 2 or not np.all(np.isfinite(p)):
-        raise ValueError("points must be a (k, 3) array of finite coordinates with k >= 2")
+        raise InvalidGeometryError("points must be a (k, 3) array of finite coordinates with k >= 2")
     r = _positive(radius, "radius")
     n = _count(segments, "segments", 3)
     if np.any(np.linalg.norm(np.diff(p, axis=0), axis=1) < 1e-12):
-        raise ValueError("consecutive polyline points coincide")
+        raise InvalidGeometryError("consecutive polyline points coincide")
     if bend_radius:
         rb = _positive(bend_radius, "bend_radius")
         if rb <= r:
-            raise ValueError("bend_radius must exceed the tube radius")
+            raise InvalidGeometryError("bend_radius must exceed the tube radius")
         p = _fillet_polyline(p, rb, _count(bend_segments, "bend_segments", 1))
     seg = np.diff(p, axis=0)
     dirs = seg / np.linalg.norm(seg, axis=1)[:, None]
@@ -537,7 +539,7 @@ def polyline_tube(
     for k in range(1, len(p) - 1):
         d_in, d_out = dirs[k - 1], dirs[k]
         if np.dot(d_in, d_out) < -0.5:
-            raise ValueError(f"bend at polyline point {k} exceeds 120 degrees")
+            raise InvalidGeometryError(f"bend at polyline point {k} exceeds 120 degrees")
         c = ct * e1 + st * e2
         normal = _unit(d_in + d_out)
         # Slide each circle point along the incoming direction onto the bisector plane.
@@ -549,7 +551,7 @@ def polyline_tube(
     rings = np.asarray(rings)
     gen = np.einsum("kij,kj->ki", np.diff(rings, axis=0), dirs)
     if np.any(gen <= 1e-9):
-        raise ValueError("tube folds on itself: bend too sharp for this radius / segment length")
+        raise InvalidGeometryError("tube folds on itself: bend too sharp for this radius / segment length")
     nk = len(rings)
     faces = [_ring_faces(i * n, (i + 1) * n, n) for i in range(nk - 1)]
     faces += [_fan(0, n, reverse=True), _fan((nk - 1) * n, n, reverse=False)]
@@ -581,7 +583,7 @@ def _prism(profile_xy, z0: float, z1: float) -> Mesh:
 def _rounded_rect(sx: float, sy: float, r: float, n_corner: int, cx: float = 0.0, cy: float = 0.0):
     """Counter-clockwise outline of a rectangle with rounded corners (fillet radius r)."""
     if not 0.0 < r < min(sx, sy) / 2.0:
-        raise ValueError("corner radius must be positive and below half the smaller side")
+        raise InvalidGeometryError("corner radius must be positive and below half the smaller side")
     hx, hy = sx / 2.0 - r, sy / 2.0 - r
     pts = []
     for q, (ox, oy) in enumerate([(hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)]):
@@ -657,7 +659,7 @@ def _panel(size_u: float, size_v: float, thickness: float, openings=()) -> Mesh:
     vs = {0.0, float(size_v)}
     for u0, u1, v0, v1 in openings:
         if not (0.0 < u0 < u1 < size_u and 0.0 < v0 < v1 < size_v):
-            raise ValueError(f"opening {(u0, u1, v0, v1)} is not strictly inside the panel")
+            raise InvalidGeometryError(f"opening {(u0, u1, v0, v1)} is not strictly inside the panel")
         us.update((float(u0), float(u1)))
         vs.update((float(v0), float(v1)))
     us = np.array(sorted(us))
@@ -698,7 +700,7 @@ def thin_rod(length: float = 1.0, radius: float = 0.005, segments: int = 8) -> M
 def _cage_divisions(size, spacing: float):
     s = _vec3(size, "size")
     if np.any(s <= 0.0):
-        raise ValueError("cage size must be positive")
+        raise InvalidGeometryError("cage size must be positive")
     sp = _positive(spacing, "spacing")
     # Use a whole number of gaps per side so wires sit on the corners; the actual pitch is
     # size / n, the closest to ``spacing`` that fits (equal to it for the defaults).
@@ -765,7 +767,7 @@ def cage(
     """
     r = _positive(wire_radius, "wire_radius")
     if r >= spacing / 4.0:
-        raise ValueError("wire_radius must be below spacing / 4")
+        raise InvalidGeometryError("wire_radius must be below spacing / 4")
     axes = cage_wire_axes(size, spacing, roof)
     return merge(*[cylinder(a, b, r, segments, caps=True) for a, b in axes])
 
@@ -823,7 +825,7 @@ def lattice(
     hole_x = (w - (nx + 1) * b) / nx
     hole_y = (h - (ny + 1) * b) / ny
     if hole_x <= 0.0 or hole_y <= 0.0:
-        raise ValueError("bars too wide: no room left for the holes")
+        raise InvalidGeometryError("bars too wide: no room left for the holes")
 
     def coords(n, hole, extent):
         steps = np.tile([b, hole], n)
@@ -856,11 +858,11 @@ def lattice_stack(
     """
     levels = [float(z) for z in levels]
     if not levels:
-        raise ValueError("levels must not be empty")
+        raise InvalidGeometryError("levels must not be empty")
     if offsets is None:
         offsets = [(0.0, 0.0)] * len(levels)
     if len(offsets) != len(levels):
-        raise ValueError("offsets must have one (dx, dy) per level")
+        raise InvalidGeometryError("offsets must have one (dx, dy) per level")
     plates = [
         lattice(width, height, holes, bar_width, thickness, (float(dx), float(dy), z))
         for z, (dx, dy) in zip(levels, offsets, strict=True)
@@ -877,13 +879,13 @@ def _welding_gun_geometry(torch_length, bend_deg, tube_radius):
     tr = _positive(tube_radius, "tube_radius")
     bend = np.deg2rad(float(bend_deg))
     if not 0.0 <= bend < np.deg2rad(90.0):
-        raise ValueError("bend_deg must be in [0, 90)")
+        raise InvalidGeometryError("bend_deg must be in [0, 90)")
     mount_top = 0.13  # flange + insulator + collision sensor + clamp stack height
     straight = 0.55 * tl
     tail = tl - straight
     bend_radius = max(4.0 * tr, 0.04)
     if bend > 0 and bend_radius * np.tan(bend / 2.0) > min(straight, tail) - 1e-3:
-        raise ValueError("torch_length too short for the bend")
+        raise InvalidGeometryError("torch_length too short for the bend")
     p0 = np.array([0.0, 0.0, mount_top - 0.02])  # the neck starts inside the clamp block
     corner = np.array([0.0, 0.0, mount_top + straight])
     direction = np.array([np.sin(bend), 0.0, np.cos(bend)])
@@ -2098,7 +2100,7 @@ def car_body(
     H = _positive(height, "height")
     zb = float(ground_clearance)
     if not np.isfinite(zb):
-        raise ValueError("ground_clearance must be finite")
+        raise InvalidGeometryError("ground_clearance must be finite")
     nu = _count(n_section, "n_section", 16)
     nx = _count(n_length, "n_length", 8)
     # Side-view lines in units of the body size (front at +1), scaled to the requested size.

@@ -14,6 +14,7 @@ import math
 import numpy as np
 import pytest
 
+from ompl_exact.errors import InvalidGeometryError, InvalidTypeError
 from scenes import meshes
 from scenes.meshes import Mesh, merge
 
@@ -118,23 +119,23 @@ def built():
 
 def test_mesh_validation():
     v = np.zeros((3, 3))
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         Mesh(np.zeros((3, 2)), np.zeros((1, 3), dtype=np.int64))
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         Mesh(np.array([[0, 0, np.nan], [1, 0, 0], [0, 1, 0]]), [[0, 1, 2]])
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         Mesh(v, [[0, 1, 3]])
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         Mesh(v, [[0, 1, -1]])
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         Mesh(v, [[0, 1]])
-    with pytest.raises(TypeError):
+    with pytest.raises(InvalidTypeError):
         Mesh(v, np.array([[0.0, 1.0, 2.0]]))
     m = Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
     assert m.vertices.dtype == np.float64 and m.triangles.dtype == np.int64
     assert m.n_triangles == 1 and m.n_vertices == 3
     # Immutable: the arrays are read-only copies.
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="read-only"):
         m.vertices[0, 0] = 5.0
     with pytest.raises(AttributeError):
         m.vertices = v  # type: ignore[misc]
@@ -148,15 +149,15 @@ def test_transformed_and_merge():
     assert np.allclose(moved.vertices.max(0), [2.0, 0.5, 1.5])
     assert math.isclose(_signed_volume(moved.vertices, moved.triangles), 6.0)
     assert np.array_equal(moved.triangles, b.triangles)
-    with pytest.raises(ValueError):  # a reflection would turn the mesh inside out
+    with pytest.raises(InvalidGeometryError):  # a reflection would turn the mesh inside out
         b.transformed(np.diag([1.0, 1.0, -1.0]))
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         b.transformed(np.eye(3) * 2.0)
     both = merge(b, moved)
     assert both.n_triangles == 24 and both.n_vertices == 16
     assert np.array_equal(both.triangles[12:], b.triangles + 8)
     assert merge().n_triangles == 0
-    with pytest.raises(TypeError):
+    with pytest.raises(InvalidTypeError):
         merge(b, "not a mesh")  # type: ignore[arg-type]
 
 
@@ -216,7 +217,7 @@ def test_box():
     assert np.allclose(b.vertices.min(0), [0.85, 1.9, 2.95])
     assert np.allclose(b.vertices.max(0), [1.15, 2.1, 3.05])
     assert math.isclose(_signed_volume(b.vertices, b.triangles), 0.006)
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         meshes.box((1.0, 0.0, 1.0))
 
 
@@ -236,7 +237,7 @@ def test_cylinder_any_direction(p1):
         _signed_volume(c.vertices, c.triangles), octagon * np.linalg.norm(p1 - p0), rel_tol=1e-9
     )
     assert meshes.cylinder(p0, p1, 0.01, 8, caps=False).n_triangles == 16
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         meshes.cylinder(p0, p0, 0.01)
 
 
@@ -248,7 +249,7 @@ def test_torus(axis):
     vol = _signed_volume(t.vertices, t.triangles)
     assert math.isclose(vol, 2 * math.pi**2 * 0.3 * 0.02**2, rel_tol=0.03)
     assert np.allclose(t.vertices.mean(0), [1, 2, 3])
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         meshes.torus(0.1, 0.2, 10, 10)
 
 
@@ -260,7 +261,7 @@ def test_revolve_either_profile_direction():
         _assert_watertight_oriented(m)
         assert _signed_volume(m.vertices, m.triangles) > 0
     assert math.isclose(_signed_volume(a.vertices, a.triangles), _signed_volume(b.vertices, b.triangles))
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         meshes.revolve([(0.05, 0.0), (0.0, 0.1), (0.05, 0.2)], 8)  # touches the axis mid-profile
 
 
@@ -280,9 +281,9 @@ def test_polyline_tube():
     assert math.isclose(
         _signed_volume(bent.vertices, bent.triangles), math.pi * 0.02**2 * centre_line, rel_tol=0.02
     )
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         meshes.polyline_tube([(0, 0, 0), (1, 0, 0), (0, 0, 0.01)], 0.01)  # reverses direction
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         meshes.polyline_tube([(0, 0, 0), (0.1, 0, 0), (0.1, 0.1, 0)], 0.01, bend_radius=0.5)  # bend too big
 
 
@@ -309,7 +310,7 @@ def test_cage_wires(built):
     heights = np.unique(np.round(axes[~np.isclose(axes[:, 0, 2], 0.0)][:, 0, 2], 9))
     assert np.allclose(np.diff(np.concatenate([[0.0], heights])), 0.2)
     assert len(meshes.cage_wire_axes(roof=False)) < len(axes)
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         meshes.cage(wire_radius=0.06)
 
 
@@ -327,7 +328,7 @@ def test_lattice_topology():
     stack = meshes.lattice_stack(levels=(0.2, 0.5), offsets=[(0.0, 0.0), (0.05, 0.0)])
     z = np.unique(np.round(stack.vertices[:, 2], 9))
     assert np.allclose(z, [0.195, 0.205, 0.495, 0.505])
-    with pytest.raises(ValueError):
+    with pytest.raises(InvalidGeometryError):
         meshes.lattice(1.0, 1.0, holes=(5, 5), bar_width=0.2)
 
 

@@ -24,6 +24,7 @@ import pytest
 
 coal = pytest.importorskip("coal")
 
+from ompl_exact.errors import InvalidArgumentError, InvalidTypeError
 from ompl_exact import viewer
 from ompl_exact.viewer import ViewerBody, tessellate, write_html
 
@@ -196,7 +197,7 @@ def test_tessellate_triangle():
 @pytest.mark.parametrize("geometry", [lambda: coal.Halfspace(np.array([0, 0, 1.0]), 0.0), lambda: "box"])
 def test_tessellate_unsupported(geometry):
     g = geometry()
-    with pytest.raises(TypeError, match=rf"{type(g).__name__}.*supported.*Box.*Sphere"):
+    with pytest.raises(InvalidTypeError, match=rf"{type(g).__name__}.*supported.*Box.*Sphere"):
         tessellate(g)
 
 
@@ -204,7 +205,7 @@ def test_tessellate_segments():
     v8, _ = tessellate(coal.Cylinder(1.0, 1.0), segments=8)
     v64, _ = tessellate(coal.Cylinder(1.0, 1.0), segments=64)
     assert len(v8) < len(v64)
-    with pytest.raises(ValueError, match="segments"):
+    with pytest.raises(InvalidArgumentError, match="segments"):
         tessellate(coal.Sphere(1.0), segments=2)
 
 
@@ -215,7 +216,7 @@ def test_viewer_body_normalises_and_freezes():
     body = ViewerBody("tri", [[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]], color=[1, 0.5, 0], opacity=0.5)
     assert body.vertices.dtype == np.float64 and body.triangles.dtype == np.int64
     assert body.color == (1.0, 0.5, 0.0)
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="read-only"):
         body.vertices[0, 0] = 3.0  # read-only
     empty = ViewerBody("empty", np.zeros((0, 3)), [])
     assert empty.triangles.shape == (0, 3)
@@ -239,35 +240,35 @@ def test_viewer_body_normalises_and_freezes():
 def test_viewer_body_validation(kwargs, match):
     args = dict(name="b", vertices=[[0, 0, 0], [1, 0, 0], [0, 1, 0]], triangles=[[0, 1, 2]])
     args.update(kwargs)
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(InvalidArgumentError, match=match):
         ViewerBody(**args)
 
 
 def test_write_html_validation(tmp_path):
     bodies, P = _scene(T=5)
     out = tmp_path / "v.html"
-    with pytest.raises(ValueError, match=r"shape \(T, n_bodies=2, 4, 4\), got \(5, 1, 4, 4\)"):
+    with pytest.raises(InvalidArgumentError, match=r"shape \(T, n_bodies=2, 4, 4\), got \(5, 1, 4, 4\)"):
         write_html(out, bodies, P[:, :1])
-    with pytest.raises(ValueError, match=r"shape \(T, n_bodies=2, 4, 4\), got \(2, 4, 4\)"):
+    with pytest.raises(InvalidArgumentError, match=r"shape \(T, n_bodies=2, 4, 4\), got \(2, 4, 4\)"):
         write_html(out, bodies, P[0])
-    with pytest.raises(ValueError, match=r"at least one frame \(T >= 1\), got T=0"):
+    with pytest.raises(InvalidArgumentError, match=r"at least one frame \(T >= 1\), got T=0"):
         write_html(out, bodies, P[:0])
     bad = P.copy()
     bad[3, 1, 0, 3] = np.inf
-    with pytest.raises(ValueError, match=r"non-finite value inf at frame 3, body 1, entry \(0, 3\)"):
+    with pytest.raises(InvalidArgumentError, match=r"non-finite value inf at frame 3, body 1, entry \(0, 3\)"):
         write_html(out, bodies, bad)
     bad = P.copy()
     bad[2, 0, 3, 0] = 0.5
-    with pytest.raises(ValueError, match=r"placements\[2, 0\] is not homogeneous"):
+    with pytest.raises(InvalidArgumentError, match=r"placements\[2, 0\] is not homogeneous"):
         write_html(out, bodies, bad)
-    with pytest.raises(ValueError, match="bodies is empty"):
+    with pytest.raises(InvalidArgumentError, match="bodies is empty"):
         write_html(out, [], np.zeros((1, 0, 4, 4)))
-    with pytest.raises(ValueError, match=r"bodies\[1\] must be a ViewerBody"):
+    with pytest.raises(InvalidArgumentError, match=r"bodies\[1\] must be a ViewerBody"):
         write_html(out, [bodies[0], "torus"], P)
     for fps in (0, -1, float("nan"), "x"):
-        with pytest.raises(ValueError, match="fps must be a positive"):
+        with pytest.raises(InvalidArgumentError, match="fps must be a positive"):
             write_html(out, bodies, P, fps=fps)
-    with pytest.raises(ValueError, match="info must be a str"):
+    with pytest.raises(InvalidArgumentError, match="info must be a str"):
         write_html(out, bodies, P, info=None)
     assert not out.exists()
 
