@@ -3,7 +3,10 @@
 A planner's own bookkeeping (edge flags, cached verdicts) decides which segments it *believes*
 are free. :func:`audit` does not look at any of it: it re-checks the path from scratch with an
 exact :class:`~ompl_exact.PathChecker` whose cache is disabled (so it keeps nothing between
-calls) and which is not the planner's checker. This is the verdict every path returned as a solution must pass:
+calls) and which is not the planner's checker. "Independent" means independent of the planner's
+bookkeeping and caches: the audit runs the same certificate and backend as the planner's exact
+checker, so it guards against planner bugs, not against a bug in the certificate itself (the
+tests judge that with dense sampling and exact distances). This is the verdict every path returned as a solution must pass:
 
 * :class:`planners.ASBL` (exact checker): a failing audit is a bug; the planner logs it and returns
   CRASH instead of the path;
@@ -18,7 +21,6 @@ checker proved free with the same settings always passes.
 from __future__ import annotations
 
 import time
-import weakref
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -104,16 +106,20 @@ def audit_settings(checker) -> dict:
 
 # Audit checkers per world and settings. They are built with cache_size=0, so they keep no
 # state between calls: reusing one is the same as building a fresh one, minus the set-up cost
-# (the compiled backend rebuilds every mesh, ~10–30 ms per world).
-_checkers: "weakref.WeakKeyDictionary[object, dict]" = weakref.WeakKeyDictionary()
+# (the compiled backend rebuilds every mesh, ~10–30 ms per world). They live on the world
+# object itself: a checker holds its world, so a module-level map keyed by the world would
+# keep every world ever audited alive; world -> checkers -> world is a cycle the GC collects.
+_CACHE_ATTR = "_planners_audit_checkers"
 
 
 def _stateless_checker(world, clearance: float, **settings) -> PathChecker:
     key = (world.revision, float(clearance),
            tuple(sorted((k, tuple(sorted(v.items())) if isinstance(v, dict) else v) for k, v in settings.items())))
-    per_world = _checkers.setdefault(world, {})
+    per_world = world.__dict__.setdefault(_CACHE_ATTR, {})
     checker = per_world.get(key)
     if checker is None:
+        if len(per_world) >= 8:                 # settings sweeps: keep the cache small
+            per_world.clear()
         checker = PathChecker(world, clearance, cache_size=0, **settings)
         per_world[key] = checker
     return checker

@@ -580,3 +580,17 @@ def test_random_walk_leaves_tori_scene():
                              time_limit=90.0)
     assert r.reached and scene.in_goal(r.path[-1])
     assert planners.audit(scene.world, r.path).valid
+
+
+def test_audit_checker_cache_does_not_keep_worlds_alive():
+    # The audit reuses a cache-less checker per world; that cache must not pin the world.
+    import gc
+    import weakref
+
+    w = fence_world()
+    q = np.zeros(w.nq)
+    assert planners.audit(w, [q, q]).valid in (True, False)
+    ref = weakref.ref(w)
+    del w
+    gc.collect()
+    assert ref() is None
