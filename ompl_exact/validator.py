@@ -68,8 +68,14 @@ class ExactMotionValidator(ob.MotionValidator):
     Args:
         si: the SpaceInformation (RealVector space with one dimension per world joint).
         world: the :class:`~ompl_exact.CollisionWorld`, or an existing :class:`PathChecker`.
-        clearance, strict, pair_clearance, break_distance, cache_size: checker settings
-            (ignored when a checker is given).
+        clearance: δ in [m] (>= 0): a motion is accepted only when it is proven collision-free
+            and every configuration evaluated on it is ≥ δ from collision (paper §3.1; with
+            ``strict`` the whole motion keeps more than δ, paper §5). Ignored when a checker is given.
+        strict, pair_clearance, break_distance, cache_size: checker settings, ignored when a
+            checker is given (:class:`~ompl_exact.CheckerConfig`): ``pair_clearance`` maps
+            (body, body) names to a δ in [m] for that pair; ``break_distance`` in [m] is coal's
+            traversal break distance (larger = tighter bounds, slower on fine meshes);
+            ``cache_size`` = segments whose partial work is kept (0 disables).
 
     Attributes:
         valid_count, invalid_count: motions accepted / rejected.
@@ -151,10 +157,12 @@ def make_setup(world, validator: str = "exact", *, resolution: float = 0.01, cle
         resolution: OMPL's state validity checking resolution, a fraction of the space's maximum
             extent (OMPL default 0.01); used by the discrete validator and by planners that
             discretise motions themselves.
-        lower, upper: planning bounds (default: joint limits), within the joint limits.
+        lower, upper: planning bounds in joint units ([rad] revolute, [m] prismatic; default:
+            joint limits), within the joint limits.
         clearance: δ in [m]: valid states are farther than δ from collision (both validators),
             and the exact validator's clearance.
-        strict, pair_clearance, break_distance, cache_size: exact checker settings.
+        strict, pair_clearance, break_distance, cache_size: exact checker settings (see
+            :class:`ExactMotionValidator`; distances in [m]).
     """
     if validator not in VALIDATORS:
         raise UnknownNameError("validator", validator, VALIDATORS)

@@ -12,7 +12,7 @@ Algorithm (one iteration, the two trees alternate):
    uniformly, then a milestone in it (SBL paper; OMPL's SBL.cpp instead weights cells by
    1/occupancy — close in effect).
 2. *Expand*: draw ``q`` uniformly in the box of half-side ρ/√n around it (clipped to the bounds,
-   n = dimension, so the displacement is at most ρ in any dimension); if ``q`` is not valid retry
+   n = dimension, so the Euclidean displacement is at most ρ); if ``q`` is not valid retry
    with ρ/2, ρ/3, … (k tries). The first valid ``q`` becomes a child through
    an *unchecked* edge. Only the milestone is checked (lazy edges).
 3. *Connect*: the closest milestone of the other tree, if within the connection distance, closes a
@@ -84,7 +84,11 @@ from .config import ASBLConfig, ResolvedConfig
 
 __all__ = ["ASBL", "SBL", "SBLCore", "SBLStats"]
 
+# Failures and warnings go to OMPL's log (ou.OMPL_ERROR/OMPL_WARN: what OMPL users read, filtered
+# by ou.setLogLevel) and to this Python logger for programs that configure logging. The
+# NullHandler keeps Python's last-resort handler from printing every message a second time.
 _log = logging.getLogger("planners")
+_log.addHandler(logging.NullHandler())
 
 _START, _GOAL = 0, 1
 
@@ -340,8 +344,18 @@ class SBLCore(ob.Planner):
         self._setup_done = True
 
     def clear(self) -> None:
+        """Forget both trees and the last run's results (``last_*``); keep settings and the RNG.
+
+        The random stream continues (as in OMPL, whose planners do not reseed on ``clear``):
+        ``ompl.tools.Benchmark`` calls ``clear()`` between runs, and reseeding would make every
+        run identical. A fresh planner with the same ``config.seed`` repeats a run exactly.
+        """
         ob.Planner.clear(self)
         self._reset()
+        self.last_stats = SBLStats()
+        self.last_audit = None
+        self.last_path = None
+        self.last_error = None
 
     def solve(self, ptc):
         """Plan until ``ptc`` (a PlannerTerminationCondition or seconds) is true; see module docstring."""

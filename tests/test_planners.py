@@ -447,10 +447,15 @@ def test_planner_data_export_and_clear(fence):
     trees = planner.trees()
     json.dumps(trees)
     assert len(trees["start"]["vertices"]) + len(trees["goal"]["vertices"]) == n
+    first = planner.last_path
     planner.clear()
     assert planner.trees()["start"]["vertices"] == []
+    assert planner.last_path is None and planner.last_audit is None and planner.last_stats.bridges == 0
     ss.getProblemDefinition().clearSolutionPaths()
     assert ss.solve(10.0).getStatus() == ob.PlannerStatus.EXACT_SOLUTION
+    # The RNG continues after clear() (Benchmark runs must differ): a different path.
+    assert len(first) != len(planner.last_path) or not all(
+        np.array_equal(a, b) for a, b in zip(first, planner.last_path))
 
 
 def test_config_validation():

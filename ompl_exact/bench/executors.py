@@ -349,8 +349,3 @@ def chunks(n: int, size: int) -> list[tuple[int, int]]:
     size = max(1, int(size))
     return [(a, min(a + size, n)) for a in range(0, n, size)]
 
-
-def finite_or_none(x: float) -> float | None:
-    """JSON-safe float (NaN/inf → None)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
