@@ -27,8 +27,10 @@ Settings, and why:
 
 * ``security_margin = max(δ, MIN_MARGIN)``. With a zero margin and no contact computation, GJK
   can return "collision" with a residual ``0 < |v| < tol`` that coal reads as a positive distance,
-  i.e. a 3 cm penetration reported free (measured, see shared notes). Any margin above ``tol``
-  turns that residual into a collision. The floor also bounds the bisection depth: every free
+  i.e. a 3 cm penetration reported free (a cylinder 3.2 cm deep in a 2 mm box, with GJK warm-started
+  by earlier queries and contacts off — Pinocchio's defaults — on coal 3.0.x; margin >= 1e-5 fixed it
+  in 16.8k near-contact cases; tests/test_world.py::test_penetration_is_never_reported_free keeps
+  the geometry). Any margin above ``tol`` turns that residual into a collision. The floor also bounds the bisection depth: every free
   sample has η > MIN_MARGIN - 2·tol > 0, so a sub-segment whose λ is below that is certified.
 * ``gjk_initial_guess = DefaultGuess``: no warm start, so η depends only on the configuration,
   not on the query history (deterministic results and statistics).

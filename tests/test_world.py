@@ -187,7 +187,8 @@ def test_static_check_and_exact_distance_agree(ur5_thin):
 
 
 def test_penetration_is_never_reported_free():
-    """The notes' case: a cylinder deep in a 2 mm box came back free under Pinocchio defaults."""
+    """A cylinder deep in a 2 mm box: with warm-started GJK and contacts off (Pinocchio's
+    defaults) coal once returned such a case as free; our settings must never do that."""
     model = pin.Model()
     j = model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "slide", np.array([1e3]), np.array([1e3]),
                        np.array([-1.0]), np.array([1.0]))
