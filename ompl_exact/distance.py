@@ -31,7 +31,8 @@ Settings, and why:
   by earlier queries and contacts off — Pinocchio's defaults — on coal 3.0.x; margin >= 1e-5 fixed it
   in 16.8k near-contact cases; tests/test_world.py::test_penetration_is_never_reported_free keeps
   the geometry). Any margin above ``tol`` turns that residual into a collision. The floor also
-  bounds the bisection depth: every free sample has η > MIN_MARGIN - 2·tol > 0, so a sub-segment whose λ is below that is certified.
+  bounds the bisection depth: every free sample has η > MIN_MARGIN - 2·tol > 0, so a sub-segment
+  whose λ is below that is certified.
 * ``gjk_initial_guess = DefaultGuess``: no warm start, so η depends only on the configuration,
   not on the query history (deterministic results and statistics).
 * ``distance_upper_bound`` left at +inf. Pinocchio's ``computeCollision`` sets it to m + 1e-6,
