@@ -1,0 +1,45 @@
+"""SBL at the paper's ε rule (coarsest resolution with every path really collision-free) vs A-SBL.
+
+Reads an SBL resolution sweep — ``ompl-exact bench planners --param 'planners=["SBL"]'
+--param resolution=EPS --out DIR`` for several EPS — and the main Table 4 run, and prints (or
+writes) the rule table beside the paper's ratios. Example::
+
+    python scripts/sbl_eps_rule.py results/supplementary/sbl-eps-* --main results/planners.json \\
+        --out results/supplementary/eps-rule.md
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ompl_exact.bench import eps_rule, report
+from ompl_exact.errors import InvalidArgumentError
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("sweep", nargs="+", type=Path, help="output directories of the SBL sweep (each with planners.json)")
+    p.add_argument("--main", type=Path, required=True, help="planners.json of the main Table 4 run")
+    p.add_argument("--out", type=Path, help="also write the Markdown table here")
+    args = p.parse_args(argv)
+    docs = {}
+    for d in args.sweep:
+        path = d / "planners.json"
+        if not path.is_file():
+            raise InvalidArgumentError(f"{path}: not found (expected an 'ompl-exact bench planners' output directory)")
+        doc = report.read_json(path)
+        docs[float(doc["params"]["resolution"])] = doc
+    main_doc = report.read_json(args.main)
+    text = eps_rule.write_markdown(eps_rule.rule(docs, main_doc),
+                                   ", ".join(f"{e:g}" for e in sorted(docs, reverse=True)),
+                                   f"{args.main}, {main_doc.get('environment', {}).get('date', '')}".rstrip(", "))
+    print(text, end="")
+    if args.out:
+        args.out.write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
