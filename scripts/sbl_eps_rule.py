@@ -1,11 +1,12 @@
 """SBL at the paper's ε rule (coarsest resolution with every path really collision-free) vs A-SBL.
 
 Reads an SBL resolution sweep — ``ompl-exact bench planners --param 'planners=["SBL"]'
---param resolution=EPS --out DIR`` for several EPS — and the main Table 4 run, and prints (or
-writes) the rule table beside the paper's ratios. Example::
+--param resolution=EPS --out DIR`` for several EPS — and comparison runs holding A-SBL (ideally
+with SBL at the rule ε in the same run), and prints (or writes) the rule table beside the paper's
+ratios. Example::
 
-    python scripts/sbl_eps_rule.py results/supplementary/sbl-eps-* --main results/planners.json \\
-        --out results/supplementary/eps-rule.md
+    python scripts/sbl_eps_rule.py results/supplementary/sbl-eps-* \\
+        --compare results/supplementary/rule-*/planners.json --out results/supplementary/eps-rule.md
 """
 
 from __future__ import annotations
@@ -15,13 +16,14 @@ import sys
 from pathlib import Path
 
 from ompl_exact.bench import eps_rule, report
-from ompl_exact.errors import InvalidArgumentError
+from ompl_exact.errors import InvalidArgumentError, OmplExactError
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("sweep", nargs="+", type=Path, help="output directories of the SBL sweep (each with planners.json)")
-    p.add_argument("--main", type=Path, required=True, help="planners.json of the main Table 4 run")
+    p.add_argument("--compare", type=Path, nargs="+", required=True,
+                   help="planners.json files holding ASBL (and SBL at the rule ε, same run)")
     p.add_argument("--out", type=Path, help="also write the Markdown table here")
     args = p.parse_args(argv)
     docs = {}
@@ -31,10 +33,13 @@ def main(argv: list[str] | None = None) -> int:
             raise InvalidArgumentError(f"{path}: not found (expected an 'ompl-exact bench planners' output directory)")
         doc = report.read_json(path)
         docs[float(doc["params"]["resolution"])] = doc
-    main_doc = report.read_json(args.main)
-    text = eps_rule.write_markdown(eps_rule.rule(docs, main_doc),
+    for path in args.compare:
+        if not path.is_file():
+            raise InvalidArgumentError(f"{path}: not found (expected a planners.json)")
+    compare = [report.read_json(path) for path in args.compare]
+    text = eps_rule.write_markdown(eps_rule.rule(docs, compare),
                                    ", ".join(f"{e:g}" for e in sorted(docs, reverse=True)),
-                                   f"{args.main}, {main_doc.get('environment', {}).get('date', '')}".rstrip(", "))
+                                   ", ".join(str(p) for p in args.compare))
     print(text, end="")
     if args.out:
         args.out.write_text(text)
@@ -42,4 +47,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except OmplExactError as exc:
+        print(f"sbl_eps_rule: error: {exc}", file=sys.stderr)
+        sys.exit(2)

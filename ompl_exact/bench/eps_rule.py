@@ -2,22 +2,22 @@
 
 The paper ran SBL at "the coarsest ε giving 10/10 collision-free paths" and compared A-SBL with
 that. Here the sweep is a set of ``ompl-exact bench planners`` result documents, each holding SBL
-alone at one resolution (``--param 'planners=["SBL"]' --param resolution=EPS``), and A-SBL comes
-from the main Table 4 document. Per scene:
+alone at one resolution (``--param 'planners=["SBL"]' --param resolution=EPS``). Per scene:
 
 * the *rule ε* is the coarsest resolution of the sweep at which every run was solved and every
   returned path was really collision-free (independent exact audit, contact at the 10 µm margin);
   finer resolutions are not consulted (the paper stops at the first one that works);
-* SBL's time is its mean over the runs at the rule ε (unsolved runs would count as the time limit,
-  but at the rule ε every run was solved), A-SBL's the main document's mean.
-
-Times from different processes: the sweep and the main run are separate runs on the same machine;
-the ratio compares means measured at different moments (stated in the output).
+* the ratio SBL/A-SBL is taken from a *comparison* document that ran both planners in one run with
+  SBL at the rule ε (``--param 'planners=["ASBL", "SBL"]' --param resolution=RULE_EPS --scenes
+  ...``): on a shared machine only times from one run are comparable (measured here: the same
+  seeded A-SBL runs took 1.35–1.5× longer in one run than in another). Without such a document
+  the sweep's SBL mean is set against the comparison documents' A-SBL mean and flagged as
+  "separate runs".
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 from . import paper, report
 
@@ -28,20 +28,28 @@ def _sbl(doc: dict, scene: str) -> dict | None:
     return ((doc.get("summary") or {}).get(scene) or {}).get("configs", {}).get("SBL")
 
 
-def rule(sweep: Mapping[float, dict], main: dict) -> dict:
-    """Per scene of ``main``: the rule ε, SBL's and A-SBL's mean time [s] and their ratio.
+def _resolution(doc: dict, scene: str) -> float | None:
+    res = ((doc.get("params") or {}).get("resolutions") or {}).get(scene) or {}
+    return float(res["resolution"]) if "resolution" in res else None
+
+
+def rule(sweep: Mapping[float, dict], compare: Sequence[dict]) -> dict:
+    """Per scene: the rule ε, SBL's and A-SBL's mean time [s] and their ratio.
 
     Args:
         sweep: {resolution (fraction of the maximum extent): planners result document with SBL}.
-        main: the Table 4 result document (must hold ASBL).
+        compare: planners result documents holding ASBL (and, ideally, SBL at the rule ε in the
+            same run); for each scene the first document with both is used, else the first with ASBL.
 
     Returns:
         {scene: {"eps": rule resolution or None, "ladder": [(eps, free paths, runs, mean s)],
-        "sbl_s", "asbl_s", "sbl_over_asbl", "paper"}}.
+        "sbl_s", "asbl_s", "sbl_over_asbl", "same_run": bool, "paper"}}.
     """
+    scenes = []
+    for doc in [*compare, *sweep.values()]:
+        scenes += [sc for sc in (doc.get("summary") or {}) if sc not in scenes]
     out = {}
-    for scene, r in (main.get("summary") or {}).items():
-        asbl = (r.get("configs") or {}).get("ASBL") or {}
+    for scene in scenes:
         ladder = []
         for eps in sorted(sweep, reverse=True):                         # coarse → fine
             s = _sbl(sweep[eps], scene)
@@ -49,29 +57,36 @@ def rule(sweep: Mapping[float, dict], main: dict) -> dict:
                 ladder.append((float(eps), int(s["collision_free"]), int(s["runs"]), s["mean_s"],
                                int(s["solved"])))
         chosen = next((x for x in ladder if x[4] == x[2] and x[1] == x[2] and x[2] > 0), None)
+        with_asbl = [d for d in compare if ((d.get("summary") or {}).get(scene) or {}).get("configs", {}).get("ASBL")]
+        pair = next((d for d in with_asbl if chosen and _sbl(d, scene) is not None
+                     and _resolution(d, scene) == chosen[0]), None)
+        ref = pair or (with_asbl[0] if with_asbl else None)
+        asbl_s = ref["summary"][scene]["configs"]["ASBL"]["mean_s"] if ref else None
+        sbl_s = (_sbl(pair, scene)["mean_s"] if pair else chosen[3]) if chosen else None
+        paper_of = next((((d.get("summary") or {}).get(scene) or {}).get("paper")
+                         for d in [*compare, *sweep.values()] if scene in (d.get("summary") or {})), None)
         out[scene] = {
-            "paper": r.get("paper"), "eps": chosen[0] if chosen else None,
-            "ladder": [x[:4] for x in ladder],
-            "sbl_s": chosen[3] if chosen else None, "asbl_s": asbl.get("mean_s"),
-            "sbl_over_asbl": report.ratio(chosen[3] if chosen else None, asbl.get("mean_s")),
+            "paper": paper_of, "eps": chosen[0] if chosen else None, "ladder": [x[:4] for x in ladder],
+            "sbl_s": sbl_s, "asbl_s": asbl_s, "sbl_over_asbl": report.ratio(sbl_s, asbl_s),
+            "same_run": pair is not None,
         }
     return out
 
 
-def write_markdown(result: dict, sweep_label: str, main_label: str) -> str:
+def write_markdown(result: dict, sweep_label: str, compare_label: str) -> str:
     """The rule table beside the paper's Table 4 (Markdown)."""
     rows = []
     for scene, r in result.items():
         pr = paper.row(paper.TABLE4, r["paper"]) if r["paper"] else None
         ladder = ", ".join(f"{e:g}: {f}/{n}" for e, f, n, _ in r["ladder"])
         rows.append([f"{scene} ({r['paper']})", f"{r['eps']:g}" if r["eps"] is not None else "none",
-                     r["sbl_s"], r["asbl_s"], r["sbl_over_asbl"],
+                     r["sbl_s"], r["asbl_s"], r["sbl_over_asbl"], "same run" if r["same_run"] else "separate runs",
                      report.ratio(pr["sbl"], pr["asbl"]) if pr else None, ladder])
     lines = ["# SBL at the paper's ε rule vs A-SBL", "",
              "Rule ε: the coarsest resolution (OMPL's fraction of the maximum extent) at which SBL solved "
-             "every run and every returned path was really collision-free. SBL times from the sweep "
-             f"({sweep_label}), A-SBL from the main run ({main_label}): separate processes on the same "
-             "machine.", "",
-             report.md_table(["scene (paper)", "rule ε", "SBL s", "A-SBL s", "SBL/A-SBL", "paper SBL/A-SBL",
-                              "collision-free SBL paths per ε"], rows)]
+             f"every run and every returned path was really collision-free (sweep: {sweep_label}). "
+             f"SBL and A-SBL times [s, mean of 10 runs] from {compare_label}; \"same run\" = both planners "
+             "in one benchmark run with SBL at the rule ε (the only comparable times on a shared machine).", "",
+             report.md_table(["scene (paper)", "rule ε", "SBL s", "A-SBL s", "SBL/A-SBL", "times from",
+                              "paper SBL/A-SBL", "collision-free SBL paths per ε (sweep)"], rows)]
     return "\n".join(lines) + "\n"
