@@ -27,10 +27,10 @@ SWEEP = {
 
 def test_rule_picks_the_coarsest_resolution_and_prefers_a_same_run_pair():
     other = _doc({"cage": ASBL}, 0.01)                                    # A-SBL only, other run
-    same = _doc({"cage": {**ASBL, **_sbl(10, 0.5)}}, 0.002)               # both, SBL at the rule ε
+    same = _doc({"cage": {**ASBL, **_sbl(8, 0.5)}}, 0.002)                # both, SBL at the rule ε
     wrong_eps = _doc({"cage": {**ASBL, **_sbl(10, 0.7)}}, 0.005)
     r = eps_rule.rule(SWEEP, [other, wrong_eps, same])["cage"]
-    assert r["eps"] == 0.002 and r["same_run"]
+    assert r["eps"] == 0.002 and r["same_run"] and r["sbl_free"] == "8/10"   # other seeds there
     assert r["sbl_s"] == 0.5 and r["asbl_s"] == 0.2 and abs(r["sbl_over_asbl"] - 2.5) < 1e-12
     assert [e for e, *_ in r["ladder"]] == [0.01, 0.005, 0.002, 0.001]
     text = eps_rule.write_markdown({"cage": r}, "sweep", "runs")
@@ -39,7 +39,7 @@ def test_rule_picks_the_coarsest_resolution_and_prefers_a_same_run_pair():
 
 def test_rule_without_a_same_run_pair_is_flagged():
     r = eps_rule.rule(SWEEP, [_doc({"cage": ASBL}, 0.01)])["cage"]
-    assert r["eps"] == 0.002 and not r["same_run"] and r["sbl_s"] == 0.4
+    assert r["eps"] == 0.002 and not r["same_run"] and r["sbl_s"] == 0.4 and r["sbl_free"] == "10/10"
     assert "separate runs" in eps_rule.write_markdown({"cage": r}, "s", "m")
 
 

@@ -10,7 +10,7 @@ alone at one resolution (``--param 'planners=["SBL"]' --param resolution=EPS``).
 * the ratio SBL/A-SBL is taken from a *comparison* document that ran both planners in one run with
   SBL at the rule ε (``--param 'planners=["ASBL", "SBL"]' --param resolution=RULE_EPS --scenes
   ...``): on a shared machine only times from one run are comparable (measured here: the same
-  seeded A-SBL runs took 1.35–1.5× longer in one run than in another). Without such a document
+  seeded A-SBL runs took 1.1–1.6× longer (mean per scene) in one run than in another). Without such a document
   the sweep's SBL mean is set against the comparison documents' A-SBL mean and flagged as
   "separate runs".
 """
@@ -43,7 +43,7 @@ def rule(sweep: Mapping[float, dict], compare: Sequence[dict]) -> dict:
 
     Returns:
         {scene: {"eps": rule resolution or None, "ladder": [(eps, free paths, runs, mean s)],
-        "sbl_s", "asbl_s", "sbl_over_asbl", "same_run": bool, "paper"}}.
+        "sbl_s", "asbl_s", "sbl_over_asbl", "same_run": bool, "sbl_free": "k/n" behind sbl_s, "paper"}}.
     """
     scenes = []
     for doc in [*compare, *sweep.values()]:
@@ -63,12 +63,17 @@ def rule(sweep: Mapping[float, dict], compare: Sequence[dict]) -> dict:
         ref = pair or (with_asbl[0] if with_asbl else None)
         asbl_s = ref["summary"][scene]["configs"]["ASBL"]["mean_s"] if ref else None
         sbl_s = (_sbl(pair, scene)["mean_s"] if pair else chosen[3]) if chosen else None
+        # Free SBL paths behind sbl_s: another run draws other seeds, so the rule ε may not give
+        # 10/10 there (the rule is a statistic over 10 seeded runs, not a property of ε).
+        src = _sbl(pair, scene) if pair else None
+        sbl_free = (f"{src['collision_free']}/{src['runs']}" if src else
+                    f"{chosen[1]}/{chosen[2]}" if chosen else None)
         paper_of = next((((d.get("summary") or {}).get(scene) or {}).get("paper")
                          for d in [*compare, *sweep.values()] if scene in (d.get("summary") or {})), None)
         out[scene] = {
             "paper": paper_of, "eps": chosen[0] if chosen else None, "ladder": [x[:4] for x in ladder],
             "sbl_s": sbl_s, "asbl_s": asbl_s, "sbl_over_asbl": report.ratio(sbl_s, asbl_s),
-            "same_run": pair is not None,
+            "same_run": pair is not None, "sbl_free": sbl_free,
         }
     return out
 
@@ -80,13 +85,14 @@ def write_markdown(result: dict, sweep_label: str, compare_label: str) -> str:
         pr = paper.row(paper.TABLE4, r["paper"]) if r["paper"] else None
         ladder = ", ".join(f"{e:g}: {f}/{n}" for e, f, n, _ in r["ladder"])
         rows.append([f"{scene} ({r['paper']})", f"{r['eps']:g}" if r["eps"] is not None else "none",
-                     r["sbl_s"], r["asbl_s"], r["sbl_over_asbl"], "same run" if r["same_run"] else "separate runs",
+                     r["sbl_s"], r["sbl_free"] or "–", r["asbl_s"], r["sbl_over_asbl"],
+                     "same run" if r["same_run"] else "separate runs",
                      report.ratio(pr["sbl"], pr["asbl"]) if pr else None, ladder])
     lines = ["# SBL at the paper's ε rule vs A-SBL", "",
              "Rule ε: the coarsest resolution (OMPL's fraction of the maximum extent) at which SBL solved "
              f"every run and every returned path was really collision-free (sweep: {sweep_label}). "
              f"SBL and A-SBL times [s, mean of 10 runs] from {compare_label}; \"same run\" = both planners "
              "in one benchmark run with SBL at the rule ε (the only comparable times on a shared machine).", "",
-             report.md_table(["scene (paper)", "rule ε", "SBL s", "A-SBL s", "SBL/A-SBL", "times from",
+             report.md_table(["scene (paper)", "rule ε", "SBL s", "SBL free paths", "A-SBL s", "SBL/A-SBL", "times from",
                               "paper SBL/A-SBL", "collision-free SBL paths per ε (sweep)"], rows)]
     return "\n".join(lines) + "\n"
