@@ -16,13 +16,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-scenes = pytest.importorskip("scenes")
-if not hasattr(scenes, "load"):
-    pytest.skip("scenes.load not available yet", allow_module_level=True)
-
-import planners  # noqa: E402
-from planners import cli as plan_cli  # noqa: E402
-from ompl_exact.cli import main  # noqa: E402
+import planners
+import scenes
+from ompl_exact.cli import main
+from planners import cli as plan_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -575,9 +575,8 @@ def test_random_walk_bad_input():
 
 
 def test_random_walk_leaves_tori_scene():
-    scenes = pytest.importorskip("scenes")
-    if not hasattr(scenes, "load") or "tori" not in scenes.names():
-        pytest.skip("scenes.load('tori') not available yet")
+    import scenes
+
     scene = scenes.load("tori")
     # Paper Table 5: ~86k segments, 898 s. With 1 rad steps the walk drifts out in a few
     # thousand segments (seed 0: 3725 segments, ~15 s here).
