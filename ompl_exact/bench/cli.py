@@ -133,7 +133,7 @@ def run(args) -> int:
             path = out / f"{name}.json"
             if path.exists():
                 files = ex.render(path)
-                docs.append(report.read_json(path))
+                docs.append(ex.load_result(path))     # headlines from the recomputed summary too
                 print(f"{name}: " + ", ".join(str(f) for f in files))
         if not docs:
             raise InvalidArgumentError(f"--out {str(out)!r} holds no benchmark JSON files to report on")

@@ -36,7 +36,7 @@ from . import report
 from .executors import SerialExecutor, Task, chunks, run_tasks
 
 __all__ = ["EXPERIMENTS", "ORDER", "Experiment", "Context", "experiment", "trial_module", "run_experiment",
-           "render", "deterministic", "load_scene", "results_page"]
+           "render", "load_result", "deterministic", "load_scene", "results_page"]
 
 #: experiment name -> module defining it (attribute ``EXPERIMENTS[name]`` of that module's registry).
 EXPERIMENTS = {
@@ -260,15 +260,20 @@ def _check_matplotlib() -> None:
         raise InvalidArgumentError("the benchmark plots need matplotlib: pip install 'ompl-exact[bench]'") from None
 
 
-def render(path: Path | str) -> list[Path]:
-    """Rewrite the table, CSV and plot of an experiment from its JSON file."""
+def load_result(path: Path | str) -> dict:
+    """An experiment's JSON file with its summary recomputed from the records (current code)."""
     path = Path(path)
     doc = report.read_json(path)
     if doc.get("schema") != report.SCHEMA:
         raise InvalidArgumentError(f"{path}: not an ompl-exact benchmark result (schema {doc.get('schema')!r})")
-    exp = experiment(doc["experiment"])
-    doc["summary"] = exp.summarize(doc)
-    return exp.write(doc, path.parent)
+    doc["summary"] = experiment(doc["experiment"]).summarize(doc)
+    return doc
+
+
+def render(path: Path | str) -> list[Path]:
+    """Rewrite the table, CSV and plot of an experiment from its JSON file."""
+    doc = load_result(path)
+    return experiment(doc["experiment"]).write(doc, Path(path).parent)
 
 
 def deterministic(doc: dict) -> dict:
