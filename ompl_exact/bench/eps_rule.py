@@ -10,9 +10,9 @@ alone at one resolution (``--param 'planners=["SBL"]' --param resolution=EPS``).
 * the ratio SBL/A-SBL is taken from a *comparison* document that ran both planners in one run with
   SBL at the rule ε (``--param 'planners=["ASBL", "SBL"]' --param resolution=RULE_EPS --scenes
   ...``): on a shared machine only times from one run are comparable (measured here: the same
-  seeded A-SBL runs took 1.1–1.6× longer (mean per scene) in one run than in another). Without such a document
-  the sweep's SBL mean is set against the comparison documents' A-SBL mean and flagged as
-  "separate runs".
+  seeded A-SBL runs took 1.1–1.6× longer, mean per scene, in one run than in another). Without
+  such a document the sweep's SBL mean is set against the comparison documents' A-SBL mean and
+  flagged as "separate runs".
 """
 
 from __future__ import annotations
@@ -91,7 +91,7 @@ def write_markdown(result: dict, sweep_label: str, compare_label: str) -> str:
     lines = ["# SBL at the paper's ε rule vs A-SBL", "",
              "Rule ε: the coarsest resolution (OMPL's fraction of the maximum extent) at which SBL solved "
              f"every run and every returned path was really collision-free (sweep: {sweep_label}). "
-             f"SBL and A-SBL times [s, mean of 10 runs] from {compare_label}; \"same run\" = both planners "
+             f"SBL and A-SBL times [s, mean over the runs] from {compare_label}; \"same run\" = both planners "
              "in one benchmark run with SBL at the rule ε (the only comparable times on a shared machine).", "",
              report.md_table(["scene (paper)", "rule ε", "SBL s", "SBL free paths", "A-SBL s", "SBL/A-SBL", "times from",
                               "paper SBL/A-SBL", "collision-free SBL paths per ε (sweep)"], rows)]
