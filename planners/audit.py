@@ -6,7 +6,8 @@ exact :class:`~ompl_exact.PathChecker` whose cache is disabled (so it keeps noth
 calls) and which is not the planner's checker. "Independent" means independent of the planner's
 bookkeeping and caches: the audit runs the same certificate and backend as the planner's exact
 checker, so it guards against planner bugs, not against a bug in the certificate itself (the
-tests judge that with dense sampling and exact distances). This is the verdict every path returned as a solution must pass:
+tests judge that with dense sampling and exact distances). This is the verdict every path
+returned as a solution must pass:
 
 * :class:`planners.ASBL` (exact checker): a failing audit is a bug; the planner logs it and returns
   CRASH instead of the path;
