@@ -1,0 +1,96 @@
+"""Where a planning query spends its time: A-SBL vs SBL, split by the planners' own counters.
+
+Amdahl's bound for the paper's claim (§4.2, Table 4): the checker can only speed up the part of
+a query spent checking edges. Per scene and seed, one A-SBL and one SBL query (SBL at resolution
+ε, both with the same δ, seed and time limit) are run and ``planner.last_stats`` is read:
+
+* ``seconds`` — the whole ``solve`` call [s];
+* ``checker_seconds`` — inside path (edge) tests [s];
+* ``milestone_seconds`` — static validity of new milestones [s];
+* ``audit_seconds`` — the independent re-check of the returned path [s];
+* the rest — tree bookkeeping, sampling, nearest neighbours.
+
+If A-SBL's non-edge work matched SBL's, even free edge checks could make A-SBL at most
+``seconds / (seconds − checker_seconds)`` (SBL's) times faster than SBL.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import report
+
+__all__ = ["measure", "format_markdown"]
+
+_FIELDS = ("seconds", "checker_seconds", "milestone_seconds", "audit_seconds", "milestones", "pair_queries")
+
+
+def _query(scene, kind: str, resolution: float, clearance: float, seed: int, time_limit: float) -> dict:
+    import planners  # noqa: PLC0415
+
+    ss = scene.make_setup("exact", clearance=clearance)
+    si = ss.getSpaceInformation()
+    cfg = planners.ASBLConfig(seed=seed, clearance=clearance)
+    planner = (planners.ASBL(si, config=cfg) if kind == "ASBL"
+               else planners.SBL(si, resolution, config=cfg, world=scene.world))
+    ss.setPlanner(planner)
+    ss.solve(time_limit)
+    s = planner.last_stats
+    return {"seconds": s.seconds, "checker_seconds": s.checker_seconds,
+            "milestone_seconds": s.milestone_seconds, "audit_seconds": s.audit_seconds,
+            "milestones": s.milestones_start + s.milestones_goal, "pair_queries": s.pair_queries,
+            "solved": s.path_vertices > 0}
+
+
+def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, seeds=range(5),
+            time_limit: float = 60.0, progress=None) -> dict:
+    """Medians over ``seeds`` of each counter, per scene and planner.
+
+    Args:
+        scene_names: built-in scene names (or scene files).
+        resolution: SBL's ε, OMPL's fraction of the maximum extent.
+        clearance: δ [m] for both planners.
+        seeds: planner seeds (one query each per planner).
+        time_limit: per query [s].
+        progress: optional callable(str) for a line per query.
+
+    Returns:
+        {scene: {"ASBL": {field: median}, "SBL": {...}, "bound": max A-SBL speed-up with free edge checks}}.
+    """
+    import scenes  # noqa: PLC0415
+
+    out = {}
+    for name in scene_names:
+        scene = scenes.load(name)
+        row = {}
+        for kind in ("ASBL", "SBL"):
+            runs = []
+            for seed in seeds:
+                runs.append(_query(scene, kind, resolution, clearance, int(seed), time_limit))
+                if progress:
+                    progress(f"{name} {kind} seed {seed}: {runs[-1]['seconds']:.3f} s")
+            row[kind] = {f: float(np.median([r[f] for r in runs])) for f in _FIELDS}
+            row[kind]["solved"] = f"{sum(r['solved'] for r in runs)}/{len(runs)}"
+        sbl = row["SBL"]
+        row["bound"] = report.ratio(sbl["seconds"], sbl["seconds"] - sbl["checker_seconds"])
+        out[name] = row
+    return out
+
+
+def format_markdown(result: dict, resolution: float, clearance: float, n_seeds: int) -> str:
+    """The split as a Markdown table."""
+    rows = []
+    for name, r in result.items():
+        for kind in ("ASBL", "SBL"):
+            x = r[kind]
+            rows.append([name, kind, x["solved"], x["seconds"], x["checker_seconds"],
+                         report.fmt(report.ratio(x["checker_seconds"], x["seconds"]), pct=True),
+                         x["milestone_seconds"], x["audit_seconds"], x["milestones"], x["pair_queries"],
+                         r["bound"] if kind == "SBL" else None])
+    return "\n".join([
+        "# Where a planning query spends its time (A-SBL vs SBL)", "",
+        f"Medians over {n_seeds} seeds per planner and scene; SBL at ε = {resolution:g}, both with δ = "
+        f"{clearance:g} m. Times in s from the planners' counters. \"bound\" = SBL time / (SBL time − its "
+        "edge-check time): the most any edge checker could speed SBL up (Amdahl).", "",
+        report.md_table(["scene", "planner", "solved", "query s", "edge checks s", "edge share", "milestones s",
+                         "audit s", "milestones", "pair queries", "bound"], rows)]) + "\n"
