@@ -10,8 +10,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from ompl_exact.bench import time_split
-from ompl_exact.errors import InvalidArgumentError, OmplExactError
+from ompl_exact.bench import report, time_split
+from ompl_exact.errors import InvalidArgumentError
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -33,15 +33,9 @@ def main(argv: list[str] | None = None) -> int:
     result = time_split.measure(args.scenes, args.resolution, args.clearance, range(args.seeds), args.time,
                                 progress=lambda line: print(line, file=sys.stderr))
     text = time_split.format_markdown(result, args.resolution, args.clearance, args.seeds)
-    print(text, end="")
-    if args.out:
-        args.out.write_text(text)
+    report.emit(text, args.out)
     return 0
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main())
-    except OmplExactError as exc:
-        print(f"planner_time_split: error: {exc}", file=sys.stderr)
-        sys.exit(2)
+    report.script_main(main, "planner_time_split")

@@ -12,11 +12,10 @@ ratios. Example::
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from ompl_exact.bench import eps_rule, report
-from ompl_exact.errors import InvalidArgumentError, OmplExactError
+from ompl_exact.errors import InvalidArgumentError
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -40,15 +39,9 @@ def main(argv: list[str] | None = None) -> int:
     text = eps_rule.write_markdown(eps_rule.rule(docs, compare),
                                    ", ".join(f"{e:g}" for e in sorted(docs, reverse=True)),
                                    ", ".join(str(p) for p in args.compare))
-    print(text, end="")
-    if args.out:
-        args.out.write_text(text)
+    report.emit(text, args.out)
     return 0
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main())
-    except OmplExactError as exc:
-        print(f"sbl_eps_rule: error: {exc}", file=sys.stderr)
-        sys.exit(2)
+    report.script_main(main, "sbl_eps_rule")

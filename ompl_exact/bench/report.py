@@ -32,7 +32,7 @@ import numpy as np
 from ..errors import InvalidArgumentError
 
 __all__ = ["md_table", "fmt", "ratio", "mean_std", "write_json", "read_json", "write_csv", "figure",
-           "save_png", "png_info", "environment", "check_output_dir", "SCHEMA"]
+           "save_png", "png_info", "environment", "check_output_dir", "SCHEMA", "emit", "script_main"]
 
 #: Schema tag of the experiment JSON files.
 SCHEMA = "ompl-exact/bench/1"
@@ -226,3 +226,21 @@ def check_output_dir(out: Path | str) -> Path:
     except OSError as exc:
         raise InvalidArgumentError(f"--out {str(out)!r} is not writable ({exc.strerror or exc})") from None
     return out
+
+
+def emit(text: str, out: Path | None) -> None:
+    """Print a report (Markdown) and, when ``out`` is given, also write it there."""
+    print(text, end="" if text.endswith("\n") else "\n")
+    if out is not None:
+        Path(out).write_text(text if text.endswith("\n") else text + "\n")
+
+
+def script_main(main, prog: str) -> None:
+    """Run a ``scripts/`` entry point: exit with its code; a typed error is one line and exit 2."""
+    from ..errors import OmplExactError  # noqa: PLC0415
+
+    try:
+        sys.exit(main())
+    except OmplExactError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        sys.exit(2)
