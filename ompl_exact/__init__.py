@@ -22,6 +22,8 @@ from .errors import (
     UnknownNameError,
     UnsupportedModelError,
     WorldChangedError,
+    ConcurrentUseError,
+    CertificationError,
 )
 from .geometry import as_placement, load_mesh, mesh
 from .linkage import linkage
@@ -64,6 +66,8 @@ __all__ = [
     "InvalidGeometryError",
     "EmptyPathError",
     "WorldChangedError",
+    "ConcurrentUseError",
+    "CertificationError",
     "SceneFileError",
 ]
 

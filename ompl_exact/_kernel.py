@@ -11,17 +11,28 @@ Two routes to the same coal traversal (both give a valid η, see :mod:`ompl_exac
 
 * **mesh–mesh pairs** go through ``pin.computeCollision(geometry_model, geometry_data, k)``:
   the placements stay in C++ (no Python transform objects), ≈ 0.2 µs of call overhead.
-  Pinocchio forces ``distance_upper_bound = margin + 1e-6``, which only affects GJK, and coal
-  computes triangle–triangle distances in closed form (``SHAPE_SELF_DISTANCE_SPECIALIZATION
-  (TriangleP)``), so these bounds are as tight as a direct call (measured: equal).
+  Pinocchio forces ``distance_upper_bound = margin + 1e-6``: GJK on a triangle pair may then stop
+  at the first separating plane farther than that, whose distance is still a lower bound (coal's
+  ``NoCollisionEarlyStopped``); measured, the bounds equal a direct call's.
 * **pairs with a primitive** (box, sphere, cylinder, ...) call coal directly with our own request
   (``distance_upper_bound`` = +inf): through Pinocchio GJK would stop at the first separating
   plane, a valid but useless bound (1e-6 m at 0.57 m). They need coal transforms, created lazily
   per (point, body) and shared by all pairs at that point.
 
-The Pinocchio data holds the placements of one point at a time; forward kinematics is recomputed
-(≈ 0.5 µs for a 6-DOF arm) when a query needs another point. Cost model (UR5, measured): one
-``coal.Transform3s`` ≈ 1 µs; one pair traversal 1–20 µs.
+The kernel's own GeometryData holds the placements of one point at a time; forward kinematics is
+recomputed (≈ 0.5 µs for a 6-DOF arm) when a query needs another point. Cost model (UR5,
+measured): one ``coal.Transform3s`` ≈ 1 µs; one pair traversal 1–20 µs.
+
+Threads: everything mutable here (GeometryData, requests, results, coal functors, points) belongs
+to this kernel. The one thing shared is the world's Pinocchio ``Data`` (≈ 280 MB for a 180-DOF
+world, hence one per world): it is only touched through the world's locked
+``_place_into``/``_collide_all``, which leave their result in this kernel's own GeometryData.
+
+Failure atomicity: the kernel records which point its GeometryData holds only once the placements
+are complete (an exception in between leaves "no point", never a wrong one). A query whose value
+is no bound (NaN, inf, unset; :data:`~ompl_exact.distance.UNBOUNDED`) falls back to coal's exact
+distance for that pair; if that is unusable too the kernel raises
+:class:`~ompl_exact.errors.CertificationError` rather than return anything.
 """
 
 from __future__ import annotations
@@ -32,7 +43,8 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .distance import make_request
+from .distance import ROUNDING_SLACK, UNBOUNDED, eta_from_bound, make_request
+from .errors import CertificationError
 from .geometry import is_mesh
 
 __all__ = ["Point", "PythonKernel"]
@@ -62,7 +74,7 @@ class PythonKernel:
         self.geometry_model = world.collision_model
         # The world's shared Pinocchio data (a 180-DOF model's Data is ~0.5 GB): safe because every
         # use recomputes the kinematics it needs and writes placements into our own GeometryData.
-        self.data = world.shared_data()
+        self._world = world
         pairs = world.pair_indices
         self._requests = [make_request(float(m), break_distance) for m in margins]
         self.margins = [float(r.security_margin) for r in self._requests]
@@ -98,21 +110,23 @@ class PythonKernel:
         self._break = [self.break_distance] * len(pairs)  # break distance currently set per pair
         # Static bodies never move: their transforms go into every point's template once.
         self._template: list = [None] * len(geoms)
-        pin.forwardKinematics(self.model, self.data, pin.neutral(self.model))
-        pin.updateGeometryPlacements(self.model, self.data, self.geometry_model, self.geometry_data)
+        world._place_into(pin.neutral(self.model), self.geometry_data)
         for g, go in enumerate(self.geometry_model.geometryObjects):
             if go.parentJoint == 0:
                 self._template[g] = coal.Transform3s(self.geometry_data.oMg[g])
         # Bound once so a profiling subclass can wrap them.
         self._pin_collide = pin.computeCollision
-        self._pin_collide_all = pin.computeCollisions
-        self._fk = pin.forwardKinematics
-        self._placements = pin.updateGeometryPlacements
+        self._place_into = world._place_into
+        self._collide_all = world._collide_all
         self._fk_point: Point | None = None
+        self._geoms = geoms
+        self._distance_request = coal.DistanceRequest()
+        self._distance_result = coal.DistanceResult()
         self.fk_evaluations = 0
         self.pair_queries = 0
         self.points_created = 0
         self.probes = 0
+        self.fallbacks = 0  # queries whose value was no bound (exact distance used instead)
 
     def point(self, q: np.ndarray) -> Point:
         """A new point at configuration ``q`` (nothing computed yet)."""
@@ -120,9 +134,9 @@ class PythonKernel:
         return Point(q, self._template)
 
     def _place(self, point: Point) -> None:
-        """Make the Pinocchio data hold ``point``'s placements."""
-        self._fk(self.model, self.data, point.q)
-        self._placements(self.model, self.data, self.geometry_model, self.geometry_data)
+        """Make this kernel's GeometryData hold ``point``'s placements."""
+        self._fk_point = None  # until the placements are complete (an exception may intervene)
+        self._place_into(point.q, self.geometry_data)
         self._fk_point = point
         self.fk_evaluations += 1
 
@@ -135,6 +149,8 @@ class PythonKernel:
 
     def eta(self, pair: int, point: Point, break_distance: float | None = None) -> float | None:
         """Lower bound η [m] on the distance of ``pair`` at ``point``; ``None`` = within its margin.
+
+        Never returns a value that is no bound: see the module docstring for the fallback.
 
         ``break_distance`` [m] overrides the traversal's break distance for this query (default:
         the kernel's); any value >= 0 gives a valid bound (see :mod:`ompl_exact.distance`).
@@ -162,20 +178,44 @@ class PythonKernel:
         self.pair_queries += 1
         if res.isCollision():
             return None
-        d = res.distance_lower_bound + margin
-        if not d < 1e12:  # NaN, or a bound coal never set: refuse rather than certify
-            raise RuntimeError(f"coal returned an unusable distance bound {res.distance_lower_bound!r} "
-                               f"for pair {pair}")
-        return d - tol * (1.0 + math.fabs(d))
+        eta = eta_from_bound(res.distance_lower_bound, margin, tol)
+        if eta is UNBOUNDED:
+            return self._exact_fallback(pair, point, margin, tol)
+        return eta
+
+    def _exact_fallback(self, pair: int, point: Point, margin: float, tol: float) -> float | None:
+        """η from coal's exact distance when the traversal's value was no bound.
+
+        The distance query returns the norm of a point of the Minkowski difference (≥ the true
+        distance), so ``d <= margin`` is a real (pseudo-)collision, and otherwise GJK's stopping
+        rule gives the same slack as for η (see :mod:`ompl_exact.distance`).
+        """
+        self.fallbacks += 1
+        a, b = self.pair_bodies[pair]
+        tfs = point.tfs
+        ta = tfs[a] if tfs[a] is not None else self._transform(point, a)
+        tb = tfs[b] if tfs[b] is not None else self._transform(point, b)
+        res = self._distance_result
+        res.clear()
+        coal.distance(self._geoms[a], ta, self._geoms[b], tb, self._distance_request, res)
+        d = float(res.min_distance)
+        if not -1e12 < d < 1e12:  # NaN too
+            name_a, name_b = (self.geometry_model.geometryObjects[i].name for i in (a, b))
+            raise CertificationError(
+                f"coal returned no usable distance bound for the pair {name_a!r}–{name_b!r} at "
+                f"q = {np.array2string(np.asarray(point.q), precision=6)} (collision traversal and "
+                f"exact distance both gave {d!r}); nothing can be proven here")
+        if d <= margin:
+            return None
+        return max(0.0, d - tol * (1.0 + d) - ROUNDING_SLACK)
 
     def probe(self, point: Point) -> int | None:
         """Static test of all pairs at ``point`` in one C++ call: first pair within its margin, or None.
 
         Cheaper than η for every pair; used to find "fat" collisions before any bound is computed.
         """
-        # computeCollisions runs forward kinematics into self.data and placements into the probe
-        # data; the η data keeps the placements of the point it holds (self._fk_point).
-        hit = self._pin_collide_all(self.model, self.data, self.geometry_model, self._probe_data, point.q, True)
+        # Placements go into the probe data; the η data keeps those of the point it holds.
+        hit = self._collide_all(point.q, self._probe_data)
         self.fk_evaluations += 1
         self.probes += 1
         if not hit:

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._exclusive import ExclusiveUse
 from ._kernel import Point, PythonKernel
 from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
 from .errors import InvalidArgumentError, OmplExactError, UnknownNameError, WorldChangedError
@@ -263,10 +264,15 @@ class _Segment:
 
     Entries are tuples ``(-nc, pair, ta, tb, eta_a, eta_b, point_a, point_b, depth)``; ``(pair, ta)``
     is unique per segment, so tuple comparison never reaches the Point objects (deterministic).
+
+    Failure atomicity: :meth:`step` computes the bound of the first entry *before* taking it out
+    of the queue, so an exception from the kernel leaves the state as it was; and it sets
+    ``busy`` while it changes the queue, so a state interrupted there (a KeyboardInterrupt can
+    land between any two bytecodes) is recognisable and must be discarded, never resumed.
     """
 
     __slots__ = ("qa", "qb", "dq", "lam", "heap", "points", "pa", "pb", "status", "witness",
-                 "clearance", "max_depth", "started", "break_cap")
+                 "clearance", "max_depth", "started", "break_cap", "busy")
 
     def __init__(self, engine: _Engine, qa: np.ndarray, qb: np.ndarray, pa: Point, pb: Point,
                  points: dict[float, Point] | None = None):
@@ -283,6 +289,7 @@ class _Segment:
         self.max_depth = 0
         self.started = False
         self.break_cap = engine.config.break_distance
+        self.busy = False
 
     @classmethod
     def collided(cls, qa: np.ndarray, qb: np.ndarray, witness: tuple) -> "_Segment":
@@ -294,6 +301,7 @@ class _Segment:
         seg.status, seg.witness = False, witness
         seg.clearance, seg.max_depth, seg.started = math.inf, 0, True
         seg.break_cap = 0.0
+        seg.busy = False
         return seg
 
     def start(self, engine: _Engine, etas_a: list, etas_b: list) -> None:
@@ -325,7 +333,8 @@ class _Segment:
         """Process one entry; returns the new status (True free, False collision, None undecided)."""
         kernel, s2, lam = engine.kernel, engine.s2, self.lam
         heap = self.heap
-        _, k, ta, tb, ea, eb, pa, pb, depth = heapq.heappop(heap)
+        # Peek: the entry leaves the queue only once its bound is known (see class docstring).
+        _, k, ta, tb, ea, eb, pa, pb, depth = heap[0]
         tm = 0.5 * (ta + tb)
         pm = self.points.get(tm)
         if pm is None:
@@ -337,12 +346,15 @@ class _Segment:
         # both halves, η_m > half + s − min(η_a, η_b) (same verdicts, cheaper queries).
         need = half + sk - (ea if ea < eb else eb)
         em = kernel.eta(k, pm, 0.0 if need < 0.0 else (need if need < self.break_cap else self.break_cap))
+        self.busy = True
+        heapq.heappop(heap)
         depth += 1
         if depth > self.max_depth:
             self.max_depth = depth
         if em is None:
             self.status = False
             self.witness = (tm, pm.q, k, kernel.margins[k])
+            self.busy = False
             return False
         nc = half - (ea + em - sk)
         if nc < 0.0:
@@ -360,8 +372,8 @@ class _Segment:
             heapq.heappush(heap, (-nc, k, tm, tb, em, eb, pm, pb, depth))
         if not heap:
             self.status = True
-            return True
-        return None
+        self.busy = False
+        return self.status
 
 
 class SegmentChecker:
@@ -377,7 +389,9 @@ class SegmentChecker:
             :class:`CheckerConfig`).
         backend: ``"auto"``, ``"python"`` or ``"native"`` (see :data:`BACKENDS`).
 
-    Not thread-safe: it owns mutable Pinocchio/coal data. Use one checker per thread.
+    Threads: a checker owns its mutable data and refuses a call while another thread's call is
+    running (:class:`~ompl_exact.errors.ConcurrentUseError`); use one checker per thread —
+    several checkers of one world may run concurrently.
     """
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
@@ -389,6 +403,7 @@ class SegmentChecker:
         self._engine = _Engine(world, self.config)
         self._native = resolve_backend(backend, world, self._engine, 0)
         self.world = world
+        self._exclusive = ExclusiveUse("SegmentChecker")
 
     @property
     def backend(self) -> str:
@@ -418,9 +433,10 @@ class SegmentChecker:
         self._engine.ensure_current()
         a = self.world.validate(qa, "qa")
         b = self.world.validate(qb, "qb")
-        if self._native is not None:
-            return self._native.check_segment(a, b)
-        return self._check(a, b)
+        with self._exclusive:
+            if self._native is not None:
+                return self._native.check_segment(a, b)
+            return self._check(a, b)
 
     def last_free(self, qa: object, qb: object, tolerance: float = 1e-3) -> LastFreeResult:
         """Largest ``t`` with ``[0, t]`` proven free, to within ``tolerance`` (segment parameter).
@@ -435,9 +451,10 @@ class SegmentChecker:
         self._engine.ensure_current()
         a = self.world.validate(qa, "qa")
         b = self.world.validate(qb, "qb")
-        if self._native is not None:
-            return self._native.last_free(a, b, float(tolerance))
-        return self._last_free(a, b, float(tolerance))
+        with self._exclusive:
+            if self._native is not None:
+                return self._native.last_free(a, b, float(tolerance))
+            return self._last_free(a, b, float(tolerance))
 
     # -------------------------------------------------------------- internals
     def _counters(self) -> tuple[int, int, int]:

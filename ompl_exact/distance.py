@@ -12,16 +12,34 @@ query. coal's collision traversal does exactly this when asked for ``distance_lo
   minimum with its GJK (or closed-form) distance minus the margin;
 * the pair is reported in collision when a leaf is closer than the margin m.
 
-So ``lb`` is relative to the margin: ``lb ≈ d - m``. The bound we use (issue #2, notes on coal):
+So ``lb`` is relative to the margin: ``lb ≈ d - m``. The bound we use:
 
-    η = lb + m − tol · (1 + |lb + m|)       when the pair is not in collision,
+    η = D − tol · (1 + |D|) − ROUNDING_SLACK,   D = lb + m,   when the pair is not in collision,
 
-where ``tol`` is the request's ``gjk_tolerance``. The last term absorbs GJK's stopping criterion
-(it returns the distance of its current simplex, which may exceed the true distance by up to
-``tol`` relative, or absolute near 0) and, with room to spare, floating-point rounding of
-configurations interpolated on a segment (≈1e-15 m). When the pair *is* in collision the
-traversal stopped at the first hit and ``lb`` is not a bound: the distance is then below the
-margin (a collision, or a "pseudo-collision" when m > 0, paper §3.1).
+where ``tol`` is the request's ``gjk_tolerance``. Why it is a bound:
+
+* *GJK's stopping rule.* coal's default convergence criterion (``GJK::checkConvergence``, case
+  ``Default``, in coal's ``src/narrowphase/gjk.cpp``) stops when ``rl − α ≤ tol·(1 + rl)``, where
+  ``rl`` — the value returned — is the norm of a point of the Minkowski difference (≥ the true
+  distance) and ``α`` the best separating-plane distance found (≤ the true distance). So a leaf's
+  true distance is ≥ ``f(rl)`` with ``f(x) = x − tol·(1 + x)``. Separating-axis bounds of pruned
+  bounding-volume pairs are lower bounds already, and ``f(x) ≤ x``. ``f`` is increasing, so the
+  minimum over leaves and volumes, ``D``, gives ``true distance ≥ f(D)``. This uses the slack up
+  exactly: nothing of it is left for rounding.
+* *Rounding.* Hence the separate :data:`ROUNDING_SLACK` (1 nm): forward kinematics, coal's
+  relative transforms and ``lb + m`` round at ~1e-16 relative; for coordinates below 100 m and
+  chains of a few hundred joints that is below 1e-12 m, three orders under the slack.
+* *Convergence.* The rule above holds only when GJK converged. coal's traversal does not report a
+  leaf whose GJK ran out of iterations (it logs and returns the current, non-bound value), and its
+  Python bindings expose no status, so this module (the Python reference) *assumes* convergence
+  within ``gjk_max_iterations``; the compiled core checks every leaf's GJK status and treats a
+  failed one as "no bound here". Values no bound can have — NaN, ±inf, a bound coal never set
+  (≥ 1e12 m), or ``D < 0`` without a collision — are classified as :data:`UNBOUNDED` by
+  :func:`eta_from_bound` and the checker falls back to coal's exact distance for that pair.
+
+When the pair *is* in collision the traversal stopped at the first hit and ``lb`` is not a bound:
+the distance is then below the margin (a collision, or a "pseudo-collision" when m > 0, paper
+§3.1).
 
 Settings, and why:
 
@@ -40,10 +58,12 @@ Settings, and why:
   for primitive pairs and for the leaves of mesh pairs. We therefore call coal directly.
 * OBBRSS meshes only: kIOS ignores the margin (coal issue #755).
 
-Assumptions (not checked at run time): GJK converges within ``gjk_max_iterations`` (coal logs
-"GJK ran out of iterations" otherwise), and coal's separating-axis tests are the conservative
-bounds their source states. The test-suite checks η ≤ exact distance on thousands of random
-configurations with meshes and primitives (1 mm wires, 2 mm plates, thin tori).
+* ``gjk_variant = DefaultGJK`` and ``gjk_convergence_criterion = Default`` (relative), set
+  explicitly: the slack above is derived for exactly this stopping rule.
+
+Assumptions: coal's separating-axis tests are the conservative bounds their source states; in
+this module, GJK converges (see above). The test-suite checks η ≤ exact distance on thousands of
+random configurations with meshes and primitives (1 mm wires, 2 mm plates, thin tori).
 """
 
 from __future__ import annotations
@@ -55,7 +75,10 @@ import coal
 __all__ = [
     "MIN_MARGIN",
     "DEFAULT_BREAK_DISTANCE",
+    "ROUNDING_SLACK",
+    "UNBOUNDED",
     "make_request",
+    "eta_from_bound",
     "eta_from_result",
     "PairDistance",
 ]
@@ -70,6 +93,26 @@ MIN_MARGIN = 1e-5
 #: 0.05 → 209 queries at 29 µs each (medians of one run).
 DEFAULT_BREAK_DISTANCE = 0.02
 
+#: Absolute slack [m] subtracted from every η for floating-point rounding (module docstring).
+ROUNDING_SLACK = 1e-9
+
+#: Largest distance bound coal can mean [m]: ``distance_lower_bound`` starts at +max, so a value
+#: above this was never set by the traversal.
+_UNSET_BOUND = 1e12
+
+
+class _Unbounded:
+    """Marker: coal returned a value that is no distance bound (NaN, inf, unset, negative)."""
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "UNBOUNDED"
+
+
+#: Returned by :func:`eta_from_bound` when the query gave no usable bound.
+UNBOUNDED = _Unbounded()
+
 
 def make_request(margin: float, break_distance: float = DEFAULT_BREAK_DISTANCE) -> coal.CollisionRequest:
     """A coal collision request with the settings of the module docstring.
@@ -82,6 +125,10 @@ def make_request(margin: float, break_distance: float = DEFAULT_BREAK_DISTANCE) 
     req.security_margin = max(float(margin), MIN_MARGIN)
     req.break_distance = float(break_distance)
     req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+    # The stopping rule η's slack is derived for (module docstring), not left to coal's defaults.
+    req.gjk_variant = coal.GJKVariant.DefaultGJK
+    req.gjk_convergence_criterion = coal.GJKConvergenceCriterion.Default
+    req.gjk_convergence_criterion_type = coal.GJKConvergenceCriterionType.Relative
     # Contacts are not needed: a collision ends the query. The margin floor (not EPA) is what
     # closes the "penetration reported free" hole.
     req.enable_contact = False
@@ -89,12 +136,21 @@ def make_request(margin: float, break_distance: float = DEFAULT_BREAK_DISTANCE) 
     return req
 
 
-def eta_from_result(result: coal.CollisionResult, margin: float, gjk_tolerance: float) -> float | None:
-    """η in [m] from a finished collision query, or ``None`` when the pair is within the margin."""
+def eta_from_bound(lower_bound: float, margin: float, gjk_tolerance: float):
+    """η [m] from a non-colliding query's ``distance_lower_bound`` (module docstring), or
+    :data:`UNBOUNDED` when the value cannot be a bound (NaN, inf, never set, ``lb + m < 0``)."""
+    d = lower_bound + margin
+    if not 0.0 <= d < _UNSET_BOUND:  # false for NaN too
+        return UNBOUNDED
+    return d - gjk_tolerance * (1.0 + d) - ROUNDING_SLACK
+
+
+def eta_from_result(result: coal.CollisionResult, margin: float, gjk_tolerance: float):
+    """η [m] from a finished collision query: ``None`` when the pair is within the margin,
+    :data:`UNBOUNDED` when coal's value is no bound, else the bound."""
     if result.isCollision():
         return None
-    d = result.distance_lower_bound + margin
-    return d - gjk_tolerance * (1.0 + abs(d))
+    return eta_from_bound(result.distance_lower_bound, margin, gjk_tolerance)
 
 
 class PairDistance:
@@ -116,12 +172,10 @@ class PairDistance:
         self._functor = coal.ComputeCollision(geometry_a, geometry_b)
         self._result = coal.CollisionResult()
 
-    def eta(self, tf_a: coal.Transform3s, tf_b: coal.Transform3s) -> float | None:
-        """Lower bound η [m] on the distance at the given world placements, ``None`` if within margin."""
+    def eta(self, tf_a: coal.Transform3s, tf_b: coal.Transform3s):
+        """η [m] at the given world placements: ``None`` within the margin, :data:`UNBOUNDED`
+        when coal's value is no bound (see :func:`eta_from_result`)."""
         res = self._result
         res.clear()  # a stale contact would make collide return at once
         self._functor(tf_a, tf_b, self._request, res)
-        if res.isCollision():
-            return None
-        d = res.distance_lower_bound + self.margin
-        return d - self.tolerance * (1.0 + math.fabs(d))
+        return eta_from_result(res, self.margin, self.tolerance)

@@ -21,6 +21,8 @@ __all__ = [
     "InvalidGeometryError",
     "EmptyPathError",
     "WorldChangedError",
+    "ConcurrentUseError",
+    "CertificationError",
     "SceneFileError",
 ]
 
@@ -87,6 +89,22 @@ class EmptyPathError(OmplExactError, ValueError):
 
 class WorldChangedError(OmplExactError, RuntimeError):
     """The CollisionWorld was modified after a checker was built from it."""
+
+
+class ConcurrentUseError(OmplExactError, RuntimeError):
+    """A checker was called from a second thread while a call in another thread was running.
+
+    A checker owns mutable state (queues, caches, coal results); create one checker per thread
+    (they can share one :class:`~ompl_exact.CollisionWorld`).
+    """
+
+
+class CertificationError(OmplExactError, RuntimeError):
+    """coal gave no usable distance bound where one is needed, so nothing can be proven.
+
+    Raised instead of a verdict (never a silent "free"): e.g. a pair whose every query returns
+    NaN. The message names the pair and the configuration.
+    """
 
 
 class SceneFileError(OmplExactError, ValueError):

@@ -16,6 +16,7 @@ curve segment that is not shorter than the curve segments traced by any point").
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -30,6 +31,7 @@ __all__ = [
     "load_mesh",
     "as_placement",
     "hull_points",
+    "swept_sphere_radius",
     "triangle_count",
     "is_mesh",
 ]
@@ -148,8 +150,26 @@ def hull_points(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
     Exact containers where cheap: mesh vertices; box corners; sphere = centre ⊕ r;
     capsule = axis segment ⊕ r; cylinder and cone ⊆ axis segment ⊕ radius (a capsule around
     them); convex = its points. Anything else falls back to the corners of coal's local AABB.
+    A primitive's swept-sphere radius (coal inflates the shape by it in every query) is added to
+    ``r``: the body coal checks is the inflated one.
     """
-    g = geometry
+    P, r = _core_hull(geometry)
+    return P, r + swept_sphere_radius(geometry)
+
+
+def swept_sphere_radius(geometry: coal.CollisionGeometry) -> float:
+    """coal's swept-sphere inflation of a primitive [m] (0 for meshes, which have none)."""
+    get = getattr(geometry, "getSweptSphereRadius", None)
+    if get is None:
+        return 0.0
+    r = float(get())
+    if not (math.isfinite(r) and r >= 0.0):
+        raise InvalidGeometryError(f"{type(geometry).__name__} has swept-sphere radius {r!r}; must be finite and >= 0")
+    return r
+
+
+def _core_hull(g: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
+    """Container of the shape without its swept-sphere inflation."""
     if isinstance(g, coal.BVHModelBase):
         V = np.array(g.vertices(), dtype=float, copy=True)
         if V.shape[0] == 0:
@@ -168,6 +188,9 @@ def hull_points(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
         pts = np.array([np.asarray(p) for p in g.points()], dtype=float) if callable(getattr(g, "points", None)) else None
         if pts is not None and pts.ndim == 2 and pts.shape[0] > 0:
             return pts, 0.0
+    # coal's local AABB already contains the swept sphere for the shapes we tried (box,
+    # ellipsoid); hull_points adds it again, which only loosens λ — not knowing it for every
+    # shape, counting it twice is the safe side.
     g.computeLocalAABB()
     lo, hi = np.asarray(g.aabb_local.min_), np.asarray(g.aabb_local.max_)
     if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))) or np.any(lo > hi):

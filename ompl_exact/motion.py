@@ -4,8 +4,9 @@ Setting
 -------
 The configuration moves linearly, ``q(t) = qa + t (qb − qa)``, ``t ∈ [0, 1]``, so every joint
 velocity is constant: ``q̇_k = Δq_k``. Every joint is 1-DOF revolute or prismatic (fixed joints
-are merged into links by Pinocchio). Both endpoints are within the joint limits, hence so is the
-whole segment (the limits form a box, which is convex).
+are merged into links by Pinocchio). Both endpoints are within the joint limits (widened by
+``world.LIMIT_TOLERANCE``, the slack validation admits), hence so is the whole segment (the
+limits form a box, which is convex).
 
 Velocity of a point
 -------------------
@@ -83,6 +84,7 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import UnsupportedModelError
+from .world import LIMIT_TOLERANCE
 
 __all__ = ["MotionBounds", "joint_axis", "point_weights", "body_weights"]
 
@@ -117,8 +119,10 @@ def _perp_norm(axis: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 def _max_abs_range(model: pin.Model, joint: int) -> float:
+    """max |q| of a prismatic joint [m] over the configurations the world accepts: its limits
+    widened by ``LIMIT_TOLERANCE`` (validation admits states that far outside, see world)."""
     i = model.joints[joint].idx_q
-    return float(max(abs(model.lowerPositionLimit[i]), abs(model.upperPositionLimit[i])))
+    return float(max(abs(model.lowerPositionLimit[i]), abs(model.upperPositionLimit[i]))) + LIMIT_TOLERANCE
 
 
 def _chain(model: pin.Model, joint: int) -> list[int]:

@@ -16,6 +16,11 @@ segment and its reverse share one entry):
 Both caches are bounded LRU maps (``cache_size`` segments, ``2 × cache_size`` vertices). Cached
 values are exact functions of the configurations, so caching never changes a verdict — only the
 amount of work (and hence the statistics) of later calls.
+
+Failure atomicity: a call that raises (a kernel error, a KeyboardInterrupt) leaves every cached
+state either as it was or marked ``busy`` (interrupted mid-step, see ``checker._Segment``); a busy
+state is dropped when next looked up, so no later call resumes a queue missing an interval.
+New states and vertex bounds enter the caches only once complete.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._exclusive import ExclusiveUse
 from .checker import CheckerConfig, CheckStats, _Engine, _Segment, resolve_backend
 from .distance import DEFAULT_BREAK_DISTANCE
 from .errors import EmptyPathError, InvalidArgumentError
@@ -83,7 +89,8 @@ class PathChecker:
         cache_size: number of segments whose state is kept (>= 0; 0 disables caching).
         backend: ``"auto"``, ``"python"`` or ``"native"`` (see :data:`ompl_exact.checker.BACKENDS`).
 
-    Not thread-safe; use one checker per thread.
+    Threads: one call at a time; a concurrent call from another thread raises
+    :class:`~ompl_exact.errors.ConcurrentUseError` (use one checker per thread).
     """
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
@@ -101,6 +108,7 @@ class PathChecker:
         self._vertices: OrderedDict[bytes, _Vertex] = OrderedDict()
         self.cache_hits = 0
         self._native = resolve_backend(backend, world, self._engine, cache_size)
+        self._exclusive = ExclusiveUse("PathChecker")
 
     @property
     def backend(self) -> str:
@@ -113,10 +121,11 @@ class PathChecker:
 
     def clear_cache(self) -> None:
         """Forget all cached segment states and vertex bounds."""
-        self._segments.clear()
-        self._vertices.clear()
-        if self._native is not None:
-            self._native.clear_cache()
+        with self._exclusive:
+            self._segments.clear()
+            self._vertices.clear()
+            if self._native is not None:
+                self._native.clear_cache()
 
     def check_segment(self, qa: object, qb: object) -> PathResult:
         """Shorthand for ``check([qa, qb])`` (uses and feeds the caches)."""
@@ -137,8 +146,13 @@ class PathChecker:
         if path is None or len(path) == 0:
             raise EmptyPathError("a path needs at least one configuration, got none")
         qs = [self.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
-        if self._native is not None:
-            return self._native.check_path(qs)
+        with self._exclusive:
+            if self._native is not None:
+                return self._native.check_path(qs)
+            return self._check(qs)
+
+    def _check(self, qs: list[np.ndarray]) -> PathResult:
+        eng = self._engine
         start = eng.counters()
         n_seg = len(qs) - 1
         status: list[bool | None] = [None] * n_seg
@@ -158,6 +172,9 @@ class PathChecker:
             key, flip = keys[i]
             seg = self._segments.get(key)
             if seg is None:
+                continue
+            if seg.busy:  # interrupted mid-step by an earlier call: its queue may miss an entry
+                del self._segments[key]
                 continue
             self._segments.move_to_end(key)
             self.cache_hits += 1

@@ -19,8 +19,9 @@ Limits of the OMPL 2.0.1 Python bindings (nanobind) that shape this module:
 * OMPL's built-in counters stay 0 for Python validators; ours are :attr:`valid_count` /
   :attr:`invalid_count`.
 
-Thread safety: the validator calls Python and holds the GIL; its checker owns mutable
-Pinocchio/coal data. Do not share one validator between planners running in parallel threads.
+Thread safety: the validator's checker owns its mutable data and refuses concurrent calls
+(:class:`~ompl_exact.errors.ConcurrentUseError`); give each planner running in its own thread its
+own validator (validators of one world can run concurrently).
 """
 
 from __future__ import annotations

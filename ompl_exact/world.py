@@ -5,15 +5,21 @@ name prefix and a base placement) and static obstacles, all as Pinocchio geometr
 combined configuration vector stacks the robots' joint coordinates in the order they were added.
 
 Bodies are Pinocchio geometry objects; a *body name* is the geometry object's name (``r2/
-forearm_link_0``, ``cage``, ...). The collision pairs (:attr:`CollisionWorld.pairs`) are:
+forearm_link_0``, ``cage``, ...). There are three kinds: a robot's *links* (loaded with the robot),
+*attached* bodies (tools, carried parts: :meth:`CollisionWorld.attach`) and static *obstacles*.
+The collision pairs (:attr:`CollisionWorld.pairs`) are every pair of bodies that can move
+relative to each other, minus exactly these exclusions (the rule is stated once, in
+:meth:`CollisionWorld._keep_pair`):
 
-* every moving body against every obstacle;
-* self-collision pairs of each robot, minus adjacent links (one link's joint is the parent of the
-  other's) and minus the pairs its SRDF disables;
-* every body of a robot against every body of every other robot;
+* both bodies on the same Pinocchio joint: rigidly fixed to each other (links merged by fixed or
+  locked joints, a tool and the link it is attached to) or both static;
+* pairs disabled with :meth:`CollisionWorld.disable_pair` (the explicit way out, any kinds);
+* for two *links of the same robot* only: adjacent links (the joint of one is the parent of the
+  other's, in the robot's model *before* joints are locked) and link pairs its SRDF disables.
 
-minus pairs that cannot move relative to each other (both on the same joint — links merged by
-fixed joints — or both static) and pairs disabled with :meth:`CollisionWorld.disable_pair`.
+An attached body is therefore checked against its own arm's links too (a carried rod against
+the forearm), whatever the arm's SRDF says about the link it hangs on; bodies of different
+robots are always checked against each other.
 
 Static checks (:meth:`is_valid`) use a security margin of at least
 :data:`ompl_exact.distance.MIN_MARGIN` and no GJK warm start: with Pinocchio's defaults coal can
@@ -24,6 +30,7 @@ distance, for tests and tools, not for the checker's inner loop.
 from __future__ import annotations
 
 import math
+import threading
 import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping, Sequence
@@ -69,8 +76,9 @@ class Body:
         index: geometry object index in :attr:`CollisionWorld.collision_model`.
         joint: Pinocchio joint the body moves with (0 = static).
         link: name of the Pinocchio frame (URDF link) the body is attached to.
-        owner: robot prefix for robot bodies, ``None`` for obstacles.
+        owner: robot prefix for robot bodies (links and attached bodies), ``None`` for obstacles.
         triangles: triangle count (0 for primitives).
+        attached: True for bodies added with :meth:`CollisionWorld.attach` (tools, carried parts).
     """
 
     name: str
@@ -79,6 +87,7 @@ class Body:
     link: str
     owner: str | None
     triangles: int
+    attached: bool = False
 
     @property
     def is_static(self) -> bool:
@@ -103,6 +112,7 @@ class _Robot:
     prefix: str
     joint_ids: list[int]            # Pinocchio joint indices of this robot in the combined model
     disabled_links: set[frozenset[str]]  # SRDF-disabled link pairs, prefixed names
+    adjacent_bodies: set[frozenset[str]]  # link bodies on adjacent joints before locking, prefixed
 
 
 class CollisionWorld:
@@ -118,9 +128,13 @@ class CollisionWorld:
         self._collision_model = pin.GeometryModel()
         self._robots: list[_Robot] = []
         self._owner: dict[str, str | None] = {}     # geometry name -> robot prefix or None
+        self._attached: set[str] = set()            # names of bodies added with attach()
         self._user_disabled: set[frozenset[str]] = set()
         self._revision = 0
         self._built: dict | None = None
+        # Guards the one shared Pinocchio Data (forward kinematics) and the world's own
+        # GeometryData; see shared_data().
+        self._data_lock = threading.RLock()
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -196,10 +210,13 @@ class CollisionWorld:
             path = go.meshPath
             if path and path not in ("BOX", "SPHERE", "CYLINDER", "CAPSULE", "CONE") and not Path(path).is_file():
                 raise ModelFileError("mesh referenced by URDF not found:", path, f"(body {go.name!r} in {urdf})")
+        # Adjacency is a property of the robot as built, not of which joints are locked: locking
+        # the elbow must not make the upper arm "adjacent" to the wrist and drop that pair.
+        adjacent = _adjacent_bodies(model, collision)
         if locked_joints:
             model, collision = _lock_joints(model, collision, locked_joints)
         disabled = _parse_srdf(Path(srdf)) if srdf is not None else set()
-        self._append(model, collision, prefix, base, [tuple(p) for p in disabled])
+        self._append(model, collision, prefix, base, [tuple(p) for p in disabled], adjacent)
         return self
 
     def add_obstacle(self, name: str, geometry: coal.CollisionGeometry, placement: object = None) -> "CollisionWorld":
@@ -222,8 +239,9 @@ class CollisionWorld:
     def attach(self, name: str, geometry: coal.CollisionGeometry, link: str, placement: object = None) -> "CollisionWorld":
         """Attach a rigid body (a tool, a carried rod) to a robot link; returns ``self``.
 
-        The body moves with ``link`` and is checked against every body not on the same joint
-        (use :meth:`disable_pair` for pairs that touch by design).
+        The body moves with ``link`` and is checked against every body not on the same joint,
+        its own arm's links included: the arm's SRDF and adjacency exclusions describe the arm's
+        links, not what it carries (use :meth:`disable_pair` for pairs that touch by design).
 
         Args:
             link: frame name (URDF link, with the robot's prefix).
@@ -239,6 +257,7 @@ class CollisionWorld:
         go = pin.GeometryObject(name, frame.parentJoint, fid, frame.placement * as_placement(placement), geometry)
         self._collision_model.addGeometryObject(go)
         self._owner[name] = self._owner_of_joint(frame.parentJoint)
+        self._attached.add(name)
         self._touch()
         return self
 
@@ -386,18 +405,14 @@ class CollisionWorld:
         """Exact minimum distance [m] over all pairs (coal's distance query, slow: tests and tools)."""
         a = self.validate(q)
         b = self._build()
-        data, gdata = b["data"], b["geom_data"]
-        pin.forwardKinematics(self._model, data, a)
-        pin.updateGeometryPlacements(self._model, data, self._collision_model, gdata)
-        oMg = gdata.oMg
+        oMg = [coal.Transform3s(M) for M in self._placements_at(a)]
         geoms = self._collision_model.geometryObjects
         req = coal.DistanceRequest()
         res = coal.DistanceResult()
         best, best_pair = math.inf, None
         for i, j in b["pairs"]:
             res.clear()
-            coal.distance(geoms[i].geometry, coal.Transform3s(oMg[i]), geoms[j].geometry,
-                          coal.Transform3s(oMg[j]), req, res)
+            coal.distance(geoms[i].geometry, oMg[i], geoms[j].geometry, oMg[j], req, res)
             d = float(res.min_distance)
             if d < best:
                 best, best_pair = d, (geoms[i].name, geoms[j].name)
@@ -407,27 +422,45 @@ class CollisionWorld:
         """Exact distance [m] of every pair at ``q`` (order of :attr:`pairs`)."""
         a = self.validate(q)
         b = self._build()
-        data, gdata = b["data"], b["geom_data"]
-        pin.forwardKinematics(self._model, data, a)
-        pin.updateGeometryPlacements(self._model, data, self._collision_model, gdata)
-        oMg = gdata.oMg
+        oMg = [coal.Transform3s(M) for M in self._placements_at(a)]
         geoms = self._collision_model.geometryObjects
         req, res = coal.DistanceRequest(), coal.DistanceResult()
         out = np.empty(len(b["pairs"]))
         for k, (i, j) in enumerate(b["pairs"]):
             res.clear()
-            coal.distance(geoms[i].geometry, coal.Transform3s(oMg[i]), geoms[j].geometry,
-                          coal.Transform3s(oMg[j]), req, res)
+            coal.distance(geoms[i].geometry, oMg[i], geoms[j].geometry, oMg[j], req, res)
             out[k] = res.min_distance
         return out
 
     def placements(self, q: object) -> list[pin.SE3]:
         """World placement of every body at ``q`` (geometry-object order)."""
-        a = self.validate(q)
+        return self._placements_at(self.validate(q))
+
+    def _placements_at(self, q: np.ndarray) -> list[pin.SE3]:
+        """Copies of every body's world placement at a validated ``q`` (thread-safe)."""
         b = self._build()
-        pin.forwardKinematics(self._model, b["data"], a)
-        pin.updateGeometryPlacements(self._model, b["data"], self._collision_model, b["geom_data"])
-        return [pin.SE3(M) for M in b["geom_data"].oMg]
+        with self._data_lock:
+            self._place_into(q, b["geom_data"])
+            return [pin.SE3(M) for M in b["geom_data"].oMg]
+
+    def _place_into(self, q: np.ndarray, geometry_data: pin.GeometryData) -> None:
+        """Forward kinematics at ``q`` (not validated) and body placements into ``geometry_data``.
+
+        The shared Data is used under the world's lock, so concurrent callers (one checker per
+        thread) never see each other's kinematics; the result lives in the caller's own
+        ``geometry_data``.
+        """
+        data = self._build()["data"]
+        with self._data_lock:
+            pin.forwardKinematics(self._model, data, q)
+            pin.updateGeometryPlacements(self._model, data, self._collision_model, geometry_data)
+
+    def _collide_all(self, q: np.ndarray, geometry_data: pin.GeometryData) -> bool:
+        """``pin.computeCollisions`` at ``q`` over all pairs with ``geometry_data``'s requests,
+        stopping at the first collision (kinematics under the world's lock, as _place_into)."""
+        data = self._build()["data"]
+        with self._data_lock:
+            return pin.computeCollisions(self._model, data, self._collision_model, geometry_data, q, True)
 
     def hull(self, index: int) -> tuple[np.ndarray, float]:
         """Hull points and radius of body ``index`` in its parent *joint* frame (see geometry.hull_points)."""
@@ -454,7 +487,8 @@ class CollisionWorld:
         return None
 
     def _append(self, model: pin.Model, collision: pin.GeometryModel, prefix: str, base: object,
-                disabled_links: Iterable[tuple[str, str]]) -> None:
+                disabled_links: Iterable[tuple[str, str]],
+                adjacent: set[frozenset[str]] | None = None) -> None:
         if not isinstance(prefix, str):
             raise InvalidArgumentError(f"prefix must be a string, got {prefix!r}")
         if any(r.prefix == prefix for r in self._robots):
@@ -462,6 +496,8 @@ class CollisionWorld:
                 f"a robot with prefix {prefix!r} already exists; give each robot its own prefix "
                 f"(existing: {[r.prefix for r in self._robots]})")
         _check_joints(model)
+        if adjacent is None:
+            adjacent = _adjacent_bodies(model, collision)
         model = pin.Model(model)
         collision = collision.copy()
         if prefix:
@@ -488,17 +524,25 @@ class CollisionWorld:
         for go in collision.geometryObjects:
             self._owner[go.name] = prefix
         disabled = {frozenset((prefix + a, prefix + b)) for a, b in disabled_links}
-        self._robots.append(_Robot(prefix, joint_ids, disabled))
+        adjacent = {frozenset(prefix + n for n in p) for p in adjacent}
+        self._robots.append(_Robot(prefix, joint_ids, disabled, adjacent))
         self._touch()
 
     def _build(self) -> dict:
-        if self._built is not None:
+        built = self._built
+        if built is not None:
+            return built
+        with self._data_lock:  # two threads must not rebuild the pairs of one GeometryModel at once
+            if self._built is None:
+                self._built = self._build_now()
             return self._built
+
+    def _build_now(self) -> dict:
         model, gm = self._model, self._collision_model
         bodies = []
         for idx, go in enumerate(gm.geometryObjects):
             bodies.append(Body(go.name, idx, int(go.parentJoint), model.frames[go.parentFrame].name,
-                               self._owner.get(go.name), triangle_count(go.geometry)))
+                               self._owner.get(go.name), triangle_count(go.geometry), go.name in self._attached))
         pairs = []
         for i in range(len(bodies)):
             for j in range(i + 1, len(bodies)):
@@ -511,10 +555,9 @@ class CollisionWorld:
         geom_data = self._make_geometry_data()
         lower = np.array(model.lowerPositionLimit, dtype=float)
         upper = np.array(model.upperPositionLimit, dtype=float)
-        self._built = {"bodies": tuple(bodies), "pairs": tuple(pairs), "data": data,
-                       "geom_data": geom_data, "lower": lower, "upper": upper,
-                       "lower_tol": lower - LIMIT_TOLERANCE, "upper_tol": upper + LIMIT_TOLERANCE}
-        return self._built
+        return {"bodies": tuple(bodies), "pairs": tuple(pairs), "data": data,
+                "geom_data": geom_data, "lower": lower, "upper": upper,
+                "lower_tol": lower - LIMIT_TOLERANCE, "upper_tol": upper + LIMIT_TOLERANCE}
 
     def _make_geometry_data(self, margin: float = MIN_MARGIN) -> pin.GeometryData:
         """GeometryData whose per-pair requests are safe for static checks through Pinocchio.
@@ -538,12 +581,13 @@ class CollisionWorld:
         return gd
 
     def shared_data(self) -> pin.Data:
-        """The world's one Pinocchio ``Data``, shared by its checkers.
+        """The world's one Pinocchio ``Data``, shared by its Python checkers.
 
-        Sharing is safe for sequential use: every consumer runs forward kinematics for the
-        configuration it needs and keeps placements in its own GeometryData. It is not safe for
-        concurrent use from several threads (none of the checkers is thread-safe anyway). A
-        ``Data`` is large for long chains (≈ 0.5 GB for 180 joints), hence one per world.
+        A ``Data`` is large for long chains (≈ 280 MB for 180 joints: Pinocchio allocates
+        nv³ tensors), hence one per world. Checkers use it only through the world's locked
+        ``_place_into`` / ``_collide_all`` and keep placements in their own GeometryData, so
+        several checkers (one per thread) can share a world. Code that uses this object directly
+        must hold nothing across calls and is not protected against concurrent checkers.
         """
         return self._build()["data"]
 
@@ -554,18 +598,26 @@ class CollisionWorld:
         return StaticChecker(self, clearance)
 
     def _keep_pair(self, a: Body, b: Body) -> bool:
-        if a.joint == b.joint:          # same rigid body (or both static): cannot move relative
+        """The pair rule of the module docstring — the only place a pair is ever left out.
+
+        1. Same joint: rigidly fixed to each other (or both static), they cannot move relative
+           to each other, so no motion can bring them into contact that was not there at the
+           start (static checks of start and goal still see the world as a whole).
+        2. ``disable_pair``: the user's explicit choice.
+        3. Exclusions that describe a robot's own links — adjacency before locking and the
+           SRDF — apply only when *both* bodies are links of that robot: never to an attached
+           body (a carried rod vs the forearm), an obstacle, or another robot's body.
+        """
+        if a.joint == b.joint:
             return False
         if frozenset((a.name, b.name)) in self._user_disabled:
             return False
-        if a.owner is None or b.owner is None:
-            return True                  # obstacle vs moving body
-        if a.owner != b.owner:
-            return True                  # robot vs robot
-        parents = self._model.parents
-        if parents[a.joint] == b.joint or parents[b.joint] == a.joint:
-            return False                 # adjacent links
+        if a.owner is None or b.owner is None or a.owner != b.owner or a.attached or b.attached:
+            return True
         robot = next(r for r in self._robots if r.prefix == a.owner)
+        pair = frozenset((a.name, b.name))
+        if pair in robot.adjacent_bodies:
+            return False
         return frozenset((a.link, b.link)) not in robot.disabled_links
 
     def _describe(self) -> str:
@@ -610,6 +662,26 @@ def _check_geometry(geometry: object, name: str) -> None:
             "other bounding volumes ignore the security margin the distance bound relies on")
 
 
+def _adjacent_bodies(model: pin.Model, collision: pin.GeometryModel) -> set[frozenset[str]]:
+    """Pairs of bodies (geometry names) whose joints are parent and child in ``model``.
+
+    Adjacent links touch at their common joint by construction, so robots are modelled without
+    those pairs (as in Pinocchio/MoveIt set-ups). Computed on the model as loaded, before any
+    joint is locked.
+    """
+    by_joint: dict[int, list[str]] = {}
+    for go in collision.geometryObjects:
+        by_joint.setdefault(int(go.parentJoint), []).append(go.name)
+    out = set()
+    for j, names in by_joint.items():
+        if j == 0:
+            continue
+        for other in by_joint.get(int(model.parents[j]), ()):
+            for n in names:
+                out.add(frozenset((n, other)))
+    return out
+
+
 def _lock_joints(model: pin.Model, collision: pin.GeometryModel, locked: Mapping[str, float]):
     q_ref = pin.neutral(model)
     ids = []
@@ -646,8 +718,9 @@ class StaticChecker:
     with the world's safe request settings (margin ``max(clearance, MIN_MARGIN)``, no warm
     start). A state is valid when every pair is farther apart than that margin — the same rule
     the exact checkers apply to the configurations they evaluate with the same clearance. It owns
-    its Pinocchio data (create one per thread). ``q`` is *not* validated: OMPL states are inside
-    the bounds.
+    its GeometryData (requests, results, placements); the world's shared kinematics are used
+    under its lock, so one static checker per thread is safe. ``q`` is *not* validated: OMPL
+    states are inside the bounds.
 
     Attributes:
         margin: the security margin in [m].
@@ -655,9 +728,7 @@ class StaticChecker:
     """
 
     def __init__(self, world: CollisionWorld, clearance: float = 0.0):
-        self._model = world.model
-        self._geometry_model = world.collision_model
-        self._data = world.shared_data()
+        self._collide_all = world._collide_all
         self.margin = max(float(clearance), MIN_MARGIN)
         self._geometry_data = world._make_geometry_data(self.margin)
         self.calls = 0
@@ -665,5 +736,4 @@ class StaticChecker:
     def __call__(self, q: np.ndarray) -> bool:
         """True when ``q`` is collision-free (every pair farther apart than :attr:`margin`)."""
         self.calls += 1
-        return not pin.computeCollisions(self._model, self._data, self._geometry_model,
-                                         self._geometry_data, q, True)
+        return not self._collide_all(q, self._geometry_data)

@@ -202,7 +202,7 @@ def test_penetration_is_never_reported_free():
         assert not oe.SegmentChecker(w, 0.0).check([x], [x]).free
 
 
-def test_add_model_second_chain_and_shared_data():
+def test_add_model_second_chain_and_own_placements():
     m1, g1 = oe.linkage(3, length=0.3, radius=0.01, name="a")
     m2, g2 = oe.linkage(3, length=0.3, radius=0.01, name="b")
     w = oe.CollisionWorld.from_model(m1, g1, prefix="left/")
@@ -212,6 +212,6 @@ def test_add_model_second_chain_and_shared_data():
     assert frozenset(("left/a1", "right/b1")) in pairs        # robot vs robot
     assert frozenset(("left/a1", "left/a2")) not in pairs     # adjacent
     assert frozenset(("left/a1", "left/a3")) in pairs         # self-collision
-    # One Pinocchio Data per world, shared by its checkers (long chains make Data large).
-    c1, c2 = oe.SegmentChecker(w), oe.PathChecker(w)
-    assert c1._engine.kernel.data is c2._engine.kernel.data is w.shared_data()
+    # Each checker owns its placements; only the world's (large) Data is shared, under its lock.
+    c1, c2 = oe.SegmentChecker(w, backend="python"), oe.PathChecker(w, backend="python")
+    assert c1._engine.kernel.geometry_data is not c2._engine.kernel.geometry_data

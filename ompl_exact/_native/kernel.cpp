@@ -442,13 +442,15 @@ class Engine {
     cnt_.pair_queries += 1;
     if (P.res.isCollision()) return false;
     const double d = P.res.distance_lower_bound + P.margin;
-    if (!(d < 1e12)) {
+    if (!(d >= 0.0 && d < 1e12)) {  // no bound (NaN, unset, negative): refuse, never certify
       char buf[200];
       std::snprintf(buf, sizeof buf, "coal returned an unusable distance bound %.17g for pair %d",
                     (double)P.res.distance_lower_bound, k);
       throw std::runtime_error(buf);
     }
-    out = d - P.tol * (1.0 + std::fabs(d));
+    // GJK's stopping rule uses the tol·(1 + d) slack up exactly; 1e-9 m for rounding
+    // (ompl_exact.distance.ROUNDING_SLACK, which explains both).
+    out = d - P.tol * (1.0 + d) - 1e-9;
     return true;
   }
 
@@ -1016,9 +1018,9 @@ class Engine {
   // One entry of a segment's queue; returns the new status.
   int step(Segment& s) {
     EntryAfter after;
-    std::pop_heap(s.heap.begin(), s.heap.end(), after);
-    const Entry e = s.heap.back();
-    s.heap.pop_back();
+    // Peek, compute the bound, and only then pop: if eta() throws, the entry is still queued
+    // and a cached segment keeps every unchecked interval (soundness issue, failure atomicity).
+    const Entry e = s.heap.front();
     const double tm = 0.5 * (e.ta + e.tb);
     Point* pm;
     auto it = s.points.find(tm);
@@ -1038,6 +1040,8 @@ class Engine {
     const double cap = pairs_[K].break_cap;
     double em;
     const bool ok = eta(e.k, *pm, em, need < 0.0 ? 0.0 : (need < cap ? need : cap));
+    std::pop_heap(s.heap.begin(), s.heap.end(), after);
+    s.heap.pop_back();
     const int depth = e.depth + 1;
     if (depth > s.max_depth) s.max_depth = depth;
     if (!ok) {
