@@ -26,6 +26,7 @@ from .errors import (
     CertificationError,
 )
 from .geometry import as_placement, load_mesh, mesh
+from .judge import Judge, Judgement
 from .linkage import linkage
 from .motion import MotionBounds
 from .path import PathChecker, PathResult
@@ -44,6 +45,8 @@ __all__ = [
     "linkage",
     "robot_names",
     "MotionBounds",
+    "Judge",
+    "Judgement",
     "SegmentChecker",
     "SegmentResult",
     "LastFreeResult",

@@ -195,10 +195,7 @@ class PythonKernel:
         tfs = point.tfs
         ta = tfs[a] if tfs[a] is not None else self._transform(point, a)
         tb = tfs[b] if tfs[b] is not None else self._transform(point, b)
-        res = self._distance_result
-        res.clear()
-        coal.distance(self._geoms[a], ta, self._geoms[b], tb, self._distance_request, res)
-        d = float(res.min_distance)
+        d = self._exact_distance(a, b, ta, tb)
         if not -1e12 < d < 1e12:  # NaN too
             name_a, name_b = (self.geometry_model.geometryObjects[i].name for i in (a, b))
             raise CertificationError(
@@ -208,6 +205,13 @@ class PythonKernel:
         if d <= margin:
             return None
         return max(0.0, d - tol * (1.0 + d) - ROUNDING_SLACK)
+
+    def _exact_distance(self, a: int, b: int, ta: coal.Transform3s, tb: coal.Transform3s) -> float:
+        """coal's exact distance [m] between bodies ``a`` and ``b`` at the given placements."""
+        res = self._distance_result
+        res.clear()
+        coal.distance(self._geoms[a], ta, self._geoms[b], tb, self._distance_request, res)
+        return float(res.min_distance)
 
     def probe(self, point: Point) -> int | None:
         """Static test of all pairs at ``point`` in one C++ call: first pair within its margin, or None.

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._exclusive import ExclusiveUse
+from ._exclusive import ExclusiveUse, exclusive
 from ._kernel import Point, PythonKernel
 from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
 from .errors import InvalidArgumentError, OmplExactError, UnknownNameError, WorldChangedError
@@ -424,6 +424,7 @@ class SegmentChecker:
         return self._engine.bounds
 
     # -------------------------------------------------------------- public API
+    @exclusive
     def check(self, qa: object, qb: object) -> SegmentResult:
         """Prove ``[qa, qb]`` free, or return the first collision witness found.
 
@@ -433,11 +434,11 @@ class SegmentChecker:
         self._engine.ensure_current()
         a = self.world.validate(qa, "qa")
         b = self.world.validate(qb, "qb")
-        with self._exclusive:
-            if self._native is not None:
-                return self._native.check_segment(a, b)
-            return self._check(a, b)
+        if self._native is not None:
+            return self._native.check_segment(a, b)
+        return self._check(a, b)
 
+    @exclusive
     def last_free(self, qa: object, qb: object, tolerance: float = 1e-3) -> LastFreeResult:
         """Largest ``t`` with ``[0, t]`` proven free, to within ``tolerance`` (segment parameter).
 
@@ -451,10 +452,9 @@ class SegmentChecker:
         self._engine.ensure_current()
         a = self.world.validate(qa, "qa")
         b = self.world.validate(qb, "qb")
-        with self._exclusive:
-            if self._native is not None:
-                return self._native.last_free(a, b, float(tolerance))
-            return self._last_free(a, b, float(tolerance))
+        if self._native is not None:
+            return self._native.last_free(a, b, float(tolerance))
+        return self._last_free(a, b, float(tolerance))
 
     # -------------------------------------------------------------- internals
     def _counters(self) -> tuple[int, int, int]:

@@ -237,7 +237,7 @@ def _declare(lib: ctypes.CDLL) -> None:
         "oe_check_segment": ([vp, vp, vp, vp, i64, res, vp], i32),
         "oe_last_free": ([vp, vp, vp, d, vp, res, vp], i32),
         "oe_check_path": ([vp, vp, i64, vp, vp, res, vp, vp], i32),
-        "oe_clear_cache": ([vp], i32), "oe_counters": ([vp, vp], i32),
+        "oe_clear_cache": ([vp], i32), "oe_counters": ([vp, vp], i32), "oe_inject_fault": ([vp, i64], i32),
     }
     for name, (args, restype) in sigs.items():
         f = getattr(lib, name)
@@ -623,4 +623,8 @@ class NativeEngine:
     def clear_cache(self) -> None:
         """Forget all cached segment states and vertex bounds."""
         self._call(self._lib.oe_clear_cache(self._h))
+
+    def _inject_fault(self, n: int) -> None:
+        """Test hook: the ``n``-th η query from now raises (``n <= 0`` disarms)."""
+        self._call(self._lib.oe_inject_fault(self._h, int(n)))
 

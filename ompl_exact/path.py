@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._exclusive import ExclusiveUse
+from ._exclusive import ExclusiveUse, exclusive
 from .checker import CheckerConfig, CheckStats, _Engine, _Segment, resolve_backend
 from .distance import DEFAULT_BREAK_DISTANCE
 from .errors import EmptyPathError, InvalidArgumentError
@@ -119,18 +119,19 @@ class PathChecker:
     def pairs(self) -> list[tuple[str, str]]:
         return list(self._engine.pair_names)
 
+    @exclusive
     def clear_cache(self) -> None:
         """Forget all cached segment states and vertex bounds."""
-        with self._exclusive:
-            self._segments.clear()
-            self._vertices.clear()
-            if self._native is not None:
-                self._native.clear_cache()
+        self._segments.clear()
+        self._vertices.clear()
+        if self._native is not None:
+            self._native.clear_cache()
 
     def check_segment(self, qa: object, qb: object) -> PathResult:
         """Shorthand for ``check([qa, qb])`` (uses and feeds the caches)."""
         return self.check([qa, qb])
 
+    @exclusive
     def check(self, path: Sequence[object]) -> PathResult:
         """Prove every segment of ``path`` free, or return the first collision found.
 
@@ -146,10 +147,9 @@ class PathChecker:
         if path is None or len(path) == 0:
             raise EmptyPathError("a path needs at least one configuration, got none")
         qs = [self.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
-        with self._exclusive:
-            if self._native is not None:
-                return self._native.check_path(qs)
-            return self._check(qs)
+        if self._native is not None:
+            return self._native.check_path(qs)
+        return self._check(qs)
 
     def _check(self, qs: list[np.ndarray]) -> PathResult:
         eng = self._engine

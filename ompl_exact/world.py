@@ -552,7 +552,7 @@ class CollisionWorld:
         for i, j in pairs:
             gm.addCollisionPair(pin.CollisionPair(i, j))
         data = model.createData()
-        geom_data = self._make_geometry_data()
+        geom_data = self._new_geometry_data(MIN_MARGIN)
         lower = np.array(model.lowerPositionLimit, dtype=float)
         upper = np.array(model.upperPositionLimit, dtype=float)
         return {"bodies": tuple(bodies), "pairs": tuple(pairs), "data": data,
@@ -560,6 +560,12 @@ class CollisionWorld:
                 "lower_tol": lower - LIMIT_TOLERANCE, "upper_tol": upper + LIMIT_TOLERANCE}
 
     def _make_geometry_data(self, margin: float = MIN_MARGIN) -> pin.GeometryData:
+        """A new GeometryData for the world's pairs (built first: a GeometryData made before the
+        pairs exist has fewer requests than ``computeCollisions`` later iterates over)."""
+        self._build()
+        return self._new_geometry_data(margin)
+
+    def _new_geometry_data(self, margin: float) -> pin.GeometryData:
         """GeometryData whose per-pair requests are safe for static checks through Pinocchio.
 
         Floor margin and no warm start: deterministic, and the margin turns GJK's "collision with

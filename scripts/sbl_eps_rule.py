@@ -1,4 +1,4 @@
-"""SBL at the paper's ε rule (coarsest resolution with every path really collision-free) vs A-SBL.
+"""SBL at the paper's ε rule (coarsest resolution with every path proven contact-free) vs A-SBL.
 
 Reads an SBL resolution sweep — ``ompl-exact bench planners --param 'planners=["SBL"]'
 --param resolution=EPS --out DIR`` for several EPS — and comparison runs holding A-SBL (ideally

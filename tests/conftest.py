@@ -11,6 +11,8 @@ import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
+from ompl_exact import robots as _robots
+from oracle import Oracle, urdf_exclusions
 
 
 def torus_mesh(major: float, minor: float, n_major: int = 48, n_minor: int = 12):
@@ -73,6 +75,60 @@ def thin_world(robot: str) -> oe.CollisionWorld:
     return w
 
 
+def gadget_world() -> oe.CollisionWorld:
+    """Every supported joint type (aligned and unaligned, revolute and prismatic) and every
+    rebuilt geometry kind (box, sphere, cylinder, capsule, cone, ellipsoid, mesh), among thin
+    obstacles. Primitives keep the oracle cheap."""
+    model = pin.Model()
+    gm = pin.GeometryModel()
+
+    def joint(parent, jm, placement, name, lo, hi):
+        return model.addJoint(parent, jm, placement, name, np.array([1e3]), np.array([1e3]), np.array([lo]),
+                              np.array([hi]))
+
+    j1 = joint(0, pin.JointModelPX(), pin.SE3(rot("z", 0.3), np.array([0.05, 0.0, 0.3])), "px", -0.3, 0.3)
+    axis = np.array([0.2, 0.5, 0.84])
+    j2 = joint(j1, pin.JointModelRevoluteUnaligned(axis / np.linalg.norm(axis)),
+               pin.SE3(rot("x", 0.2), np.array([0.0, 0.05, 0.1])), "ru", -2.5, 2.5)
+    j3 = joint(j2, pin.JointModelRY(), pin.SE3(rot("z", -0.4), np.array([0.25, 0.0, 0.0])), "ry", -2.0, 2.0)
+    paxis = np.array([0.6, -0.3, 0.74])
+    j4 = joint(j3, pin.JointModelPrismaticUnaligned(paxis / np.linalg.norm(paxis)),
+               pin.SE3(np.eye(3), np.array([0.2, 0.0, 0.0])), "pu", -0.1, 0.15)
+    j5 = joint(j4, pin.JointModelRX(), pin.SE3(rot("y", 0.7), np.array([0.15, 0.02, 0.0])), "rx", -3.0, 3.0)
+    j6 = joint(j5, pin.JointModelPZ(), pin.SE3(rot("x", -0.5), np.array([0.1, 0.0, 0.0])), "pz", -0.08, 0.08)
+    j7 = joint(j6, pin.JointModelPY(), pin.SE3(np.eye(3), np.array([0.05, 0.0, 0.05])), "py", -0.05, 0.05)
+    j8 = joint(j7, pin.JointModelRZ(), pin.SE3(rot("y", -0.3), np.array([0.05, 0.0, 0.0])), "rz", -3.0, 3.0)
+    V, F = tube_mesh([0.0, 0.0, 0.0], [0.2, 0.0, 0.0], 0.012, sides=5)
+    bodies = [
+        (j1, coal.Capsule(0.03, 0.2), pin.SE3(rot("y", math.pi / 2), np.array([0.1, 0.0, 0.0]))),
+        (j2, coal.Box(0.24, 0.04, 0.03), pin.SE3(np.eye(3), np.array([0.12, 0.0, 0.0]))),
+        (j3, coal.Cylinder(0.015, 0.18), pin.SE3(rot("y", math.pi / 2), np.array([0.1, 0.0, 0.0]))),
+        (j4, oe.mesh(V, F), pin.SE3.Identity()),
+        (j5, coal.Cone(0.03, 0.1), pin.SE3(rot("y", math.pi / 2), np.array([0.05, 0.0, 0.0]))),
+        (j6, coal.Sphere(0.025), pin.SE3(np.eye(3), np.array([0.03, 0.0, 0.0]))),
+        (j7, coal.Ellipsoid(0.04, 0.015, 0.02), pin.SE3(rot("z", 0.4), np.array([0.02, 0.0, 0.0]))),
+        (j8, coal.Box(0.08, 0.01, 0.01), pin.SE3(np.eye(3), np.array([0.04, 0.0, 0.0]))),
+    ]
+    for i, (j, g, M) in enumerate(bodies):
+        gm.addGeometryObject(pin.GeometryObject(f"body{i}", j, 0, M, g))
+    w = oe.CollisionWorld.from_model(model, gm)
+    w.add_obstacle("wire", coal.Capsule(0.0005, 1.5), (rot("x", math.pi / 2), np.array([0.45, 0.0, 0.35])))
+    w.add_obstacle("plate", coal.Box(0.6, 0.6, 0.002), [0.3, 0.0, 0.05])
+    Vw, Fw = tube_mesh([0.2, -0.4, 0.7], [0.2, 0.4, 0.2], 0.0005)
+    w.add_obstacle("wire_mesh", oe.mesh(Vw, Fw))
+    w.add_obstacle("ball", coal.Sphere(0.05), [0.0, 0.35, 0.45])
+    return w
+
+
+#: The gadget's bodies in chain order (consecutive ones are adjacent links).
+GADGET_CHAIN = [f"body{i}" for i in range(8)]
+
+
+@pytest.fixture(scope="session")
+def gadget() -> oe.CollisionWorld:
+    return gadget_world()
+
+
 @pytest.fixture(scope="session")
 def ur5_thin() -> oe.CollisionWorld:
     return thin_world("ur5")
@@ -90,3 +146,15 @@ def free_configurations(world: oe.CollisionWorld, n: int, rng: np.random.Generat
         if world.is_valid(q):
             out.append(q)
     return out
+
+
+def robot_exclusions(robot: str, prefix: str = "") -> set[frozenset[str]]:
+    """The body pairs an example-robot-data robot is modelled without, read from its URDF/SRDF
+    files by the oracle's own parser (see ``oracle.urdf_exclusions``)."""
+    urdf, srdf, _ = _robots.robot_files(_robots.robot_spec(robot))
+    return urdf_exclusions(urdf, srdf, prefix)
+
+
+def robot_oracle(world: oe.CollisionWorld, robot: str, prefix: str = "", extra=()) -> Oracle:
+    """An independent oracle for a world holding one registry robot (plus obstacles and tools)."""
+    return Oracle(world, robot_exclusions(robot, prefix) | {frozenset(p) for p in extra})

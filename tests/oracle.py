@@ -1,114 +1,83 @@
-"""An independent oracle for segment verdicts: conservative advancement with exact distances.
+"""The test-suite's independent oracle: the library's judge (:mod:`ompl_exact.judge`:
+conservative advancement with coal's exact distances and a crude motion bound of its own, no
+code shared with the checker) with a pair set the tests state explicitly.
 
-It shares nothing with the checker under test except the world's Pinocchio/coal objects:
-
-* motion bound: a deliberately crude one of its own, the paper's §2 ``ρ·d(q, q')`` with the L1
-  metric: every point of a body is within ``R_b`` of every joint origin on its chain, where
-  ``R_b`` sums the norms of all joint offsets from the root plus the body's coal bounding sphere
-  (``aabb_center``/``aabb_radius``) — no axis projections, no hull points, no pair masks;
-* distances: coal's exact ``distance`` query per pair (not the collision traversal);
-* sampling: per pair, step from ``t`` by ``max(d(t), floor) / rate`` where ``rate`` bounds how
-  fast the pair's distance can change. Where ``d ≥ floor`` no collision can hide between
-  samples (conservative advancement); closer than ``floor`` the samples are dense, spaced so no
-  point moves more than ``floor`` between them.
-
-Verdict: ``collision`` if some sample has exact distance ``<= contact`` (default 0), else
-``free``. The oracle can miss only a graze deeper than nothing and shallower than ``floor``
-between dense samples, i.e. it is a falsifier for "free" verdicts, as dense sampling is.
+The pair set matters as much as the distances: every pair of bodies on different Pinocchio
+joints, minus an *explicit* list of excluded body pairs — for robots from files, the links the
+URDF makes adjacent and the SRDF disables, parsed here from the XML by :func:`urdf_exclusions`.
+A pair the world silently drops is therefore still checked here, and a test fails.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+import xml.etree.ElementTree as ET
+from collections.abc import Iterable
+from pathlib import Path
 
-import coal
-import numpy as np
-import pinocchio as pin
-
-
-@dataclass
-class OracleVerdict:
-    collides: bool
-    t: float | None
-    pair: tuple[str, str] | None
-    min_distance: float
-    samples: int
+from ompl_exact.judge import Judge
 
 
-class Oracle:
-    def __init__(self, world):
-        self.world = world
-        self.model = world.model
-        self.gm = world.collision_model
-        self.data = self.model.createData()
-        self.gdata = pin.GeometryData(self.gm)
-        self.pairs = world.pair_indices
-        self.names = world.pairs
-        self.radius = np.array([self._reach(go) for go in self.gm.geometryObjects])
-        self.chains = [self._chain_dofs(int(go.parentJoint)) for go in self.gm.geometryObjects]
-        self.req = coal.DistanceRequest()
-        self.res = coal.DistanceResult()
+def urdf_exclusions(urdf: str | Path, srdf: str | Path | None = None, prefix: str = "") -> set[frozenset[str]]:
+    """Body pairs (Pinocchio geometry names ``<prefix><link>_<k>``) a robot is modelled without.
 
-    def _chain_dofs(self, joint: int) -> list[int]:
-        out = []
-        while joint != 0:
-            out.append(self.model.joints[joint].idx_v)
-            joint = self.model.parents[joint]
-        return out
+    Read from the files, not from the world: two links are excluded when the SRDF disables them
+    or when they are adjacent — the first moving joint above one of them is the parent moving
+    joint of the other's (fixed joints merge links, as Pinocchio does; joints the world locks
+    are still moving joints in the URDF, so locking excludes nothing more).
+    """
+    root = ET.parse(urdf).getroot()
+    n_collisions = {link.get("name"): len(link.findall("collision")) for link in root.findall("link")}
+    parent_joint = {}  # child link -> (joint name, type, parent link)
+    for j in root.findall("joint"):
+        parent_joint[j.find("child").get("link")] = (j.get("name"), j.get("type"), j.find("parent").get("link"))
 
-    def _reach(self, go) -> float:
-        """Bound on the distance from any joint origin of the body's chain to any of its points."""
-        g = go.geometry
-        g.computeLocalAABB()
-        centre = go.placement.act(np.asarray(g.aabb_center))
-        r = float(np.linalg.norm(centre) + g.aabb_radius)
-        j = int(go.parentJoint)
-        while j != 0:
-            r += float(np.linalg.norm(self.model.jointPlacements[j].translation))
-            idx = self.model.joints[j].idx_q
-            if self.model.joints[j].shortname().startswith("JointModelP"):
-                r += max(abs(self.model.lowerPositionLimit[idx]), abs(self.model.upperPositionLimit[idx]))
-            j = self.model.parents[j]
-        return r
+    def moving_joint(link):  # first non-fixed joint above the link (None: the robot's root)
+        while link in parent_joint:
+            name, kind, parent = parent_joint[link]
+            if kind != "fixed":
+                return name
+            link = parent
+        return None
 
-    def _rate(self, k: int, dq_abs: np.ndarray) -> float:
-        i, j = self.pairs[k]
-        rate = 0.0
-        for g in (i, j):
-            dofs = self.chains[g]
-            if dofs:
-                # revolute: |ω×(p−o)| ≤ R; prismatic: 1 ≤ R as well since R ≥ range ≥ ... use max(R, 1)
-                rate += max(self.radius[g], 1.0) * float(dq_abs[dofs].sum())
-        return rate
+    def parent_moving(joint):
+        for child, (name, _kind, parent) in parent_joint.items():
+            if name == joint:
+                return moving_joint(parent)
+        raise KeyError(joint)
 
-    def _pair_distance(self, k: int, q: np.ndarray) -> float:
-        pin.forwardKinematics(self.model, self.data, q)
-        pin.updateGeometryPlacements(self.model, self.data, self.gm, self.gdata)
-        i, j = self.pairs[k]
-        self.res.clear()
-        coal.distance(self.gm.geometryObjects[i].geometry, coal.Transform3s(self.gdata.oMg[i]),
-                      self.gm.geometryObjects[j].geometry, coal.Transform3s(self.gdata.oMg[j]),
-                      self.req, self.res)
-        return float(self.res.min_distance)
+    links = [ln for ln, n in n_collisions.items() if n]
+    disabled = set()
+    if srdf is not None:
+        for el in ET.parse(srdf).getroot().iter("disable_collisions"):
+            disabled.add(frozenset((el.get("link1"), el.get("link2"))))
+    out = set()
+    for a in links:
+        for b in links:
+            if a >= b:
+                continue
+            ja, jb = moving_joint(a), moving_joint(b)
+            adjacent = (ja is not None and parent_moving(ja) == jb) or (jb is not None and parent_moving(jb) == ja)
+            if adjacent or frozenset((a, b)) in disabled:
+                for ka in range(n_collisions[a]):
+                    for kb in range(n_collisions[b]):
+                        out.add(frozenset((f"{prefix}{a}_{ka}", f"{prefix}{b}_{kb}")))
+    return out
 
-    def check(self, qa, qb, floor: float = 2.5e-4, contact: float = 0.0) -> OracleVerdict:
-        qa, qb = np.asarray(qa, float), np.asarray(qb, float)
-        dq = qb - qa
-        dq_abs = np.abs(dq)
-        samples = 0
-        best = math.inf
-        for k in range(len(self.pairs)):
-            rate = self._rate(k, dq_abs)
-            t = 0.0
-            while True:
-                q = qb if t >= 1.0 else qa + t * dq
-                d = self._pair_distance(k, q)
-                samples += 1
-                best = min(best, d)
-                if d <= contact:
-                    return OracleVerdict(True, min(t, 1.0), self.names[k], d, samples)
-                if t >= 1.0 or rate == 0.0:
-                    break
-                t = min(1.0, t + max(d, floor) / rate)
-        return OracleVerdict(False, None, None, best, samples)
+
+def chain_exclusions(names: list[str]) -> set[frozenset[str]]:
+    """Consecutive bodies of a serial chain built in code (adjacent links)."""
+    return {frozenset((a, b)) for a, b in zip(names, names[1:])}
+
+
+class Oracle(Judge):
+    """The library's independent judge (:class:`ompl_exact.judge.Judge`) with the test-suite's
+    pair set: ``excluded`` is explicit (default: none), never the world's own pair list."""
+
+    def __init__(self, world, excluded: Iterable[frozenset[str]] = ()):
+        super().__init__(world, excluded=list(excluded))
+
+    def check(self, qa, qb, floor: float = 2.5e-4, contact: float = 0.0):
+        return super().check(qa, qb, spacing=floor, contact=contact)
+
+    def path_collides(self, path, floor: float = 2.5e-4) -> bool:
+        return self.path(path, spacing=floor).collides

@@ -13,8 +13,7 @@ import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-from conftest import free_configurations
-from oracle import Oracle
+from conftest import free_configurations, robot_oracle
 
 
 def slider_world(obstacle, placement, body=None):
@@ -138,7 +137,7 @@ def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
     world = request.getfixturevalue(f"{robot}_thin")
     rng = np.random.default_rng(2024)
     segs = _segments(world, rng, n_local, n_long)
-    oracle = Oracle(world)
+    oracle = robot_oracle(world, robot)
     pseudo = oe.SegmentChecker(world, 1e-3, backend=backend)
     strict = oe.SegmentChecker(world, 2e-3, strict=True, backend=backend)
     counts = {"free": 0, "collision": 0}
@@ -150,10 +149,9 @@ def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
             assert not v.collides, f"checker said free, oracle found contact at t={v.t} pair={v.pair}"
         else:
             counts["collision"] += 1
-            # Every witness is really in collision or within δ.
-            d = world.distance(r.q).distance
-            assert d <= r.distance_bound + 1e-6
-            assert world.pairs.index(r.pair) >= 0
+            # Every witness is really in collision or within δ, for the pair it names.
+            assert r.pair in oracle.names
+            assert oracle.pair_distance(oracle.names.index(r.pair), r.q) <= r.distance_bound + 1e-9
         s = strict.check(qa, qb)
         if s.free:
             assert r.free  # strict ⇒ collision-free
@@ -163,7 +161,7 @@ def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
 def test_collisions_the_checker_must_find(SC, ur5_thin):
     """Segments the oracle shows colliding are never called free (long segments sweeping the wires)."""
     rng = np.random.default_rng(99)
-    oracle = Oracle(ur5_thin)
+    oracle = robot_oracle(ur5_thin, "ur5")
     chk = SC(ur5_thin, 1e-3)
     found = 0
     qs = free_configurations(ur5_thin, 120, rng)
@@ -180,7 +178,7 @@ def test_collisions_the_checker_must_find(SC, ur5_thin):
 def test_last_free(SC, ur5_thin):
     rng = np.random.default_rng(4)
     chk = SC(ur5_thin, 1e-3)
-    oracle = Oracle(ur5_thin)
+    oracle = robot_oracle(ur5_thin, "ur5")
     qs = free_configurations(ur5_thin, 80, rng)
     seen = 0
     for i in range(40):

@@ -125,3 +125,101 @@ def test_bounds_use_the_whole_body_not_sampled_points():
     w = oe.CollisionWorld.from_model(model, gm)
     mb = oe.MotionBounds.from_world(w)
     assert math.isclose(mb.body[0][0], math.hypot(1.1, 0.05), rel_tol=1e-12)
+
+
+# ------------------------------------------------------------------ pair bounds, independent points
+def _surface_points(geometry, rng, n: int) -> np.ndarray:
+    """Random points on a geometry's surface in its local frame, from its own parameters (mesh
+    triangles, primitive dimensions) — not from ompl_exact.geometry.hull_points."""
+    import coal
+
+    g = geometry
+    if isinstance(g, coal.BVHModelBase):
+        V = np.asarray(g.vertices(), dtype=float)
+        T = np.array([[g.tri_indices(i)[k] for k in range(3)] for i in range(g.num_tris)])
+        tri = T[rng.integers(len(T), size=n)]
+        u = rng.dirichlet(np.ones(3), size=n)
+        return np.einsum("ni,nij->nj", u, V[tri])
+    d = rng.normal(size=(n, 3))
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    if isinstance(g, coal.Sphere):
+        return g.radius * d
+    if isinstance(g, coal.Ellipsoid):
+        return d * np.asarray(g.radii)
+    if isinstance(g, coal.Box):
+        h = np.asarray(g.halfSide)
+        p = rng.uniform(-1, 1, size=(n, 3))
+        axis = rng.integers(3, size=n)
+        p[np.arange(n), axis] = rng.choice([-1.0, 1.0], size=n)
+        return p * h
+    r, hl = float(g.radius), float(g.halfLength)
+    ang = rng.uniform(0, 2 * math.pi, n)
+    z = rng.uniform(-hl, hl, n)
+    if isinstance(g, coal.Cone):  # apex at +hl, base radius r at -hl
+        rad = r * (hl - z) / (2 * hl)
+        return np.stack([rad * np.cos(ang), rad * np.sin(ang), z], axis=1)
+    ring = np.stack([r * np.cos(ang), r * np.sin(ang), z], axis=1)
+    if isinstance(g, coal.Capsule):  # and the hemispherical caps
+        caps = r * d + np.stack([np.zeros(n), np.zeros(n), np.sign(d[:, 2]) * hl], axis=1)
+        return np.where((rng.random(n) < 0.5)[:, None], ring, caps)
+    return ring  # cylinder wall (the caps lie closer to the axis)
+
+
+def _ancestors(model, joint: int) -> list[int]:
+    out = [joint]
+    while joint != 0:
+        joint = model.parents[joint]
+        out.append(joint)
+    return out
+
+
+@pytest.mark.parametrize("which", ["ur5_rod", "panda", "gadget"])
+def test_pair_bounds_dominate_relative_curve_lengths(which, request):
+    """λ of every pair the checker uses bounds the sum of the longest curves the two bodies'
+    points trace *relative to each other*, measured in the frame of their deepest common joint
+    (integrated numerically; points sampled on the surfaces, independently of hull())."""
+    import coal
+    from conftest import rot
+
+    if which == "ur5_rod":
+        w = oe.CollisionWorld.from_robot("ur5")
+        w.attach("rod", coal.Cylinder(0.004, 0.8), "wrist_3_link", (rot("x", 0.6), np.array([0.0, 0.3, 0.0])))
+    elif which == "panda":
+        w = oe.CollisionWorld.from_robot("panda")
+    else:
+        w = request.getfixturevalue("gadget")
+    model, gm = w.model, w.collision_model
+    mb = oe.MotionBounds.from_world(w)
+    rng = np.random.default_rng(3)
+    pts = []
+    for go in gm.geometryObjects:
+        P = _surface_points(go.geometry, rng, 60)
+        pts.append((np.asarray(go.placement.rotation) @ P.T).T + np.asarray(go.placement.translation))
+    data = model.createData()
+    tight = 0.0
+    for trial in range(8):
+        qa, qb = w.random_configuration(rng), w.random_configuration(rng)
+        if trial % 2:
+            qb = qa + 0.2 * (qb - qa)
+        lam = mb.pair_bounds(qa, qb)
+        prev, length = None, None
+        for t in np.linspace(0.0, 1.0, 401):
+            pin.forwardKinematics(model, data, qa + t * (qb - qa))
+            rel = []
+            for i, j in w.pair_indices:
+                ji, jj = int(gm.geometryObjects[i].parentJoint), int(gm.geometryObjects[j].parentJoint)
+                ca = _ancestors(model, ji)
+                c = next(a for a in ca if a in set(_ancestors(model, jj)))
+                Mc_inv = data.oMi[c].inverse()
+                for g, jg in ((i, ji), (j, jj)):
+                    M = Mc_inv * data.oMi[jg]
+                    rel.append((np.asarray(M.rotation) @ pts[g].T).T + np.asarray(M.translation))
+            cur = np.stack(rel)  # (2·pairs, points, 3)
+            if prev is not None:
+                step = np.linalg.norm(cur - prev, axis=2)
+                length = step if length is None else length + step
+            prev = cur
+        longest = length.max(axis=1).reshape(-1, 2).sum(axis=1)  # per pair: A's longest + B's longest
+        assert np.all(longest <= lam * (1 + 1e-9) + 1e-12), float(np.max(longest - lam))
+        tight = max(tight, float(np.max(longest / np.maximum(lam, 1e-12))))
+    assert tight > 0.3  # and not absurdly loose for the most moving pair

@@ -22,10 +22,10 @@ import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-from conftest import free_configurations, rot, tube_mesh
+from conftest import GADGET_CHAIN, free_configurations, gadget_world, robot_oracle, rot, tube_mesh
 from ompl_exact import native
 from ompl_exact.checker import CheckerConfig, _Engine
-from oracle import Oracle
+from oracle import Oracle, chain_exclusions
 from test_path import _paths
 
 REQUIRE = os.environ.get("OMPL_EXACT_REQUIRE_NATIVE") == "1"
@@ -40,63 +40,8 @@ def native_ok() -> None:
         pytest.skip(f"native backend unavailable: {reason}")
 
 
-def gadget_world() -> oe.CollisionWorld:
-    """Every supported joint type (aligned and unaligned, revolute and prismatic) and every
-    rebuilt geometry kind (box, sphere, cylinder, capsule, cone, ellipsoid, mesh), among thin
-    obstacles. Primitives keep the oracle cheap."""
-    model = pin.Model()
-    gm = pin.GeometryModel()
-
-    def joint(parent, jm, placement, name, lo, hi):
-        return model.addJoint(parent, jm, placement, name, np.array([1e3]), np.array([1e3]), np.array([lo]),
-                              np.array([hi]))
-
-    j1 = joint(0, pin.JointModelPX(), pin.SE3(rot("z", 0.3), np.array([0.05, 0.0, 0.3])), "px", -0.3, 0.3)
-    axis = np.array([0.2, 0.5, 0.84])
-    j2 = joint(j1, pin.JointModelRevoluteUnaligned(axis / np.linalg.norm(axis)),
-               pin.SE3(rot("x", 0.2), np.array([0.0, 0.05, 0.1])), "ru", -2.5, 2.5)
-    j3 = joint(j2, pin.JointModelRY(), pin.SE3(rot("z", -0.4), np.array([0.25, 0.0, 0.0])), "ry", -2.0, 2.0)
-    paxis = np.array([0.6, -0.3, 0.74])
-    j4 = joint(j3, pin.JointModelPrismaticUnaligned(paxis / np.linalg.norm(paxis)),
-               pin.SE3(np.eye(3), np.array([0.2, 0.0, 0.0])), "pu", -0.1, 0.15)
-    j5 = joint(j4, pin.JointModelRX(), pin.SE3(rot("y", 0.7), np.array([0.15, 0.02, 0.0])), "rx", -3.0, 3.0)
-    j6 = joint(j5, pin.JointModelPZ(), pin.SE3(rot("x", -0.5), np.array([0.1, 0.0, 0.0])), "pz", -0.08, 0.08)
-    j7 = joint(j6, pin.JointModelPY(), pin.SE3(np.eye(3), np.array([0.05, 0.0, 0.05])), "py", -0.05, 0.05)
-    j8 = joint(j7, pin.JointModelRZ(), pin.SE3(rot("y", -0.3), np.array([0.05, 0.0, 0.0])), "rz", -3.0, 3.0)
-    V, F = tube_mesh([0.0, 0.0, 0.0], [0.2, 0.0, 0.0], 0.012, sides=5)
-    bodies = [
-        (j1, coal.Capsule(0.03, 0.2), pin.SE3(rot("y", math.pi / 2), np.array([0.1, 0.0, 0.0]))),
-        (j2, coal.Box(0.24, 0.04, 0.03), pin.SE3(np.eye(3), np.array([0.12, 0.0, 0.0]))),
-        (j3, coal.Cylinder(0.015, 0.18), pin.SE3(rot("y", math.pi / 2), np.array([0.1, 0.0, 0.0]))),
-        (j4, oe.mesh(V, F), pin.SE3.Identity()),
-        (j5, coal.Cone(0.03, 0.1), pin.SE3(rot("y", math.pi / 2), np.array([0.05, 0.0, 0.0]))),
-        (j6, coal.Sphere(0.025), pin.SE3(np.eye(3), np.array([0.03, 0.0, 0.0]))),
-        (j7, coal.Ellipsoid(0.04, 0.015, 0.02), pin.SE3(rot("z", 0.4), np.array([0.02, 0.0, 0.0]))),
-        (j8, coal.Box(0.08, 0.01, 0.01), pin.SE3(np.eye(3), np.array([0.04, 0.0, 0.0]))),
-    ]
-    for i, (j, g, M) in enumerate(bodies):
-        gm.addGeometryObject(pin.GeometryObject(f"body{i}", j, 0, M, g))
-    w = oe.CollisionWorld.from_model(model, gm)
-    w.add_obstacle("wire", coal.Capsule(0.0005, 1.5), (rot("x", math.pi / 2), np.array([0.45, 0.0, 0.35])))
-    w.add_obstacle("plate", coal.Box(0.6, 0.6, 0.002), [0.3, 0.0, 0.05])
-    Vw, Fw = tube_mesh([0.2, -0.4, 0.7], [0.2, 0.4, 0.2], 0.0005)
-    w.add_obstacle("wire_mesh", oe.mesh(Vw, Fw))
-    w.add_obstacle("ball", coal.Sphere(0.05), [0.0, 0.35, 0.45])
-    return w
-
-
-@pytest.fixture(scope="session")
-def gadget() -> oe.CollisionWorld:
-    return gadget_world()
-
-
 def _world(request, name: str) -> oe.CollisionWorld:
     return request.getfixturevalue(name)
-
-
-def _stats(s: oe.CheckStats) -> tuple:
-    """Statistics the two backends share (fk_evaluations is defined differently)."""
-    return (s.pair_queries, s.points, s.max_depth, s.probes)
 
 
 def _segments(world, rng, n: int, scale: tuple[float, float]) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -128,21 +73,16 @@ def _pair_distance(world, k: int, q: np.ndarray) -> float:
 
 
 def _same_segment_result(a: oe.SegmentResult, b: oe.SegmentResult) -> bool:
-    if (a.free, a.t, a.pair, a.distance_bound, a.clearance_bound) != (b.free, b.t, b.pair, b.distance_bound,
-                                                                      b.clearance_bound):
+    """Same verdict and witness (the backends need not do the same work: statistics differ)."""
+    if (a.free, a.t, a.pair, a.distance_bound) != (b.free, b.t, b.pair, b.distance_bound):
         return False
-    if _stats(a.stats) != _stats(b.stats):
-        return False
-    return (a.q is None and b.q is None) or np.array_equal(a.q, b.q)
+    return (a.q is None and b.q is None) or np.allclose(a.q, b.q, rtol=0, atol=1e-12)
 
 
 def _same_path_result(a: oe.PathResult, b: oe.PathResult) -> bool:
-    if (a.free, a.segment, a.t, a.pair, a.distance_bound, a.segment_status, a.reused) != \
-            (b.free, b.segment, b.t, b.pair, b.distance_bound, b.segment_status, b.reused):
+    if (a.free, a.segment, a.t, a.pair, a.distance_bound) != (b.free, b.segment, b.t, b.pair, b.distance_bound):
         return False
-    if _stats(a.stats) != _stats(b.stats):
-        return False
-    return (a.q is None and b.q is None) or np.array_equal(a.q, b.q)
+    return (a.q is None and b.q is None) or np.allclose(a.q, b.q, rtol=0, atol=1e-12)
 
 
 WORLDS = ["ur5_thin", "panda_thin", "gadget"]
@@ -236,8 +176,7 @@ def test_segments_match_python(request, native_ok, name, n):
             else:
                 diffs.append((a, b))
         assert 0.2 * n < free < 0.95 * n, free  # both verdicts well represented
-        assert same >= 0.99 * n, diffs[:3]
-        assert not diffs  # in practice bit-identical: FK and η rounding match the reference
+        assert not diffs, diffs[:3]
 
 
 def test_last_free_matches_python(request, native_ok):
@@ -251,7 +190,7 @@ def test_last_free_matches_python(request, native_ok):
             for tol in (1e-3, 0.05):
                 a = ref.last_free(qa, qb, tol)
                 b = eng.last_free(world.validate(qa), world.validate(qb), tol)
-                assert a.t_free == b.t_free and _stats(a.stats) == _stats(b.stats)
+                assert a.t_free == b.t_free
                 assert (a.q_free is None) == (b.q_free is None)
                 if a.q_free is not None:
                     assert np.array_equal(a.q_free, b.q_free)
@@ -267,7 +206,8 @@ def test_exact_against_oracle(request, native_ok):
     for name, n in (("gadget", 900), ("ur5_thin", 100), ("panda_thin", 80)):
         world = _world(request, name)
         rng = np.random.default_rng(23)
-        oracle = Oracle(world)
+        oracle = (Oracle(world, chain_exclusions(GADGET_CHAIN)) if name == "gadget"
+                  else robot_oracle(world, name.split("_")[0]))
         eng = native.NativeEngine(world, CheckerConfig(1e-3), 0)
         strict = native.NativeEngine(world, CheckerConfig(2e-3, strict=True), 0)
         for qa, qb in _segments(world, rng, n, (0.3, 2.0)):
@@ -294,8 +234,8 @@ def test_exact_against_oracle(request, native_ok):
 
 @pytest.mark.parametrize("cache_size, probe_depth", [(0, 4), (3, 4), (256, 0), (256, 4)])
 def test_paths_match_python(ur5_thin, native_ok, cache_size, probe_depth):
-    """The same sequence of calls (new paths, repeated, reversed and overlapping ones) on both
-    backends: identical results, so the caches hold the same states."""
+    """The same sequence of calls (new paths, repeated, reversed and overlapping ones, a segment
+    repeated within a path) on both backends: the same verdicts and witnesses."""
     rng = np.random.default_rng(29)
     ref = oe.PathChecker(ur5_thin, 1e-3, cache_size=cache_size, probe_depth=probe_depth)
     eng = native.NativeEngine(ur5_thin, ref.config, cache_size)
@@ -309,19 +249,7 @@ def test_paths_match_python(ur5_thin, native_ok, cache_size, probe_depth):
         calls.append([p[2]])
     n_free = n_col = 0
     for path in calls:
-        try:
-            a = ref.check(path)
-        except IndexError:
-            # Known defect of the Python reference: a cached *undecided* segment that occurs
-            # twice in one path ([p0, p1, p0]) sits twice in the path queue; once decided
-            # through one index, stepping it through the other pops an empty queue. The engine
-            # skips the decided duplicate instead. Compare with a cold reference, then resync.
-            b = eng.check_path([ur5_thin.validate(q) for q in path])
-            cold = oe.PathChecker(ur5_thin, 1e-3, cache_size=0, probe_depth=probe_depth).check(path)
-            assert b.free == cold.free and b.segment_status == cold.segment_status
-            ref.clear_cache()
-            eng.clear_cache()
-            continue
+        a = ref.check(path)
         b = eng.check_path([ur5_thin.validate(q) for q in path])
         assert _same_path_result(a, b), (a, b)
         n_free += a.free

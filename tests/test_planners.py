@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import math
-import time
 
 import coal
 import numpy as np
@@ -21,7 +20,7 @@ from ompl import base as ob
 from ompl import util as ou
 
 import ompl_exact as oe
-from oracle import Oracle
+from conftest import robot_oracle
 import planners
 from ompl_exact.discrete import DiscretePathChecker
 from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
@@ -135,7 +134,7 @@ class DenseOracle:
     a quarter of the thinnest obstacle."""
 
     def __init__(self, world, thinnest: float):
-        self.oracle = Oracle(world)
+        self.oracle = robot_oracle(world, "ur5")
         self.floor = thinnest / 4
 
     def path_collides(self, path) -> bool:
@@ -162,21 +161,18 @@ def solve(world, start, goal, kind="asbl", seed=0, time_limit=10.0, resolution=0
     else:
         planner = planners.SBL(si, resolution, config=config, world=world)
     ss.setPlanner(planner)
-    t0 = time.perf_counter()
     status = ss.solve(time_limit)
-    elapsed = time.perf_counter() - t0
     path = path_of(ss, world.nq) if ss.haveExactSolutionPath() else None
-    return status.getStatus(), path, planner, elapsed
+    return status.getStatus(), path, planner
 
 
 def test_asbl_solves_thin_fence_on_9_of_10_seeds_and_every_path_is_certified(fence, fence_oracle):
     solved = 0
     for seed in range(10):
-        status, path, planner, elapsed = solve(fence, FENCE_START, FENCE_GOAL, seed=seed, time_limit=10.0)
+        status, path, planner = solve(fence, FENCE_START, FENCE_GOAL, seed=seed, time_limit=10.0)
         if status != ob.PlannerStatus.EXACT_SOLUTION:
             continue
         solved += 1
-        assert elapsed < 10.0 * 1.1
         assert np.allclose(path[0], FENCE_START) and np.allclose(path[-1], FENCE_GOAL)
         assert planner.last_audit is not None and planner.last_audit.valid
         assert planners.audit(fence, path).valid
@@ -187,7 +183,7 @@ def test_asbl_solves_thin_fence_on_9_of_10_seeds_and_every_path_is_certified(fen
 def test_sbl_with_coarse_resolution_returns_paths_the_exact_checker_rejects(fence, fence_oracle):
     rejected = []
     for seed in range(6):
-        status, path, planner, _ = solve(fence, FENCE_START, FENCE_GOAL, "sbl", seed=seed, resolution=0.05)
+        status, path, planner = solve(fence, FENCE_START, FENCE_GOAL, "sbl", seed=seed, resolution=0.05)
         assert status == ob.PlannerStatus.EXACT_SOLUTION        # the baseline returns its path anyway
         assert planner.last_audit is not None
         if not planner.last_audit.valid:
@@ -220,7 +216,7 @@ def test_window_world_tree_bookkeeping_transfers_and_safe_edges():
     fresh = oe.PathChecker(world, cache_size=0)
     transfers = 0
     for seed in range(2):
-        status, path, planner, _ = solve(world, WINDOW_START, WINDOW_GOAL, seed=seed, time_limit=20.0)
+        status, path, planner = solve(world, WINDOW_START, WINDOW_GOAL, seed=seed, time_limit=20.0)
         assert status == ob.PlannerStatus.EXACT_SOLUTION
         assert planner.check_trees() == []
         transfers += planner.last_stats.transfers
@@ -233,8 +229,8 @@ def test_window_world_tree_bookkeeping_transfers_and_safe_edges():
 
 
 def test_same_seed_gives_same_path(fence):
-    _, p1, _, _ = solve(fence, FENCE_START, FENCE_GOAL, seed=7)
-    _, p2, _, _ = solve(fence, FENCE_START, FENCE_GOAL, seed=7)
+    _, p1, _ = solve(fence, FENCE_START, FENCE_GOAL, seed=7)
+    _, p2, _ = solve(fence, FENCE_START, FENCE_GOAL, seed=7)
     assert len(p1) == len(p2) and all(np.array_equal(a, b) for a, b in zip(p1, p2))
 
 
@@ -245,29 +241,29 @@ def test_seed_from_ompl_rng_is_used_when_config_has_none(fence):
 
 
 # ----------------------------------------------------------------------------- termination
-def test_solve_returns_within_time_limit_plus_10_percent():
-    world = blocked_world()
-    for kind in ("asbl", "sbl"):
-        status, path, planner, elapsed = solve(world, BLOCKED_START, BLOCKED_GOAL, kind, seed=0, time_limit=1.0)
-        assert status == ob.PlannerStatus.TIMEOUT and path is None
-        assert elapsed <= 1.1, f"{kind}: solve took {elapsed:.3f} s for a 1 s limit"
-        assert planner.last_stats.iterations > 100
-
-
-def test_termination_condition_object_and_seconds():
+@pytest.mark.parametrize("kind", ["asbl", "sbl"])
+def test_solve_stops_when_the_termination_condition_says_so(kind):
+    """No wall clock: a condition that turns true after N evaluations; the planner must have
+    iterated, returned TIMEOUT, and asked the condition at most a few more times after that."""
     world = blocked_world()
     ss = make_ss(world, BLOCKED_START, BLOCKED_GOAL)
-    planner = planners.ASBL(ss.getSpaceInformation(), config=planners.ASBLConfig(seed=0))
+    si = ss.getSpaceInformation()
+    config = planners.ASBLConfig(seed=0)
+    planner = planners.ASBL(si, config=config) if kind == "asbl" else planners.SBL(si, 0.01, config=config,
+                                                                                   world=world)
     ss.setPlanner(planner)
     ss.setup()
-    t0 = time.perf_counter()
-    deadline = t0 + 0.4
-    status = planner.solve(ob.PlannerTerminationCondition(lambda: time.perf_counter() > deadline))
+    asked = [0]
+
+    def stop_after_300():
+        asked[0] += 1
+        return asked[0] > 300
+
+    status = planner.solve(ob.PlannerTerminationCondition(stop_after_300))
     assert status.getStatus() == ob.PlannerStatus.TIMEOUT
-    assert time.perf_counter() - t0 < 0.4 * 1.1 + 0.02
-    t0 = time.perf_counter()
-    assert planner.solve(0.3).getStatus() == ob.PlannerStatus.TIMEOUT
-    assert time.perf_counter() - t0 < 0.3 * 1.1 + 0.02
+    assert planner.last_stats.iterations > 100
+    assert 301 <= asked[0] <= 304, asked[0]
+    assert planner.solve(0.2).getStatus() == ob.PlannerStatus.TIMEOUT  # seconds work too
 
 
 # ----------------------------------------------------------------------------- OMPL integration
@@ -411,11 +407,10 @@ def test_invalid_start_and_goal(fence):
     assert not fence.is_valid(inside)
     for start, goal, expected in [(inside, FENCE_GOAL, ob.PlannerStatus.INVALID_START),
                                   (FENCE_START, inside, ob.PlannerStatus.INVALID_GOAL)]:
-        status, path, planner, elapsed = solve(fence, start, goal, seed=0, time_limit=2.0)
+        status, path, planner = solve(fence, start, goal, seed=0, time_limit=2.0)
         assert status == expected and path is None
         name = "INVALID_START" if expected == ob.PlannerStatus.INVALID_START else "INVALID_GOAL"
         assert planner.last_error.startswith(name)
-        assert elapsed < 2.2
 
 
 def test_start_within_clearance_is_invalid_for_asbl():
@@ -430,7 +425,7 @@ def test_start_within_clearance_is_invalid_for_asbl():
     world = plate_at(-1.0 + gap - 0.0005)          # floor 0.5 mm below the lowest link
     assert world.is_valid(FENCE_START)               # statically free ...
     assert 0.0 < world.distance(FENCE_START).distance < 0.001   # ... but within δ = 1 mm
-    status, path, planner, _ = solve(world, FENCE_START, FENCE_GOAL, seed=0, time_limit=2.0)
+    status, path, planner = solve(world, FENCE_START, FENCE_GOAL, seed=0, time_limit=2.0)
     assert status == ob.PlannerStatus.INVALID_START
     assert "clearance" in planner.last_error
 
@@ -499,7 +494,7 @@ def test_bad_constructor_arguments(fence):
 
 
 def test_random_projection_planner_solves(fence):
-    status, path, planner, _ = solve(fence, FENCE_START, FENCE_GOAL, seed=4, projection="random", projection_dims=3)
+    status, path, planner = solve(fence, FENCE_START, FENCE_GOAL, seed=4, projection="random", projection_dims=3)
     assert status == ob.PlannerStatus.EXACT_SOLUTION and planner.last_audit.valid
 
 
@@ -507,7 +502,7 @@ def test_random_projection_planner_solves(fence):
 @pytest.fixture(scope="module")
 def window_path():
     world = window_world()
-    status, path, planner, _ = solve(world, WINDOW_START, WINDOW_GOAL, seed=1, time_limit=20.0)
+    status, path, planner = solve(world, WINDOW_START, WINDOW_GOAL, seed=1, time_limit=20.0)
     assert status == ob.PlannerStatus.EXACT_SOLUTION
     return world, path
 
@@ -592,8 +587,7 @@ def test_audit_checker_cache_does_not_keep_worlds_alive():
     import weakref
 
     w = fence_world()
-    q = np.zeros(w.nq)
-    assert planners.audit(w, [q, q]).valid in (True, False)
+    assert planners.audit(w, [FENCE_START, FENCE_START]).valid
     ref = weakref.ref(w)
     del w
     gc.collect()

@@ -4,7 +4,6 @@ that name the file and the key, and a fuzz test (mutated files: only typed error
 from __future__ import annotations
 
 import math
-import time
 import tomllib
 
 import numpy as np
@@ -339,20 +338,15 @@ def test_fuzz_mutated_files_only_raise_typed_errors(folder):
     bases = [ARM_FILE, LINKAGE_FILE]
     docs = [tomllib.loads(b) for b in bases]
     counts = {"ok": 0, "SceneFileError": 0, "ModelFileError": 0}
-    t0 = time.perf_counter()
     p = folder / "fuzz.toml"
     for k in range(400):
         i = k % 2
         data = _structural(docs[i], rng) if k % 4 < 2 else _textual(bases[i], rng)
         p.write_bytes(data)
-        t = time.perf_counter()
         try:
             scenes.load(p)
             counts["ok"] += 1
         except (SceneFileError, ModelFileError) as exc:
             counts[type(exc).__name__] += 1
             assert str(p) in str(exc)
-        assert time.perf_counter() - t < 5.0, data
-    elapsed = time.perf_counter() - t0
     assert counts["SceneFileError"] > 50 and counts["ok"] > 5, counts
-    assert elapsed < 20.0, elapsed

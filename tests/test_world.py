@@ -10,7 +10,8 @@ import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-from conftest import tube_mesh
+from conftest import robot_exclusions, robot_oracle, tube_mesh
+from oracle import Oracle
 
 
 @pytest.mark.parametrize("name, dof", [("ur3", 6), ("ur5", 6), ("ur10", 6), ("panda", 7)])
@@ -19,7 +20,8 @@ def test_robots_by_name(name, dof):
     assert w.nq == dof
     assert len(w.pairs) > 0
     assert np.all(w.lower < w.upper)
-    assert w.is_valid(w.neutral()) in (True, False)
+    d, pair = robot_oracle(w, name).distance(w.neutral())  # an independent judge of the same pairs
+    assert w.is_valid(w.neutral()) == (d > oe.MIN_MARGIN), (d, pair)
     assert isinstance(w.model, pin.Model) and isinstance(w.collision_model, pin.GeometryModel)
 
 
@@ -88,6 +90,79 @@ def test_attach_tool_moves_with_link():
     assert frozenset(("rod", "wrist_3_link_0")) not in names
     with pytest.raises(oe.UnknownNameError, match="tool0"):
         w.attach("rod2", coal.Sphere(0.1), "no_such_link")
+
+
+# ------------------------------------------------------------------ the pair rule, every route
+def _oracle_pairs(world, robots) -> set:
+    """The pair set the independent oracle derives from the model and the robots' files."""
+    excluded = set()
+    for robot, prefix in robots:
+        excluded |= robot_exclusions(robot, prefix)
+    return {frozenset(p) for p in Oracle(world, excluded).names}
+
+
+def test_tool_on_a_link_the_srdf_names_meets_the_whole_arm():
+    w = oe.CollisionWorld.from_robot("ur5")
+    w.attach("rod", coal.Cylinder(0.004, 0.8), "wrist_3_link", [0.0, 0.3, 0.0])
+    pairs = {frozenset(p) for p in w.pairs}
+    assert w.body("rod").attached and not w.body("forearm_link_0").attached
+    # The SRDF disables forearm/wrist_1/wrist_2 against wrist_3_link — the link, not its tool.
+    for link in ("forearm_link_0", "wrist_1_link_0", "wrist_2_link_0", "upper_arm_link_0"):
+        assert frozenset(("rod", link)) in pairs
+    assert frozenset(("rod", "wrist_3_link_0")) not in pairs  # same joint: rigid
+    assert frozenset(("forearm_link_0", "wrist_3_link_0")) not in pairs  # the SRDF still holds for links
+    assert pairs == _oracle_pairs(w, [("ur5", "")])
+    w.disable_pair("rod", "wrist_2_link_0")  # the explicit way out
+    assert frozenset(("rod", "wrist_2_link_0")) not in {frozenset(p) for p in w.pairs}
+
+
+def test_locking_a_joint_does_not_make_links_adjacent():
+    w = oe.CollisionWorld.from_robot("ur5", locked_joints={"elbow_joint": 0.5})
+    pairs = {frozenset(p) for p in w.pairs}
+    assert w.nq == 5
+    # Upper arm and forearm are now one rigid body; wrist_1 hangs on it but is not adjacent to
+    # the upper arm in the robot as built (only to the forearm).
+    assert frozenset(("upper_arm_link_0", "forearm_link_0")) not in pairs
+    assert frozenset(("upper_arm_link_0", "wrist_1_link_0")) in pairs
+    assert pairs == _oracle_pairs(w, [("ur5", "")])
+
+
+def test_prefixed_robots_with_tools_in_one_cell():
+    w = oe.CollisionWorld.from_robot("ur5", prefix="a/")
+    w.add_robot("panda", prefix="b/", base=[1.2, 0.0, 0.0])
+    w.attach("a/gun", coal.Box(0.05, 0.05, 0.3), "a/tool0", [0.0, 0.0, 0.15])
+    w.attach("b/rod", coal.Cylinder(0.005, 0.5), "b/panda_hand", [0.0, 0.0, 0.2])
+    pairs = {frozenset(p) for p in w.pairs}
+    assert frozenset(("a/gun", "b/rod")) in pairs and frozenset(("a/gun", "b/panda_link7_0")) in pairs
+    assert frozenset(("b/rod", "b/panda_link6_0")) in pairs and frozenset(("a/gun", "a/wrist_2_link_0")) in pairs
+    assert pairs == _oracle_pairs(w, [("ur5", "a/"), ("panda", "b/")])
+
+
+def test_scene_file_tools_and_disables():
+    import scenes
+
+    checked = 0
+    for name in scenes.names():
+        scene = scenes.load(name)
+        w = scene.world
+        robots = []
+        for prefix in w.robot_prefixes:
+            spec = next((r for r in scene.spec.get("robots", []) if r.get("prefix", "") == prefix), None)
+            robots.append((spec["robot"], prefix) if spec and "robot" in spec else None)
+        if None in robots:
+            continue  # linkage scenes: built in code, covered by test_add_model_second_chain
+        disabled = {frozenset(p) for p in scene.spec.get("disable", [])}
+        assert {frozenset(p) for p in w.pairs} == _oracle_pairs(w, robots) - disabled, name
+        checked += 1
+    assert checked >= 6  # every arm scene, car-body's six robots included
+
+
+def test_static_checker_made_before_the_pairs_exist():
+    w = oe.CollisionWorld.from_robot("ur5")
+    w.add_obstacle("slab", coal.Box(2.0, 2.0, 0.02), [0.0, 0.0, 0.5])
+    static = w.static_checker(0.0)  # first thing: the pairs are built on demand, not missed
+    up = np.array([0.0, -math.pi / 2, 0.0, -math.pi / 2, 0.0, 0.0])
+    assert not static(up) and not w.is_valid(up)
 
 
 def test_world_change_invalidates_checkers():

@@ -433,6 +433,8 @@ class Engine {
   // η of pair k at p; false when within the margin (Python: None). brk < 0: the configured
   // break distance; otherwise this query's (adaptive, see Python _Segment.step).
   bool eta(int k, Point& p, double& out, double brk = -1.0) {
+    // Test hook (oe_inject_fault): fail the n-th query from now, as a coal exception would.
+    if (fault_countdown_ > 0 && --fault_countdown_ == 0) throw std::runtime_error("injected fault (test hook)");
     Pair& P = pairs_[(size_t)k];
     P.req.break_distance = brk < 0.0 ? P.break_cap : brk;
     const Transform3s& ta = tf(p, P.a);
@@ -1194,6 +1196,12 @@ class Engine {
   std::vector<Transform3s> statics_;
   std::vector<SE3> oMi_;
   Counters cnt_;
+  int64_t fault_countdown_ = 0;
+
+ public:
+  void inject_fault(int64_t n) { fault_countdown_ = n; }
+
+ private:
   LRU<SegmentPtr> seg_cache_;
   LRU<VertexPtr> vert_cache_;
   int64_t cache_hits_ = 0;
@@ -1327,6 +1335,11 @@ OE_API int oe_check_path(void* hp, const double* qs, int64_t nverts, const doubl
 OE_API int oe_clear_cache(void* hp) {
   auto* h = static_cast<oe::Handle*>(hp);
   OE_TRY(h, h->engine->clear_cache());
+}
+
+OE_API int oe_inject_fault(void* hp, int64_t n) {
+  auto* h = static_cast<oe::Handle*>(hp);
+  OE_TRY(h, h->engine->inject_fault(n));
 }
 
 // counters: pair_queries, fk_evaluations, points, probes, cache_hits, cached segments, cached vertices

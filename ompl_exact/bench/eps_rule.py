@@ -5,7 +5,8 @@ that. Here the sweep is a set of ``ompl-exact bench planners`` result documents,
 alone at one resolution (``--param 'planners=["SBL"]' --param resolution=EPS``). Per scene:
 
 * the *rule ε* is the coarsest resolution of the sweep at which every run was solved and every
-  returned path was really collision-free (independent exact audit, contact at the 10 µm margin);
+  returned path was proven contact-free by a fresh exact checker (the audit, at the 10 µm
+  margin — the exact checker's own proof, not an independent judge);
   finer resolutions are not consulted (the paper stops at the first one that works);
 * the ratio SBL/A-SBL is taken from a *comparison* document that ran both planners in one run with
   SBL at the rule ε (``--param 'planners=["ASBL", "SBL"]' --param resolution=RULE_EPS --scenes
@@ -90,9 +91,9 @@ def write_markdown(result: dict, sweep_label: str, compare_label: str) -> str:
                      report.ratio(pr["sbl"], pr["asbl"]) if pr else None, ladder])
     lines = ["# SBL at the paper's ε rule vs A-SBL", "",
              "Rule ε: the coarsest resolution (OMPL's fraction of the maximum extent) at which SBL solved "
-             f"every run and every returned path was really collision-free (sweep: {sweep_label}). "
+             f"every run and every returned path was proven contact-free by a fresh exact checker (sweep: {sweep_label}). "
              f"SBL and A-SBL times [s, mean over the runs] from {compare_label}; \"same run\" = both planners "
              "in one benchmark run with SBL at the rule ε (the only comparable times on a shared machine).", "",
              report.md_table(["scene (paper)", "rule ε", "SBL s", "SBL free paths", "A-SBL s", "SBL/A-SBL", "times from",
-                              "paper SBL/A-SBL", "collision-free SBL paths per ε (sweep)"], rows)]
+                              "paper SBL/A-SBL", "contact-free SBL paths per ε (sweep)"], rows)]
     return "\n".join(lines) + "\n"

@@ -21,7 +21,9 @@ One trial = one (scene, planner configuration) with ``n`` runs of ``ompl.tools.B
 ``ompl.util.RNG.setSeed`` (OMPL's seed can be set once per process only), so trials are isolated
 whatever the executor; a crash of a planner ends only its trial. After every run the returned path
 is re-checked by :func:`planners.audit` (a fresh exact checker without cache): *certified* (free
-with clearance δ) and *really collision-free* (no contact at the 10 µm margin).
+with clearance δ) and *no contact (exact)* (free at the 10 µm margin). Both are the exact
+checker's own proofs, not an independent judge; "closer than δ" and "in contact" are different
+verdicts and are reported in separate columns.
 
 The per-trial logs are merged into one standard OMPL benchmark log per scene
 (``planners-SCENE.log``: one experiment, all configurations as planners), and
@@ -397,15 +399,16 @@ class PlannersTable(Experiment):
         lines += [report.md_table(["scene (paper)", "ε [rad]", "SBL s", "SBL solved", "SBL free paths", "A-SBL s",
                                    "A-SBL solved", "A-SBL free paths", "SBL/A-SBL", "paper ε", "paper SBL s",
                                    "paper A-SBL s", "paper SBL/A-SBL", "ε from"], rows), ""]
-        heads = ["scene", "planner", "solved", "mean s", "mean s (solved)", "certified (δ)", "really collision-free"]
+        heads = ["scene", "planner", "solved", "mean s", "mean s (solved)", "certified (δ)", "no contact (exact)"]
         rows = []
         for scene, r in s.items():
             for config, c in r["configs"].items():
                 rows.append([scene, config, f"{c['solved']}/{c['runs']}", c["mean_s"], c["mean_solved_s"],
                              f"{c['certified']}/{c['solved']}", f"{c['collision_free']}/{c['solved']}"
                              + (" (crashed)" if c["crashed"] else "")])
-        lines += ["All configurations (\"really collision-free\": the returned path has no contact at the 10 µm "
-                  "margin; \"certified\": it also keeps the clearance δ at the evaluated configurations):", "",
+        lines += ["All configurations (\"no contact (exact)\": a fresh exact checker proves the returned path free "
+                  "at the 10 µm margin; \"certified\": it also keeps the clearance δ at the evaluated "
+                  "configurations; both are the exact checker's own verdicts, not an independent judge):", "",
                   report.md_table(heads, rows), "",
                   "- exact checker backend: " + (", ".join(sorted({str((r.get("attachments") or {}).get("backend"))
                                                                    for r in doc["phases"]["main"]})) or "–") + ".",
@@ -447,7 +450,7 @@ class PlannersTable(Experiment):
         ax1.set_title("(a) Table 4: time to first solution")
         ax2.set_ylim(0, 1.05)
         ax2.set_ylabel("fraction of returned paths")
-        ax2.set_title("(b) returned paths really collision-free (x: none of them)")
+        ax2.set_title("(b) returned paths proven contact-free by the exact checker (x: none of them)")
         return report.save_png(fig, path)
 
     def headline(self, doc: dict) -> list[str]:
@@ -461,7 +464,7 @@ class PlannersTable(Experiment):
                 a = tot.setdefault(v, [0, 0])
                 a[0] += c["collision_free"]
                 a[1] += c["solved"]
-        out.append("returned paths really collision-free: " + ", ".join(
+        out.append("returned paths proven contact-free by a fresh exact checker (not an independent judge): " + ", ".join(
             f"{v} checking {a[0]}/{a[1]}" for v, a in tot.items()))
         return out
 

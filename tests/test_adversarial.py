@@ -1,0 +1,225 @@
+"""Adversarial regression suite: worlds built to make a wrong "free" likely, each verdict judged
+by the independent oracle (``tests/oracle.py``: its own pair set, its own motion bound, coal's
+exact distance), on both backends.
+
+What is here, and why each case is hard:
+
+* a thin rod carried by the UR5, tilted back 0.6 rad so it sweeps into the forearm (a pair the
+  arm's SRDF would have removed had its exclusions applied to tools);
+* a welding gun (mesh) on the flange brushing the arm and a 1 mm wire;
+* grazing passes — a sphere that slides or swings past a 1 mm wire 0.1 mm away (must be proven
+  free) or 0.05 mm deep (must collide), on a prismatic joint and on a 1.5 m revolute reach;
+* a long-reach three-link chain among 1 mm wires;
+* every joint kind (prismatic/revolute, aligned/unaligned) and primitive kind (the gadget).
+
+Kept fast: few segments per world, mostly primitives, the oracle only where a verdict is free.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import coal
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import ompl_exact as oe
+from conftest import GADGET_CHAIN, free_configurations, robot_oracle, rot, tube_mesh
+from oracle import Oracle, chain_exclusions
+
+#: Both backends, always: CI makes the compiled one mandatory (tests/test_native.py).
+BACKENDS = ["python", "native"]
+
+ARM_LINKS = ("forearm_link_0", "wrist_1_link_0", "wrist_2_link_0")
+
+
+# ------------------------------------------------------------------ worlds
+def rod_world() -> oe.CollisionWorld:
+    """UR5 carrying a 8 mm x 0.8 m rod on wrist_3_link, tilted 0.6 rad off the tool axis."""
+    w = oe.CollisionWorld.from_robot("ur5")
+    R = rot("x", 0.6) @ rot("x", -math.pi / 2)  # coal's cylinder axis z -> tool axis y, then tilt
+    centre = np.array([0.0, 0.09, 0.0]) + 0.4 * (R @ np.array([0.0, 0.0, 1.0]))
+    w.attach("rod", coal.Cylinder(0.004, 0.8), "wrist_3_link", (R, centre))
+    w.add_obstacle("wire", coal.Capsule(0.0005, 2.0), (rot("y", math.pi / 2), np.array([0.0, 0.45, 0.5])))
+    return w
+
+
+def gun_world() -> oe.CollisionWorld:
+    import scenes.meshes as meshes
+
+    w = oe.CollisionWorld.from_robot("ur5")
+    gun = meshes.welding_gun()
+    w.attach("gun", oe.mesh(gun.vertices, gun.triangles), "tool0")
+    V, F = tube_mesh([-0.5, 0.3, 0.4], [0.5, 0.3, 0.4], 0.0005)
+    w.add_obstacle("wire", oe.mesh(V, F))
+    return w
+
+
+def _one_joint_world(joint, placement, body, obstacle, obstacle_placement, limits) -> oe.CollisionWorld:
+    model = pin.Model()
+    j = model.addJoint(0, joint, pin.SE3.Identity(), "j", np.array([1e3]), np.array([1e3]),
+                       np.array([limits[0]]), np.array([limits[1]]))
+    gm = pin.GeometryModel()
+    gm.addGeometryObject(pin.GeometryObject("body", j, 0, placement, body))
+    w = oe.CollisionWorld.from_model(model, gm)
+    w.add_obstacle("wire", obstacle, obstacle_placement)
+    return w
+
+
+def slider_graze(gap: float) -> oe.CollisionWorld:
+    """A 1 cm sphere sliding along x; a vertical 1 mm wire whose surface is ``gap`` [m] from the
+    sphere's path (negative: the sphere cuts ``-gap`` deep into it)."""
+    y = 0.01 + 0.0005 + gap
+    return _one_joint_world(pin.JointModelPX(), pin.SE3.Identity(), coal.Sphere(0.01),
+                            coal.Capsule(0.0005, 0.5), [0.0, y, 0.0], (-1.0, 1.0))
+
+
+def swing_graze(gap: float, reach: float = 1.5) -> oe.CollisionWorld:
+    """A 5 mm sphere on a ``reach`` [m] arm about z; a vertical 1 mm wire just beyond its circle."""
+    x = reach + 0.005 + 0.0005 + gap
+    return _one_joint_world(pin.JointModelRZ(), pin.SE3(np.eye(3), np.array([reach, 0.0, 0.0])), coal.Sphere(0.005),
+                            coal.Capsule(0.0005, 0.5), [x, 0.0, 0.0], (-math.pi, math.pi))
+
+
+def long_reach_world() -> oe.CollisionWorld:
+    model, gm = oe.linkage(3, length=1.0, radius=0.01, axes="zyz", shape="capsule")
+    w = oe.CollisionWorld.from_model(model, gm)
+    for i, (y, z) in enumerate([(0.6, 0.3), (-0.9, 0.8), (1.4, -0.4)]):
+        w.add_obstacle(f"wire{i}", coal.Capsule(0.0005, 4.0), (rot("y", math.pi / 2), np.array([0.0, y, z])))
+    return w
+
+
+# ------------------------------------------------------------------ the judge
+def _segments(world, rng, n: int, scale=(0.2, 1.2)):
+    qs = free_configurations(world, 2 * n, rng)
+    out = []
+    for i in range(n):
+        qa = qs[2 * i]
+        if i % 2:
+            d = rng.normal(size=world.nq)
+            qb = np.clip(qa + d / np.linalg.norm(d) * rng.uniform(*scale), world.lower, world.upper)
+            if not world.is_valid(qb):
+                qb = qs[2 * i + 1]
+        else:
+            qb = qs[2 * i + 1]
+        out.append((qa, qb))
+    return out
+
+
+def judge(world, oracle: Oracle, checker, segments) -> dict:
+    """Every "free" is confirmed by the oracle; every witness is a real (pseudo-)collision of a
+    pair the oracle knows, at the configuration the witness names."""
+    counts = {"free": 0, "collision": 0}
+    for qa, qb in segments:
+        r = checker.check(qa, qb)
+        if r.free:
+            counts["free"] += 1
+            v = oracle.check(qa, qb)
+            assert not v.collides, f"said free; the oracle found contact of {v.pair} at t={v.t:.6f}"
+        else:
+            counts["collision"] += 1
+            assert r.pair in oracle.names, f"witness pair {r.pair} is not a pair the oracle checks"
+            assert np.allclose(r.q, qa + r.t * (qb - qa), atol=1e-12)
+            d = oracle.pair_distance(oracle.names.index(r.pair), r.q)
+            assert d <= r.distance_bound + 1e-9, f"witness {r.pair} at t={r.t}: distance {d} > {r.distance_bound}"
+    return counts
+
+
+@pytest.fixture(params=BACKENDS)
+def SC(request):
+    return functools.partial(oe.SegmentChecker, backend=request.param)
+
+
+# ------------------------------------------------------------------ carried tools
+def test_carried_rod_is_checked_against_its_own_arm():
+    w = rod_world()
+    pairs = {frozenset(p) for p in w.pairs}
+    for link in ARM_LINKS + ("upper_arm_link_0", "shoulder_link_0", "base_link_0"):
+        assert frozenset((link, "rod")) in pairs, link
+    # The issue's count: random configurations where coal itself finds the rod inside the arm.
+    oracle = robot_oracle(w, "ur5")
+    rng = np.random.default_rng(0)
+    inside = 0
+    while inside < 40:
+        q = w.random_configuration(rng)
+        for link in ARM_LINKS:
+            k = oracle.names.index((link, "rod"))
+            if oracle.pair_distance(k, q) <= 0.0:
+                inside += 1
+                assert not w.is_valid(q), (link, q)
+                assert not oe.SegmentChecker(w, 0.0).check(q, q).free
+                break
+
+
+def test_carried_rod_segments(SC):
+    w = rod_world()
+    counts = judge(w, robot_oracle(w, "ur5"), SC(w, 1e-3), _segments(w, np.random.default_rng(1), 40))
+    assert counts["free"] >= 8 and counts["collision"] >= 8, counts
+
+
+def test_welding_gun_brushing_the_arm_and_a_wire(SC):
+    w = gun_world()
+    assert any("gun" in p and "wrist_2_link_0" in p for p in w.pairs)
+    counts = judge(w, robot_oracle(w, "ur5"), SC(w, 1e-3), _segments(w, np.random.default_rng(2), 24, (0.1, 0.6)))
+    assert counts["free"] >= 4 and counts["collision"] >= 4, counts
+
+
+def test_the_oracle_fails_a_world_that_drops_a_pair(SC):
+    """The suite can fail: drop the rod–forearm pair and the oracle (which keeps it) objects."""
+    w = rod_world()
+    w.disable_pair("forearm_link_0", "rod")
+    oracle = robot_oracle(w, "ur5")
+    rng = np.random.default_rng(3)
+    k = oracle.names.index(("forearm_link_0", "rod"))
+    segs = []
+    while len(segs) < 3:  # short segments from a configuration valid but for the rod in the forearm
+        q = w.random_configuration(rng)
+        if w.is_valid(q) and oracle.pair_distance(k, q) < -1e-3:
+            qb = np.clip(q + 0.01 * rng.normal(size=w.nq), w.lower, w.upper)
+            if w.is_valid(qb):
+                segs.append((q, qb))
+    with pytest.raises(AssertionError, match="forearm_link_0"):
+        judge(w, oracle, SC(w, 1e-3), segs)
+
+
+# ------------------------------------------------------------------ grazing passes
+@pytest.mark.parametrize("make, a, b", [(slider_graze, -0.5, 0.5), (swing_graze, -0.3, 0.3)])
+def test_grazing_passes(SC, make, a, b):
+    free_world, deep_world = make(1e-4), make(-5e-5)
+    qa, qb = np.array([a]), np.array([b])
+    # 0.1 mm away: provably free (the floor margin is 10 µm) and free by the oracle.
+    r = SC(free_world, 0.0).check(qa, qb)
+    assert r.free and 0.0 < r.clearance_bound <= 1e-4
+    assert not Oracle(free_world).check(qa, qb, floor=1e-5).collides
+    # Strict: > 50 µm along the whole pass is true and provable; > 0.2 mm is false and refused.
+    assert SC(free_world, 5e-5, strict=True).check(qa, qb).free
+    assert not SC(free_world, 2e-4, strict=True).check(qa, qb).free
+    # 0.05 mm deep: a collision at the closest approach, with a real witness.
+    oracle = Oracle(deep_world)
+    assert oracle.check(qa, qb, floor=1e-5).collides
+    counts = judge(deep_world, oracle, SC(deep_world, 0.0), [(qa, qb), (qb, qa)])
+    assert counts == {"free": 0, "collision": 2}
+
+
+# ------------------------------------------------------------------ thin obstacles, long reach, every joint
+def test_thin_wires_and_plates(SC, ur5_thin):
+    counts = judge(ur5_thin, robot_oracle(ur5_thin, "ur5"), SC(ur5_thin, 1e-3),
+                   _segments(ur5_thin, np.random.default_rng(4), 40))
+    assert counts["free"] >= 8 and counts["collision"] >= 8, counts
+
+
+def test_long_reach_chain_among_wires(SC):
+    w = long_reach_world()
+    oracle = Oracle(w, chain_exclusions(["link1", "link2", "link3"]))
+    assert set(oracle.names) == set(w.pairs)
+    counts = judge(w, oracle, SC(w, 1e-3), _segments(w, np.random.default_rng(5), 60, (0.05, 0.6)))
+    assert counts["free"] >= 10 and counts["collision"] >= 10, counts
+
+
+def test_prismatic_and_unaligned_joints(SC, gadget):
+    oracle = Oracle(gadget, chain_exclusions(GADGET_CHAIN))
+    assert set(oracle.names) == set(gadget.pairs)
+    counts = judge(gadget, oracle, SC(gadget, 1e-3), _segments(gadget, np.random.default_rng(6), 120, (0.1, 1.5)))
+    assert counts["free"] >= 20 and counts["collision"] >= 20, counts
