@@ -128,7 +128,7 @@ def as_placement(placement: object) -> pin.SE3:
     if R.shape != (3, 3) or t.shape != (3,):
         raise InvalidArgumentError(f"placement rotation must be (3,3) and translation (3,), got {R.shape}, {t.shape}")
     if not (np.all(np.isfinite(R)) and np.all(np.isfinite(t))):
-        raise InvalidArgumentError("placement contains a non-finite value")
+        raise InvalidArgumentError(f"placement must be finite; got rotation\n{R}\nand translation {t}")
     if not np.allclose(R.T @ R, np.eye(3), atol=1e-9) or np.linalg.det(R) < 0:
         raise InvalidArgumentError(f"placement rotation is not a proper rotation matrix:\n{R}")
     return pin.SE3(np.array(R, dtype=float), np.array(t, dtype=float))

@@ -52,9 +52,9 @@ from .errors import (
     UnknownNameError,
     UnsupportedModelError,
 )
-from .geometry import as_placement, hull_points, is_mesh, triangle_count
+from .geometry import as_placement, hull_points, is_mesh, swept_sphere_radius, triangle_count
 
-__all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticChecker", "SUPPORTED_JOINTS"]
+__all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticChecker", "SUPPORTED_JOINTS", "SUPPORTED_GEOMETRIES"]
 
 #: Pinocchio joint types the motion bounds handle (1-DOF revolute and prismatic joints).
 SUPPORTED_JOINTS = (
@@ -512,6 +512,7 @@ class CollisionWorld:
                 go.name = prefix + go.name
         for go in collision.geometryObjects:
             self._check_new_name(go.name)
+            _check_geometry(go.geometry, go.name)
             # Pinocchio's URDF loader leaves coal's local AABB unset (radius -1): compute it so
             # every geometry in the world is complete for any coal query.
             go.geometry.computeLocalAABB()
@@ -654,11 +655,18 @@ def _check_joints(model: pin.Model) -> None:
                 "(they bound the configuration space OMPL samples and the prismatic motion bounds)")
 
 
+#: Geometry types the checker can bound: λ needs a container of the body (geometry.hull_points)
+#: and η a collision traversal that honours the security margin (OBBRSS meshes, primitives).
+SUPPORTED_GEOMETRIES = (coal.BVHModelOBBRSS, coal.Box, coal.Sphere, coal.Capsule, coal.Cylinder, coal.Cone,
+                        coal.Ellipsoid, coal.ConvexBase, coal.TriangleP)
+
+
 def _check_geometry(geometry: object, name: str) -> None:
+    valid = [t.__name__ for t in SUPPORTED_GEOMETRIES]
     if not isinstance(geometry, coal.CollisionGeometry):
         raise InvalidGeometryError(
             f"geometry of {name!r} must be a coal primitive or mesh (use ompl_exact.mesh / load_mesh), "
-            f"got {type(geometry).__name__}")
+            f"got {type(geometry).__name__}; valid types: {', '.join(valid)}")
     if isinstance(geometry, (coal.Plane, coal.Halfspace)):
         raise InvalidGeometryError(
             f"geometry of {name!r} is an unbounded {type(geometry).__name__}; use a large thin coal.Box")
@@ -666,6 +674,11 @@ def _check_geometry(geometry: object, name: str) -> None:
         raise InvalidGeometryError(
             f"mesh {name!r} is a {type(geometry).__name__}; use OBBRSS meshes (ompl_exact.mesh / load_mesh): "
             "other bounding volumes ignore the security margin the distance bound relies on")
+    if not isinstance(geometry, SUPPORTED_GEOMETRIES):
+        raise InvalidGeometryError(
+            f"geometry of {name!r} is a {type(geometry).__name__}, which the checker cannot bound; "
+            f"valid types: {', '.join(valid)}")
+    swept_sphere_radius(geometry)  # raises InvalidGeometryError when not finite and >= 0
 
 
 def _adjacent_bodies(model: pin.Model, collision: pin.GeometryModel) -> set[frozenset[str]]:

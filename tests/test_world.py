@@ -290,3 +290,23 @@ def test_add_model_second_chain_and_own_placements():
     # Each checker owns its placements; only the world's (large) Data is shared, under its lock.
     c1, c2 = oe.SegmentChecker(w, backend="python"), oe.PathChecker(w, backend="python")
     assert c1._engine.kernel.geometry_data is not c2._engine.kernel.geometry_data
+
+
+def test_bad_tools_give_typed_errors():
+    w = oe.CollisionWorld.from_robot("ur5")
+    with pytest.raises(oe.UnknownNameError, match="wrist_3_link"):  # the valid links are listed
+        w.attach("rod", coal.Cylinder(0.004, 0.8), "wrist_4_link")
+    with pytest.raises(oe.InvalidArgumentError, match="finite"):
+        w.attach("rod", coal.Cylinder(0.004, 0.8), "tool0", [0.0, math.nan, 0.0])
+    with pytest.raises(oe.InvalidArgumentError, match="finite"):
+        M = np.eye(4)
+        M[0, 3] = math.inf
+        w.attach("rod", coal.Cylinder(0.004, 0.8), "tool0", M)
+    for geometry in (coal.Halfspace(np.array([0.0, 0.0, 1.0]), 0.0), coal.OcTree(0.1)):
+        with pytest.raises(oe.InvalidGeometryError, match="valid types|unbounded"):
+            w.attach("bad", geometry, "tool0")
+    swept = coal.Sphere(0.01)
+    swept.setSweptSphereRadius(math.nan)  # coal refuses negative radii, not NaN
+    with pytest.raises(oe.InvalidGeometryError, match="swept-sphere"):
+        w.attach("bad", swept, "tool0")
+    assert "rod" not in w.body_names and "bad" not in w.body_names  # nothing half-added
