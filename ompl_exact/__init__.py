@@ -8,7 +8,9 @@ Reading order: :mod:`~ompl_exact.certificate` (the inequality) → :mod:`~ompl_e
 obstacles; :mod:`~ompl_exact.errors` the typed errors.
 """
 
-from .checker import CheckStats, CheckerConfig, LastFreeResult, SegmentChecker, SegmentResult
+from .checker import BACKENDS, BackendUnavailableError, SegmentChecker
+from .results import CheckStats, LastFreeResult, PathResult, SegmentResult
+from .settings import CheckerConfig
 from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
 from .errors import (
     EmptyPathError,
@@ -29,7 +31,7 @@ from .geometry import as_placement, load_mesh, mesh
 from .judge import Judge, Judgement
 from .linkage import linkage
 from .motion import MotionBounds
-from .path import PathChecker, PathResult
+from .path import PathChecker
 from .robots import robot_names
 from .validator import ExactMotionValidator, make_setup, make_space
 from .world import Body, CollisionWorld, DistanceReport, StaticChecker
@@ -52,6 +54,8 @@ __all__ = [
     "LastFreeResult",
     "CheckStats",
     "CheckerConfig",
+    "BACKENDS",
+    "BackendUnavailableError",
     "PathChecker",
     "PathResult",
     "ExactMotionValidator",
@@ -74,4 +78,12 @@ __all__ = [
     "SceneFileError",
 ]
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
+
+from . import _compiled as _compiled_backend  # noqa: E402
+
+if not _compiled_backend.available():  # said once, at import (README, "Backends")
+    import warnings as _warnings
+
+    _warnings.warn(f"ompl_exact: {_compiled_backend.unavailable_reason()}; using the Python reference "
+                   "backend (slower, same verdicts)", RuntimeWarning, stacklevel=2)

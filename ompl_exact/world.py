@@ -390,7 +390,9 @@ class CollisionWorld:
         One C++ call (``pin.computeCollisions``) over all pairs, stopping at the first collision.
         """
         a = self.validate(q)
-        return self._static(clearance)(a)
+        checker = self._static(clearance)
+        with self._data_lock:  # one cached checker per clearance, shared by the world's callers
+            return checker(a)
 
     def _static(self, clearance: float) -> "StaticChecker":
         if not isinstance(clearance, (int, float)) or not math.isfinite(clearance) or clearance < 0:
@@ -733,26 +735,36 @@ def _parse_srdf(path: Path) -> set[tuple[str, str]]:
 class StaticChecker:
     """Fast static validity test for one world, for OMPL's StateValidityChecker.
 
-    One ``pin.computeCollisions`` call in C++ over all pairs, stopping at the first collision,
-    with the world's safe request settings (margin ``max(clearance, MIN_MARGIN)``, no warm
-    start). A state is valid when every pair is farther apart than that margin — the same rule
-    the exact checkers apply to the configurations they evaluate with the same clearance. It owns
-    its GeometryData (requests, results, placements); the world's shared kinematics are used
-    under its lock, so one static checker per thread is safe. ``q`` is *not* validated: OMPL
-    states are inside the bounds.
+    A state is valid when every pair is farther apart than the margin ``max(clearance,
+    MIN_MARGIN)`` — the same rule the exact checkers apply to the configurations they evaluate
+    with the same clearance. With the compiled core (default): one C++ call over all pairs, each
+    settled by its body capsules when they are apart, else by coal's collision traversal (no warm
+    start), stopping at the first collision and trying the last colliding pair first. Without it
+    (``OMPL_EXACT_BACKEND=python`` or no core): ``pin.computeCollisions`` with the same requests.
+    It owns its mutable data; use one per thread. ``q`` is *not* validated: OMPL states are
+    inside the bounds.
 
     Attributes:
         margin: the security margin in [m].
         calls: number of configurations tested.
     """
 
-    def __init__(self, world: CollisionWorld, clearance: float = 0.0):
-        self._collide_all = world._collide_all
+    def __init__(self, world: CollisionWorld, clearance: float = 0.0, backend: str = "auto"):
+        import os
+
+        from . import _compiled  # the compiled backend imports this module: import it lazily
+
         self.margin = max(float(clearance), MIN_MARGIN)
-        self._geometry_data = world._make_geometry_data(self.margin)
         self.calls = 0
+        forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"
+        if backend == "compiled" or (backend == "auto" and _compiled.available() and not forced):
+            self._test = _compiled.static_tester(world, self.margin)
+        else:
+            geometry_data = world._make_geometry_data(self.margin)
+            collide_all = world._collide_all
+            self._test = lambda q: not collide_all(q, geometry_data)
 
     def __call__(self, q: np.ndarray) -> bool:
         """True when ``q`` is collision-free (every pair farther apart than :attr:`margin`)."""
         self.calls += 1
-        return not self._collide_all(q, self._geometry_data)
+        return self._test(q)

@@ -29,8 +29,8 @@ import ompl_exact as oe
 from conftest import GADGET_CHAIN, free_configurations, robot_oracle, rot, tube_mesh
 from oracle import Oracle, chain_exclusions
 
-#: Both backends, always: CI makes the compiled one mandatory (tests/test_native.py).
-BACKENDS = ["python", "native"]
+#: Both backends, always: CI makes the compiled one mandatory (tests/test_core.py).
+BACKENDS = ["python", "compiled"]
 
 ARM_LINKS = ("forearm_link_0", "wrist_1_link_0", "wrist_2_link_0")
 

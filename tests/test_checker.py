@@ -31,22 +31,25 @@ def slider_world(obstacle, placement, body=None):
 # ------------------------------------------------------------------ the certificate's two cases
 
 
-@pytest.fixture(params=["python", "auto"])
+@pytest.fixture(params=["python", "compiled"])
 def SC(request):
     """The checker class bound to a backend: every test runs on the Python reference and on the
-    default backend (compiled when it builds here)."""
+    compiled core."""
     return functools.partial(oe.SegmentChecker, backend=request.param)
 
 
 def test_covered_without_bisection(SC):
     w = slider_world(coal.Box(0.1, 0.1, 0.1), [0.0, 0.5, 0.0])  # 0.44 m beside the path
-    r = SC(w, 1e-3, probe_depth=0).check([-0.2], [0.2])
+    c = SC(w, 1e-3, probe_depth=0)
+    r = c.check([-0.2], [0.2])
     assert r.free
-    assert r.stats.points == 2 and r.stats.pair_queries == 2 and r.stats.max_depth == 0
+    assert r.stats.points == 2 and r.stats.max_depth == 0
+    # One bound per endpoint: a coal query (Python) or the bodies' capsules (compiled core).
+    assert r.stats.pair_queries + r.stats.capsule_bounds == 2
     assert r.clearance_bound > 0.2  # (η_a + η_b − λ)/2 with η ≈ 0.44 m, λ = 0.4 m
-    # With the default probes: 15 static tests first (t = 1/2, 1/4, 3/4, 1/8, ...), same verdict.
+    # With the default probes (compiled core: 15 static tests first, t = 1/2, 1/4, ...), same verdict.
     r = SC(w, 1e-3).check([-0.2], [0.2])
-    assert r.free and r.stats.probes == 15 and r.stats.pair_queries == 2
+    assert r.free and r.stats.probes == (15 if c.backend == "compiled" else 0)
 
 
 def test_bisection_needed_then_free(SC):
@@ -99,10 +102,11 @@ def test_pseudo_collision_vs_strict_clearance(SC):
 
 def test_pseudo_collision_at_an_evaluated_point(SC):
     w = pass_by_world(5e-4)
-    for depth in (0, 4):  # found by the bisection, or by the first probe
-        r = SC(w, 1e-3, probe_depth=depth).check([-0.5], [0.5])  # closest approach at t = 1/2
+    for depth in (0, 4):  # found by the bisection, or by the first probe (compiled core)
+        c = SC(w, 1e-3, probe_depth=depth)
+        r = c.check([-0.5], [0.5])  # closest approach at t = 1/2
         assert not r.free and r.t == 0.5 and w.distance(r.q).distance < 1e-3
-        assert r.stats.probes == (1 if depth else 0)
+        assert r.stats.probes == (1 if depth and c.backend == "compiled" else 0)
 
 
 def test_per_pair_clearance_override(SC):
@@ -129,10 +133,10 @@ def _segments(world, rng, n_local, n_long):
     return segs
 
 
-# The Python reference on the UR5, the default backend (compiled when it builds) on the Panda;
-# tests/test_native.py shows the two agree bit for bit.
+# The Python reference on the UR5, the compiled core on the Panda (tests/test_core.py holds the
+# two to the same verdicts).
 @pytest.mark.parametrize("robot, n_local, n_long, backend", [("ur5", 1100, 60, "python"),
-                                                             ("panda", 900, 40, "auto")])
+                                                             ("panda", 900, 40, "compiled")])
 def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
     world = request.getfixturevalue(f"{robot}_thin")
     rng = np.random.default_rng(2024)

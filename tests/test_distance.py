@@ -9,8 +9,20 @@ import numpy as np
 import pytest
 
 import ompl_exact as oe
-from ompl_exact._kernel import PythonKernel
+from ompl_exact import _compiled
+from ompl_exact.reference import ReferenceKernel as PythonKernel
+from ompl_exact.settings import CheckerConfig, pair_settings
 from conftest import free_configurations, rot, thin_world
+
+
+def _eta_function(world, backend, margins, break_distance):
+    """q -> [η or None per pair] on one backend (both must give bounds, not the same ones)."""
+    if backend == "python":
+        kernel = PythonKernel(world, margins, break_distance)
+        return lambda q: kernel.etas(kernel.point(q))
+    config = CheckerConfig(float(margins[0]), break_distance=break_distance)
+    eng = _compiled.CompiledEngine(world, pair_settings(world, config), config)._engine
+    return lambda q: [None if math.isnan(e) else e for e in eng.eta_all(q, world.nq, break_distance)]
 
 
 def _near_contact(world, rng, n):
@@ -43,15 +55,16 @@ def _primitive_world(robot):
 
 @pytest.mark.parametrize("robot, n_random, n_near", [("ur5", 900, 300), ("panda", 600, 200)])
 @pytest.mark.parametrize("break_distance", [1e-3, 0.02])
-def test_eta_never_exceeds_exact_distance(robot, n_random, n_near, break_distance):
+@pytest.mark.parametrize("backend", ["python", "compiled"])
+def test_eta_never_exceeds_exact_distance(robot, n_random, n_near, break_distance, backend):
     w = _primitive_world(robot)
     margins = np.full(len(w.pairs), 1e-3)
-    kernel = PythonKernel(w, margins, break_distance)
+    etas_at = _eta_function(w, backend, margins, break_distance)
     rng = np.random.default_rng(11)
     qs = [w.random_configuration(rng) for _ in range(n_random)] + _near_contact(w, rng, n_near)
     checked = small = 0
     for q in qs:
-        etas = kernel.etas(kernel.point(q))
+        etas = etas_at(q)
         exact = w.pair_distances(q)
         for k, (eta, d) in enumerate(zip(etas, exact)):
             if eta is None:
@@ -65,16 +78,17 @@ def test_eta_never_exceeds_exact_distance(robot, n_random, n_near, break_distanc
     assert checked > 10_000 and small > 100
 
 
-def test_eta_is_history_independent():
+@pytest.mark.parametrize("backend", ["python", "compiled"])
+def test_eta_is_history_independent(backend):
     """Same configuration, same bound, whatever was queried before (no GJK warm start)."""
     w = _primitive_world("ur5")
-    k1 = PythonKernel(w, np.full(len(w.pairs), 1e-3), 0.01)
-    k2 = PythonKernel(w, np.full(len(w.pairs), 1e-3), 0.01)
+    f1 = _eta_function(w, backend, np.full(len(w.pairs), 1e-3), 0.01)
+    f2 = _eta_function(w, backend, np.full(len(w.pairs), 1e-3), 0.01)
     rng = np.random.default_rng(5)
     qs = free_configurations(w, 40, rng)
-    ref = [k1.etas(k1.point(q)) for q in qs]
+    ref = [f1(q) for q in qs]
     for i in rng.permutation(len(qs)):
-        assert k2.etas(k2.point(qs[i])) == ref[i]
+        assert f2(qs[i]) == ref[i]
 
 
 def test_margin_floor_and_formula():

@@ -21,11 +21,11 @@ import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-import ompl_exact._kernel as kernel_module
+import ompl_exact.reference as kernel_module
 from conftest import free_configurations, robot_oracle
 from ompl_exact.distance import ROUNDING_SLACK, UNBOUNDED, eta_from_bound
 
-BACKENDS = ["python", "native"]
+BACKENDS = ["python", "compiled"]
 
 
 # ------------------------------------------------------------------ fault injection
@@ -35,8 +35,8 @@ class _Fault(Exception):
 
 def _arm(checker, n: int) -> None:
     """Make the checker's ``n``-th η query from now raise (n <= 0 disarms)."""
-    if checker.backend == "native":
-        checker._native._inject_fault(n)
+    if checker.backend == "compiled":
+        checker._engine._engine.inject_fault(max(n, 0))
         return
     kernel = checker._engine.kernel
     kernel.__dict__.pop("eta", None)  # the class method again
@@ -130,7 +130,7 @@ def test_keyboard_interrupt_at_any_line(resumable):
     """A KeyboardInterrupt can land between any two bytecodes; raise one at the m-th line executed
     inside the Python checker and re-check: the collision is still found."""
     w, a, b, c = resumable
-    files = ("checker.py", "path.py", "_kernel.py", "_exclusive.py", "world.py")
+    files = ("checker.py", "path.py", "reference.py", "_exclusive.py", "world.py")
     interrupted = 0
     for m in range(1, 1500):
         pc = oe.PathChecker(w, 0.0, probe_depth=0, backend="python")
@@ -205,8 +205,8 @@ def test_a_busy_checker_refuses_a_second_thread(ur5_thin, backend):
     for make, call in ((oe.SegmentChecker, lambda c: c.check(a, b)), (oe.PathChecker, lambda c: c.check([a, b]))):
         checker = make(ur5_thin, 1e-3, probe_depth=0, backend=backend)  # no probe: η runs first
         inside, release = threading.Event(), threading.Event()
-        target = checker._native if backend == "native" else checker._engine.kernel
-        name = ("check_path" if make is oe.PathChecker else "check_segment") if backend == "native" else "eta"
+        target = checker._engine if backend == "compiled" else checker._engine.kernel
+        name = ("check_path" if make is oe.PathChecker else "check_segment") if backend == "compiled" else "eta"
         real = getattr(target, name)
 
         def blocking(*args, **kwargs):
@@ -292,12 +292,13 @@ def test_swept_sphere_radius_enters_lambda():
 def test_kernel_never_believes_a_half_finished_placement(ur5_thin):
     """Interrupt the kernel right after it moved its placements to point B: it must not keep
     believing they are those of point A (the UR5's mesh pairs read them in place)."""
-    from ompl_exact.checker import CheckerConfig, _Engine
+    from ompl_exact.reference import ReferenceKernel
 
     rng = np.random.default_rng(12)
     qa, qb = free_configurations(ur5_thin, 2, rng)
-    kernel = _Engine(ur5_thin, CheckerConfig(1e-3)).kernel
-    fresh = _Engine(ur5_thin, CheckerConfig(1e-3)).kernel
+    margins = [1e-3] * len(ur5_thin.pairs)
+    kernel = ReferenceKernel(ur5_thin, margins, 0.02)
+    fresh = ReferenceKernel(ur5_thin, margins, 0.02)
     pa, pb = kernel.point(qa), kernel.point(qb)
     kernel.eta(0, pa)  # the kernel now holds A's placements
     real = kernel._place_into

@@ -27,10 +27,10 @@ def _paths(world, rng, n_paths, n_vertices):
 
 
 
-@pytest.fixture(params=["python", "auto"])
+@pytest.fixture(params=["python", "compiled"])
 def PC(request):
     """The checker class bound to a backend: every test runs on the Python reference and on the
-    default backend (compiled when it builds here)."""
+    compiled core."""
     return functools.partial(oe.PathChecker, backend=request.param)
 
 

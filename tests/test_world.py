@@ -290,6 +290,8 @@ def test_add_model_second_chain_and_own_placements():
     # Each checker owns its placements; only the world's (large) Data is shared, under its lock.
     c1, c2 = oe.SegmentChecker(w, backend="python"), oe.PathChecker(w, backend="python")
     assert c1._engine.kernel.geometry_data is not c2._engine.kernel.geometry_data
+    c3, c4 = oe.SegmentChecker(w, backend="compiled"), oe.SegmentChecker(w, backend="compiled")
+    assert c3._engine._engine is not c4._engine._engine  # each its own engine, one shared World
 
 
 def test_bad_tools_give_typed_errors():

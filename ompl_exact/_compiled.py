@@ -1,0 +1,253 @@
+"""The compiled backend: a :class:`~ompl_exact.CollisionWorld` handed to the compiled core.
+
+The core (``ompl_exact._core``, C++ in ``ompl_exact/_core/``, built by scikit-build-core at
+``pip install``) owns the algorithm: forward kinematics through Pinocchio, λ, η, queues, caches,
+probes, static checks, threads. This module only converts: the world's Pinocchio model (joint
+types, axes, placements, limits), its coal geometries (as arrays, rebuilt in C++ — coal's Python
+objects cannot cross into another extension) and its pairs become one immutable ``_core.World``,
+built once per world revision and shared by every checker and thread; a checker's settings
+become a ``_core.Config``.
+
+:data:`available` says whether the extension imported; :func:`unavailable_reason` why not (the
+Python reference is used then, and ``ompl_exact`` says so once when imported).
+"""
+
+from __future__ import annotations
+
+import math
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from .errors import UnsupportedModelError
+
+try:  # the extension is optional only where the platform cannot build it (README, "Backends")
+    from . import _core
+except ImportError as exc:  # pragma: no cover - depends on the installation
+    _core = None
+    _REASON = f"the compiled core did not import ({exc})"
+else:
+    _REASON = None
+
+__all__ = ["available", "unavailable_reason", "core_world", "core_config"]
+
+_JOINT_CODES = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2, "JointModelRevoluteUnaligned": 3,
+                "JointModelPX": 4, "JointModelPY": 5, "JointModelPZ": 6, "JointModelPrismaticUnaligned": 7}
+# Shape codes of core.hpp (enum class Shape).
+_MESH, _BOX, _SPHERE, _CAPSULE, _CYLINDER, _CONE, _ELLIPSOID, _CONVEX, _TRIANGLE = range(9)
+
+
+def available() -> bool:
+    """True when the compiled core imported."""
+    return _core is not None
+
+
+def unavailable_reason() -> str | None:
+    """Why the compiled core cannot be used here (``None`` when it can)."""
+    return _REASON
+
+
+def _joint_specs(model: pin.Model) -> list[tuple]:
+    out = []
+    idx = 0
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        name = jm.shortname()
+        code = _JOINT_CODES.get(name)
+        if code is None:
+            raise UnsupportedModelError(f"joint {model.names[j]!r} of type {name} has no motion bound")
+        if jm.idx_q != idx:
+            raise UnsupportedModelError(f"joint {model.names[j]!r}: configuration index {jm.idx_q}, expected {idx}")
+        idx += jm.nq
+        axis = np.asarray(jm.extract().axis, dtype=float) if code in (3, 7) else np.zeros(3)
+        M = model.jointPlacements[j]
+        out.append((int(model.parents[j]), code, axis.tolist(), np.asarray(M.rotation).reshape(-1).tolist(),
+                    np.asarray(M.translation).tolist(), float(model.lowerPositionLimit[jm.idx_q]),
+                    float(model.upperPositionLimit[jm.idx_q]), str(model.names[j])))
+    return out
+
+
+def _geometry_spec(g: coal.CollisionGeometry) -> tuple:
+    swept = float(g.getSweptSphereRadius()) if hasattr(g, "getSweptSphereRadius") else 0.0
+    if isinstance(g, coal.BVHModelBase):
+        V = np.ascontiguousarray(np.asarray(g.vertices(), dtype=np.float64).reshape(-1, 3))
+        F = np.ascontiguousarray(np.array([[g.tri_indices(i)[k] for k in range(3)] for i in range(g.num_tris)],
+                                          dtype=np.int64).reshape(-1, 3))
+        return (_MESH, [], V, F, 0.0)
+    if isinstance(g, coal.Box):
+        return (_BOX, (2.0 * np.asarray(g.halfSide)).tolist(), None, None, swept)
+    if isinstance(g, coal.Sphere):
+        return (_SPHERE, [float(g.radius)], None, None, swept)
+    if isinstance(g, coal.Capsule):
+        return (_CAPSULE, [float(g.radius), 2.0 * float(g.halfLength)], None, None, swept)
+    if isinstance(g, coal.Cylinder):
+        return (_CYLINDER, [float(g.radius), 2.0 * float(g.halfLength)], None, None, swept)
+    if isinstance(g, coal.Cone):
+        return (_CONE, [float(g.radius), 2.0 * float(g.halfLength)], None, None, swept)
+    if isinstance(g, coal.Ellipsoid):
+        return (_ELLIPSOID, np.asarray(g.radii, dtype=float).tolist(), None, None, swept)
+    if isinstance(g, coal.TriangleP):
+        return (_TRIANGLE, np.concatenate([np.asarray(g.a), np.asarray(g.b), np.asarray(g.c)]).tolist(), None, None, swept)
+    if isinstance(g, coal.ConvexBase):
+        P = np.ascontiguousarray(np.array([np.asarray(p) for p in g.points()], dtype=np.float64).reshape(-1, 3))
+        return (_CONVEX, [], P, None, swept)
+    raise UnsupportedModelError(f"the compiled core cannot rebuild a {type(g).__name__}")
+
+
+def core_world(world):
+    """The world's ``_core.World`` (built on first use, cached on the world's current snapshot)."""
+    built = world._build()
+    cw = built.get("core")
+    if cw is None:
+        from .world import LIMIT_TOLERANCE
+
+        model, gm = world.model, world.collision_model
+        geometries, index = [], {}
+        bodies = []
+        for go in gm.geometryObjects:
+            # Identical geometries (a chain of equal links, robots of one type) are built once in
+            # C++. Deduplicated by content: a Python wrapper's id() says nothing (coal returns a new
+            # wrapper at every access, and a freed one's id is reused by the next).
+            spec = _geometry_spec(go.geometry)
+            key = (spec[0], tuple(spec[1]), None if spec[2] is None else spec[2].tobytes(),
+                   None if spec[3] is None else spec[3].tobytes(), spec[4])
+            k = index.get(key)
+            if k is None:
+                k = index[key] = len(geometries)
+                geometries.append(spec)
+            M = go.placement
+            bodies.append((go.name, int(go.parentJoint), np.asarray(M.rotation).reshape(-1).tolist(),
+                           np.asarray(M.translation).tolist(), k))
+        pairs = np.ascontiguousarray(np.array(world.pair_indices, dtype=np.int64).reshape(-1, 2))
+        cw = _core.build_world(_joint_specs(model), geometries, bodies, pairs, LIMIT_TOLERANCE)
+        built["core"] = cw
+    return cw
+
+
+def core_config(margins, strict2, config, probe_spacing: float, cache_size: int):
+    """A ``_core.Config`` from a :class:`~ompl_exact.checker.CheckerConfig` and the per-pair values."""
+    c = _core.Config()
+    c.margin = [float(m) for m in margins]
+    c.strict2 = [float(s) for s in strict2]
+    c.break_distance = float(config.break_distance)
+    c.probe_depth = int(config.probe_depth)
+    c.probe_spacing = float(probe_spacing) if math.isfinite(probe_spacing) else 0.0
+    c.cache_size = int(cache_size)
+    return c
+
+
+# ---------------------------------------------------------------------- the engine adapter
+def _stats(s) -> "CheckStats":
+    from .results import CheckStats
+
+    return CheckStats(int(s.pair_queries), int(s.fk_evaluations), int(s.points), int(s.max_depth), int(s.probes),
+                      int(s.capsule_bounds), int(s.unbounded))
+
+
+class CompiledEngine:
+    """The compiled core behind the interface of :class:`~ompl_exact.reference.ReferenceEngine`.
+
+    Args:
+        world: the world; settings: its :class:`~ompl_exact.settings.PairSettings`;
+        config: the :class:`~ompl_exact.settings.CheckerConfig`; cache_size: segment states kept.
+        options: core settings beyond the public ones, for tests and lever measurements
+            (``use_capsules``, ``reuse_probe_bounds``, ``gjk_max_iterations``; see core.hpp).
+    """
+
+    def __init__(self, world, settings, config, cache_size: int = 0, options: dict | None = None):
+        from .settings import probe_spacing
+
+        self.settings = settings
+        self._world = core_world(world)
+        self._config = core_config(settings.margins, settings.strict2, config, probe_spacing(world, config), cache_size)
+        for name, value in (options or {}).items():
+            if not hasattr(self._config, name):
+                from .errors import UnknownNameError
+
+                raise UnknownNameError("core option", name, [n for n in dir(self._config) if not n.startswith("_")])
+            setattr(self._config, name, value)
+        self._engine = _core.Engine(self._world, self._config)
+        self._nq = world.nq
+        self.cache_size = cache_size
+
+    def _segment_result(self, o):
+        from .results import SegmentResult
+
+        st = _stats(o.stats)
+        if o.free:
+            return SegmentResult(True, clearance_bound=float(o.clearance), stats=st)
+        w = o.witness
+        return SegmentResult(False, float(w.t), np.array(w.q), self.settings.names[w.pair], float(w.distance_bound),
+                             None, st)
+
+    def _run(self, fn, *args):
+        try:
+            return fn(*args)
+        except _core.CertificationFailure as exc:
+            from .errors import CertificationError
+
+            raise CertificationError(str(exc)) from None
+
+    def check_segment(self, a: np.ndarray, b: np.ndarray):
+        return self._segment_result(self._run(self._engine.check_segment, a, b, self._nq))
+
+    def check_many(self, segments: np.ndarray, threads: int) -> list:
+        outs = self._run(_core.check_many, self._world, self._config, segments, threads)
+        return [self._segment_result(o) for o in outs]
+
+    def last_free(self, a: np.ndarray, b: np.ndarray, tol: float):
+        from .results import LastFreeResult, SegmentResult
+
+        o = self._run(self._engine.last_free, a, b, self._nq, tol)
+        st = _stats(o.stats)
+        col = None
+        if o.has_collision:
+            w = o.witness
+            col = SegmentResult(False, float(w.t), np.array(w.q), self.settings.names[w.pair], float(w.distance_bound),
+                                None, st)
+        if not o.has_free:
+            return LastFreeResult(None, None, col, st)
+        t = float(o.t_free)
+        return LastFreeResult(t, a + t * (b - a), col, st)
+
+    def check_path(self, qs: list[np.ndarray]):
+        from .results import PathResult
+
+        o = self._run(self._engine.check_path, np.ascontiguousarray(np.stack(qs)))
+        st = _stats(o.stats)
+        status = tuple(None if s < 0 else bool(s) for s in o.status)
+        if o.free:
+            return PathResult(True, segment_status=status, stats=st, reused=int(o.reused),
+                              clearance_bound=float(o.clearance) if status else None)
+        w = o.witness
+        seg = None if o.segment < 0 else int(o.segment)
+        return PathResult(False, seg, None if seg is None else float(w.t), np.array(w.q), self.settings.names[w.pair],
+                          float(w.distance_bound), status, st, int(o.reused))
+
+    def static_check(self, q: np.ndarray) -> int | None:
+        k = self._engine.static_check(q, self._nq)
+        return None if k < 0 else int(k)
+
+    def clear_cache(self) -> None:
+        self._engine.clear_cache()
+
+    @property
+    def counters(self) -> dict:
+        """Cumulative work and cache figures of this engine (for tests and benchmarks)."""
+        t = self._engine.totals
+        return {"pair_queries": int(t.pair_queries), "capsule_bounds": int(t.capsule_bounds),
+                "fk_evaluations": int(t.fk_evaluations), "cache_hits": int(self._engine.cache_hits),
+                "cached_segments": int(self._engine.cached_segments),
+                "cached_vertices": int(self._engine.cached_vertices)}
+
+
+def static_tester(world, margin: float):
+    """``q -> bool`` (True = every pair farther apart than ``margin`` [m]) on the compiled core."""
+    c = _core.Config()
+    c.margin = [float(margin)] * len(world.pair_indices)
+    c.strict2 = [0.0] * len(world.pair_indices)
+    c.probe_depth = 0
+    engine = _core.Engine(core_world(world), c)
+    nq = world.nq
+    return lambda q: engine.static_free(q, nq)

@@ -1,0 +1,355 @@
+// ompl-exact compiled core: the exact segment and path certifier of Schwarzer, Saha & Latombe,
+// "Exact Collision Checking of Robot Paths" (WAFR 2002), on Pinocchio's and coal's C++ libraries.
+//
+// Reading order: certificate.hpp (★) → motion.cpp (λ) → distance.cpp (η) → engine.cpp (the
+// queues, the path checker, caches, static checks) → bindings.cpp (the Python face, which does
+// argument checking and typed errors in ompl_exact/checker.py and path.py).
+//
+// Ownership and threads. A World is immutable once built and shared (std::shared_ptr<const>)
+// by any number of Engines; an Engine owns every mutable thing a check touches (kinematics
+// workspace, coal solver, requests and results, queues, caches, counters) and is used by one
+// thread at a time (the Python face enforces it). coal geometries are only read by queries.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <list>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <coal/collision_data.h>
+#include <coal/collision_object.h>
+#include <coal/narrowphase/narrowphase.h>
+#include <pinocchio/multibody/data.hpp>
+#include <pinocchio/multibody/model.hpp>
+
+#include "certificate.hpp"
+
+namespace oe {
+
+using coal::Matrix3s;
+using coal::Transform3s;
+using coal::Vec3s;
+
+// ---------------------------------------------------------------------- numeric constants
+// Each is stated here once, with why it is sound; ompl_exact/distance.py states the same values
+// for the Python reference and the bindings export these so that a test can compare them.
+
+// Smallest security margin ever used [m]: closer than 10 µm counts as contact. Any margin above
+// GJK's tolerance turns coal's "collision with 0 < |v| < tol" residual into a collision (a 3 cm
+// penetration reported free otherwise, see ompl_exact/distance.py).
+constexpr double kMinMargin = 1e-5;
+
+// Absolute slack [m] subtracted from every lower bound for floating-point rounding: kinematics,
+// relative transforms and sums round at ~1e-16 relative, below 1e-12 m for coordinates under
+// 100 m and chains of a few hundred joints — three orders under this.
+constexpr double kRoundingSlack = 1e-9;
+
+// A bisection deeper than this has halved λ 60 times (a 1e-18 fraction of the segment): only a
+// pair whose η is never positive (coal giving no bound, again and again) gets there. The check
+// then raises instead of looping (CertificationError in Python).
+constexpr int kMaxDepth = 60;
+
+// Queries coal may fail to bound (GJK out of iterations even after a retry, NaN) within one
+// check before the check gives up with CertificationFailure. Each such query is answered with
+// η = 0, which is sound but covers nothing: a pair coal cannot bound anywhere would otherwise make
+// the bisection double its queue at every level.
+constexpr int kMaxUnboundedPerCheck = 64;
+
+// Raised when no bound can be had (coal failing again and again, a bisection past kMaxDepth):
+// Python's CertificationError. Never a verdict.
+struct CertificationFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// ---------------------------------------------------------------------- geometry
+enum class Shape : int32_t { Mesh = 0, Box, Sphere, Capsule, Cylinder, Cone, Ellipsoid, Convex, Triangle };
+
+// A body's container used for cheap lower bounds: every point of the body (inflated by coal's
+// swept-sphere radius) lies within `radius` of the segment [a, b] (in the body's joint frame).
+struct Capsule {
+  Vec3s a = Vec3s::Zero(), b = Vec3s::Zero();
+  double radius = 0.0;
+};
+
+struct Body {
+  std::string name;
+  int joint = 0;                    // Pinocchio joint it moves with (0: static)
+  Transform3s placement;            // in the joint frame
+  Shape shape = Shape::Mesh;
+  std::shared_ptr<coal::CollisionGeometry> geometry;
+  Capsule capsule;                  // in the joint frame
+  std::vector<Vec3s> hull;          // points P with body ⊆ conv(P) ⊕ ball(hull_radius), joint frame
+  double hull_radius = 0.0;
+  int slot = -1;                    // index among moving bodies (-1: static)
+};
+
+struct Pair {
+  int a = 0, b = 0;                 // body indices (a < b)
+  int w_begin = 0, w_end = 0;       // λ weights: World::w_dof / w_val [w_begin, w_end)
+};
+
+struct JointInfo {                  // what λ needs of each Pinocchio joint (index = joint id)
+  bool revolute = true;
+  Vec3s axis = Vec3s::UnitZ();      // unit axis in the joint frame
+  double max_abs_q = 0.0;           // prismatic: max |q| over the (tolerance-widened) limits
+};
+
+// Everything a check reads and nothing it writes.
+struct World {
+  pinocchio::Model model;
+  std::vector<JointInfo> joints;    // per Pinocchio joint (0 = universe)
+  std::vector<Body> bodies;
+  std::vector<Pair> pairs;
+  std::vector<int> moving;          // indices of moving bodies (slot order)
+  std::vector<Transform3s> static_tf;  // world placement of every body (meaningful if static)
+  std::vector<Vec3s> static_cap;       // world capsule end points a, b of every body (if static)
+  std::vector<int32_t> w_dof;       // λ weights, CSR: velocity index ...
+  std::vector<double> w_val;        // ... and weight [m per rad or m per m]
+  int nq = 0;
+
+  double pair_lambda(int k, const double* dq_abs) const {
+    const Pair& p = pairs[(size_t)k];
+    double s = 0.0;
+    for (int i = p.w_begin; i < p.w_end; ++i) s += w_val[(size_t)i] * dq_abs[w_dof[(size_t)i]];
+    return s;
+  }
+};
+
+// Builds the World: the model from joint arrays, coal geometries from arrays, hulls, capsules
+// and the λ weights of every pair (world.cpp, motion.cpp).
+struct JointSpec {
+  int parent;
+  int type;                         // 0..7: RX RY RZ RU PX PY PZ PU
+  Vec3s axis;
+  Matrix3s R;
+  Vec3s t;
+  double lower, upper;
+  std::string name;
+};
+
+struct GeometrySpec {
+  Shape shape;
+  std::vector<double> params;       // shape parameters (see world.cpp)
+  std::vector<double> vertices;     // mesh / convex: 3·n
+  std::vector<int64_t> triangles;   // mesh: 3·m
+  double swept_radius = 0.0;
+};
+
+struct BodySpec {
+  std::string name;
+  int joint;
+  Matrix3s R;
+  Vec3s t;
+  int geometry;                     // index into the geometry list (shared geometries)
+};
+
+std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
+                                         const std::vector<GeometrySpec>& geometries,
+                                         const std::vector<BodySpec>& bodies,
+                                         const std::vector<std::pair<int, int>>& pairs,
+                                         double limit_tolerance);
+
+// motion.cpp: the λ weights of body points on a joint chain (paper §3.3) and of pairs.
+void compute_lambda_weights(World& w);
+
+// ---------------------------------------------------------------------- checker settings
+struct Config {
+  std::vector<double> margin;       // per pair security margin [m] (>= kMinMargin)
+  std::vector<double> strict2;      // per pair 2·s [m] (0 unless strict)
+  double break_distance = 0.02;     // coal traversal break distance cap [m]
+  int probe_depth = 4;              // levels of static probes before bisection (0..8)
+  double probe_spacing = 0.0;       // no probe level whose spacing is below this [c-space length]
+  int64_t cache_size = 0;           // path checker: segment states kept (vertices: 2×)
+  int gjk_max_iterations = 128;     // coal's default; tests lower it to make GJK fail
+  bool use_capsules = true;         // levers, measured in scripts/bench_levers.py
+  bool reuse_probe_bounds = true;
+  bool segment_lambda = true;
+};
+
+struct Stats {
+  int64_t pair_queries = 0;         // coal traversals for η (and static tests)
+  int64_t capsule_bounds = 0;       // queries answered by the capsule bound, no coal
+  int64_t fk_evaluations = 0;       // configurations placed (kinematics of all bodies)
+  int64_t points = 0;               // configurations created
+  int64_t probes = 0;               // static all-pair tests before the bisection
+  int64_t unbounded = 0;            // queries where coal gave no bound (GJK did not converge)
+  int64_t max_depth = 0;
+  Stats& operator+=(const Stats& o);
+};
+
+// ---------------------------------------------------------------------- distance (η)
+struct Point;
+
+// One η or static query context per engine: coal solver, request and result, the traversal
+// nodes' state. distance.cpp.
+class Distance {
+ public:
+  explicit Distance(const World& w);
+  // Lower bound [m] on the distance of pair k at p, or -1 when the pair is within its margin
+  // (a collision or pseudo-collision, paper §3.1). `need` [m]: the traversal may stop refining
+  // once it can prove η >= need (adaptive break distance); 0 gives the cheapest valid bound.
+  // Never returns a value that is not a bound: where coal gives none (GJK out of iterations,
+  // NaN) it returns 0 (distances are >= 0) and counts it in stats.unbounded.
+  double eta(int k, Point& p, double margin, double need, double cap, Stats& stats);
+  // The cheapest bound that decides whether pair k is within `margin` at p (a static test):
+  // -1 when it is, else a lower bound (> margin unless coal gave none: then 0).
+  double static_bound(int k, Point& p, double margin, Stats& stats);
+  // The capsule bound alone [m] (−inf when the capsule lever is off).
+  double capsule_bound(int k, const Point& p) const;
+  // Test hook: the n-th coal query from now throws (n <= 0 disarms).
+  void inject_fault(int64_t n) { fault_countdown_ = n; }
+  void begin_check() { unbounded_in_check_ = 0; }
+
+ private:
+  double coal_eta(int k, Point& p, double margin, double brk, Stats& stats, bool& within);
+  const World& w_;
+  coal::GJKSolver solver_;
+  coal::CollisionRequest request_;
+  coal::CollisionResult result_;
+  int64_t fault_countdown_ = 0;
+  bool use_capsules_ = true;
+  size_t gjk_iterations_ = 128;
+  int unbounded_in_check_ = 0;
+  friend class Engine;
+};
+
+// ---------------------------------------------------------------------- kinematics
+// A configuration on a segment with the world placement of every moving body (and of its
+// capsule), filled on first use. Forward kinematics is Pinocchio's: each joint's
+// JointModel::calc and the composition of pinocchio::forwardKinematics' zero-order pass
+// (ForwardKinematicZeroStep), on a per-engine workspace of JointData and placements — a full
+// pinocchio::Data allocates nv³ tensors (≈ 280 MB for 180 joints) that FK never reads.
+struct Point {
+  std::vector<double> q;
+  bool placed = false;
+  std::vector<double> known;        // probe points: per pair, the bound the probe found (NaN: none)
+  std::vector<Transform3s> tf;      // per moving body (slot order)
+  std::vector<Vec3s> cap;           // per moving body: capsule end points a, b (2 per slot)
+};
+using PointPtr = std::shared_ptr<Point>;
+
+class Kinematics {
+ public:
+  explicit Kinematics(const World& w);
+  void place(Point& p);             // fills p.tf and p.cap
+ private:
+  const World& w_;
+  std::vector<pinocchio::Model::JointData> jdata_;
+  std::vector<pinocchio::SE3> oMi_;
+  Eigen::VectorXd q_;
+};
+
+// ---------------------------------------------------------------------- results
+struct Witness {
+  double t = 0.0;
+  std::vector<double> q;
+  int pair = -1;
+  double distance_bound = 0.0;      // the pair's margin: it collides or is closer than this
+};
+
+struct SegmentOutcome {
+  bool free = false;
+  Witness witness;                  // when !free
+  double clearance = 0.0;           // when free: lower bound on every pair's distance [m]
+  Stats stats;
+};
+
+struct LastFreeOutcome {
+  bool has_free = false;            // false when qa itself is within a margin
+  double t_free = 0.0;
+  bool has_collision = false;
+  Witness witness;
+  Stats stats;
+};
+
+struct PathOutcome {
+  bool free = false;
+  double clearance = 0.0;           // when free: lower bound on every pair's distance [m]
+  int segment = -1;                 // colliding segment (-1: a single configuration)
+  Witness witness;
+  std::vector<int8_t> status;       // per segment: 1 free, 0 colliding, -1 undecided
+  int reused = 0;
+  Stats stats;
+};
+
+// ---------------------------------------------------------------------- the engine
+struct Segment;
+struct Vertex;
+using SegmentPtr = std::shared_ptr<Segment>;
+using VertexPtr = std::shared_ptr<Vertex>;
+
+template <typename V>
+class LRU {  // bounded map keyed by bytes; most recently used at the back
+ public:
+  V* get(const std::string& key);
+  void put(const std::string& key, V value, int64_t capacity);
+  void erase(const std::string& key);
+  void clear() { list_.clear(); index_.clear(); }
+  size_t size() const { return list_.size(); }
+ private:
+  std::list<std::pair<std::string, V>> list_;
+  std::unordered_map<std::string, typename std::list<std::pair<std::string, V>>::iterator> index_;
+};
+
+class Engine {
+ public:
+  Engine(std::shared_ptr<const World> world, std::shared_ptr<const Config> config);
+  SegmentOutcome check_segment(const double* qa, const double* qb);
+  LastFreeOutcome last_free(const double* qa, const double* qb, double tolerance);
+  PathOutcome check_path(const double* qs, int n_vertices);
+  int static_check(const double* q);          // first pair within its margin, or -1
+  bool static_free(const double* q);          // the same question, yes/no (any pair order)
+  std::vector<double> eta_all(const double* q, double need);  // tests: NaN = within margin
+  std::vector<double> placements(const double* q);             // tests: 12 per body
+  void clear_cache();
+  void inject_fault(int64_t n) { dist_.inject_fault(n); }
+  const Stats& totals() const { return totals_; }
+  int64_t cached_segments() const { return (int64_t)segments_.size(); }
+  int64_t cached_vertices() const { return (int64_t)vertices_.size(); }
+  int64_t cache_hits() const { return cache_hits_; }
+
+ private:
+  PointPtr new_point(const double* q, Stats& st);
+  void place(Point& p, Stats& st);
+  int probe(Point& p, Stats& st);
+  VertexPtr vertex(const double* q, Stats& st);
+  SegmentPtr new_segment(const double* qa, const double* qb, const VertexPtr& va, const VertexPtr& vb,
+                         Stats& st);
+  int step(Segment& s, Stats& st);
+  PathOutcome collision(int i, const Segment& s, bool flip, std::vector<int8_t>& status,
+                        const std::vector<SegmentPtr>& segs, int reused, Stats& st);
+  double endpoint_eta(Vertex& v, int k, double need, Stats& st, bool& within);
+  void poll_signals();
+  std::string key(const double* q) const;
+
+  std::shared_ptr<const World> wp_;
+  const World& w_;
+  std::shared_ptr<const Config> cp_;
+  const Config& c_;
+  Kinematics kin_;
+  Distance dist_;
+  LRU<SegmentPtr> segments_;
+  LRU<VertexPtr> vertices_;
+  int64_t cache_hits_ = 0;
+  Stats totals_;
+  int64_t steps_since_poll_ = 0;
+  std::vector<int> static_order_;             // static_free tries the last colliding pair first
+  int64_t reused_bounds_ = 0;                 // probe bounds the bisection used
+};
+
+// Set by the bindings: acquires the GIL and raises a pending KeyboardInterrupt (polled between
+// steps, where the state is consistent).
+extern void (*signal_hook)();
+
+// Batches on K threads, each with its own Engine over the shared World (bindings.cpp calls these
+// without the GIL).
+std::vector<SegmentOutcome> check_many(std::shared_ptr<const World> world, std::shared_ptr<const Config> config,
+                                       const std::vector<double>& qs, int n, int threads);
+
+}  // namespace oe

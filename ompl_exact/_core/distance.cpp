@@ -1,0 +1,367 @@
+// Distance lower bounds η (paper §3.2, GREEDY-DIST) for the compiled core.
+//
+// Two sources, the cheaper first:
+//
+// 1. Capsules. Every body lies inside a capsule (world.cpp: the hull's principal axis, every
+//    hull point within the radius, hull radius and swept-sphere inflation included). The
+//    distance between two capsules, |closest points of their segments| − r_a − r_b, is a lower
+//    bound on the distance between the bodies. When it already proves what a query needs, coal
+//    is not called.
+//
+// 2. coal's collision traversal, as ompl_exact/distance.py explains: bounding-volume pairs are
+//    pruned with separating-axis lower bounds (relative to the security margin m), leaves
+//    contribute their distance minus m; lb = min of those, and
+//        η = D − tol·(1 + D) − kRoundingSlack,   D = lb + m,
+//    where tol·(1 + D) is exactly GJK's stopping rule (coal's GJK::checkConvergence, Default
+//    criterion: rl − α ≤ tol·(1 + rl), rl returned, α ≤ true distance ≤ rl) and kRoundingSlack is
+//    for rounding. A pair is within its margin when coal reports a collision.
+//
+//    The traversal is coal's, run by our own nodes so that every leaf is accounted for:
+//    * mesh–mesh leaves use coal's closed-form triangle distance (TriangleDistance, exact up to
+//      rounding: no GJK, nothing to converge);
+//    * mesh–primitive leaves and primitive pairs use coal's GJK through a solver of ours, whose
+//      status is read after every leaf: a leaf whose GJK ran out of iterations (coal only logs
+//      it and returns a number that is not a bound) makes the query "no bound" — retried once
+//      with 16× the iterations, then answered with η = 0 (a distance is never negative), counted
+//      in Stats::unbounded. Where coal's value is NaN or was never set, the same.
+//
+// Settings: no GJK warm start (bounds depend on the configuration only), the default GJK variant
+// and convergence criterion (the slack is derived for them), contacts off, one contact, OBBRSS
+// meshes (kIOS ignores the margin), break distance per query (adaptive: refining stops at the
+// bound the caller needs, any value >= 0 gives a valid bound).
+#include <cmath>
+#include <limits>
+
+#include <coal/BVH/BVH_model.h>
+#include <coal/internal/intersect.h>
+#include <coal/internal/shape_shape_func.h>
+#include <coal/internal/traversal_node_bvh_shape.h>
+#include <coal/internal/traversal_node_bvhs.h>
+#include <coal/internal/traversal_node_setup.h>
+#include <coal/internal/traversal_recurse.h>
+#include <coal/shape/convex.h>
+#include <coal/shape/geometric_shapes.h>
+
+#include "core.hpp"
+
+namespace oe {
+
+namespace {
+
+using coal::CoalScalar;
+using coal::OBBRSS;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Distance between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection §5.1.9).
+double segment_distance(const Vec3s& p1, const Vec3s& q1, const Vec3s& p2, const Vec3s& q2) {
+  const Vec3s d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s, t;
+  const double eps = 1e-300;
+  if (a <= eps && e <= eps) return r.norm();
+  if (a <= eps) {
+    s = 0.0;
+    t = std::min(1.0, std::max(0.0, f / e));
+  } else {
+    const double c = d1.dot(r);
+    if (e <= eps) {
+      t = 0.0;
+      s = std::min(1.0, std::max(0.0, -c / a));
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0.0 ? std::min(1.0, std::max(0.0, (b * f - c * e) / denom)) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::min(1.0, std::max(0.0, -c / a));
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::min(1.0, std::max(0.0, (b - c) / a));
+      }
+    }
+  }
+  // Any pair of points of the two segments is at least the true minimum apart, so clamping
+  // errors only make the value larger than the minimum — a lower bound must not be: the
+  // endpoints and projections above are the exact minimisers up to rounding, covered by the
+  // rounding slack the caller subtracts.
+  return ((p1 + s * d1) - (p2 + t * d2)).norm();
+}
+
+// ---------------------------------------------------------------------- traversal nodes
+// Mesh–mesh: coal's OBBRSS node with the leaf computed by coal's closed-form triangle distance.
+class MeshMeshNode : public coal::MeshCollisionTraversalNode<OBBRSS, 0> {
+ public:
+  explicit MeshMeshNode(const coal::CollisionRequest& r) : coal::MeshCollisionTraversalNode<OBBRSS, 0>(r) {}
+  mutable bool failed = false;
+
+  void leafCollides(unsigned int b1, unsigned int b2, CoalScalar& sqrDistLowerBound) const override {
+    const int id1 = this->model1->getBV(b1).primitiveId(), id2 = this->model2->getBV(b2).primitiveId();
+    const coal::Triangle& t1 = this->tri_indices1[id1];
+    const coal::Triangle& t2 = this->tri_indices2[id2];
+    const Vec3s S[3] = {this->vertices1[t1[0]], this->vertices1[t1[1]], this->vertices1[t1[2]]};
+    const Vec3s T[3] = {this->vertices2[t2[0]], this->vertices2[t2[1]], this->vertices2[t2[2]]};
+    Vec3s P, Q;
+    // T is mapped into model 1's frame by RT (= tf1⁻¹ tf2), as in coal's distance traversal.
+    const double d = std::sqrt(coal::TriangleDistance::sqrTriDistance(S, T, this->RT._R(), this->RT._T(), P, Q));
+    if (!(d == d)) {  // NaN (a degenerate triangle): no bound from this leaf
+      failed = true;
+      sqrDistLowerBound = 0;
+      return;
+    }
+    const double to_collision = d - this->request.security_margin;
+    coal::internal::updateDistanceLowerBoundFromLeaf(this->request, *this->result, to_collision, P, Q, Vec3s::Zero());
+    if (to_collision <= this->request.collision_distance_threshold) {
+      sqrDistLowerBound = 0;
+      if (this->result->numContacts() < this->request.num_max_contacts)
+        this->result->addContact(coal::Contact(this->model1, this->model2, id1, id2, P, Q, Vec3s::Zero(), d));
+    } else {
+      sqrDistLowerBound = to_collision * to_collision;
+    }
+  }
+};
+
+// Mesh–primitive: coal's node with its leaf redone so that a leaf whose GJK did not converge
+// contributes nothing — no bound, no contact — and marks the query failed.
+template <typename S>
+class MeshShapeNode : public coal::MeshShapeCollisionTraversalNode<OBBRSS, S, 0> {
+ public:
+  explicit MeshShapeNode(const coal::CollisionRequest& r) : coal::MeshShapeCollisionTraversalNode<OBBRSS, S, 0>(r) {}
+  mutable bool failed = false;
+
+  void leafCollides(unsigned int b1, unsigned int, CoalScalar& sqrDistLowerBound) const override {
+    const int id = this->model1->getBV(b1).primitiveId();
+    const coal::Triangle& t = this->tri_indices[id];
+    const coal::TriangleP tri(this->vertices[t[0]], this->vertices[t[1]], this->vertices[t[2]]);
+    Vec3s c1, c2, normal;
+    this->nsolver->gjk.status = coal::details::GJK::DidNotRun;  // closed-form leaves leave it so
+    const double d = coal::internal::ShapeShapeDistance<coal::TriangleP, S>(&tri, this->tf1, this->model2, this->tf2,
+                                                                          this->nsolver, false, c1, c2, normal);
+    if (this->nsolver->gjk.status == coal::details::GJK::Failed || !(d == d)) {
+      failed = true;
+      sqrDistLowerBound = 0;
+      return;
+    }
+    const double to_collision = d - this->request.security_margin;
+    coal::internal::updateDistanceLowerBoundFromLeaf(this->request, *this->result, to_collision, c1, c2, normal);
+    if (to_collision <= this->request.collision_distance_threshold) {
+      sqrDistLowerBound = 0;
+      if (this->result->numContacts() < this->request.num_max_contacts)
+        this->result->addContact(coal::Contact(this->model1, this->model2, id, coal::Contact::NONE, c1, c2, normal, d));
+    } else {
+      sqrDistLowerBound = to_collision * to_collision;
+    }
+  }
+};
+
+// What a query leaves: the result (margin-relative lb, collision flag) and whether every leaf
+// converged.
+struct Outcome {
+  bool within = false;
+  bool failed = false;
+  double lb = kInf;  // margin-relative (coal's distance_lower_bound)
+};
+
+using QueryFn = void (*)(const coal::CollisionGeometry*, const Transform3s&, const coal::CollisionGeometry*,
+                         const Transform3s&, coal::GJKSolver&, const coal::CollisionRequest&, coal::CollisionResult&,
+                         Outcome&);
+
+void run(coal::CollisionTraversalNodeBase& node, coal::CollisionResult& res, Outcome& out) {
+  CoalScalar sq = 0;
+  coal::collisionRecurse(&node, 0, 0, nullptr, sq);
+  out.within = res.isCollision();
+  out.lb = res.distance_lower_bound;
+}
+
+void mesh_mesh(const coal::CollisionGeometry* a, const Transform3s& ta, const coal::CollisionGeometry* b,
+               const Transform3s& tb, coal::GJKSolver&, const coal::CollisionRequest& req,
+               coal::CollisionResult& res, Outcome& out) {
+  MeshMeshNode node(req);
+  coal::initialize(node, *static_cast<const coal::BVHModel<OBBRSS>*>(a), ta, *static_cast<const coal::BVHModel<OBBRSS>*>(b),
+                   tb, res);
+  run(node, res, out);
+  out.failed = node.failed;
+}
+
+template <typename S>
+void mesh_shape(const coal::CollisionGeometry* a, const Transform3s& ta, const coal::CollisionGeometry* b,
+                const Transform3s& tb, coal::GJKSolver& solver, const coal::CollisionRequest& req,
+                coal::CollisionResult& res, Outcome& out) {
+  MeshShapeNode<S> node(req);
+  solver.set(req);
+  coal::initialize(node, *static_cast<const coal::BVHModel<OBBRSS>*>(a), ta, *static_cast<const S*>(b), tb, &solver, res);
+  run(node, res, out);
+  out.failed = node.failed;
+}
+
+template <typename S1, typename S2>
+void shape_shape(const coal::CollisionGeometry* a, const Transform3s& ta, const coal::CollisionGeometry* b,
+                 const Transform3s& tb, coal::GJKSolver& solver, const coal::CollisionRequest& req,
+                 coal::CollisionResult&, Outcome& out) {
+  solver.set(req);
+  solver.gjk.status = coal::details::GJK::DidNotRun;  // closed-form specialisations leave it so
+  Vec3s p1, p2, n;
+  const double d = coal::internal::ShapeShapeDistance<S1, S2>(a, ta, b, tb, &solver, false, p1, p2, n);
+  out.failed = solver.gjk.status == coal::details::GJK::Failed || !(d == d);
+  out.lb = d - req.security_margin;
+  out.within = !out.failed && out.lb <= req.collision_distance_threshold;
+}
+
+// Dispatch table over the shape kinds (index = Shape); mesh–mesh and mesh–primitive put the
+// mesh first (the caller swaps).
+template <typename S1>
+QueryFn shape_row(Shape s2) {
+  switch (s2) {
+    case Shape::Box: return &shape_shape<S1, coal::Box>;
+    case Shape::Sphere: return &shape_shape<S1, coal::Sphere>;
+    case Shape::Capsule: return &shape_shape<S1, coal::Capsule>;
+    case Shape::Cylinder: return &shape_shape<S1, coal::Cylinder>;
+    case Shape::Cone: return &shape_shape<S1, coal::Cone>;
+    case Shape::Ellipsoid: return &shape_shape<S1, coal::Ellipsoid>;
+    case Shape::Convex: return &shape_shape<S1, coal::ConvexBase>;
+    case Shape::Triangle: return &shape_shape<S1, coal::TriangleP>;
+    case Shape::Mesh: break;
+  }
+  return nullptr;
+}
+
+QueryFn dispatch(Shape s1, Shape s2) {
+  if (s1 == Shape::Mesh) {
+    switch (s2) {
+      case Shape::Mesh: return &mesh_mesh;
+      case Shape::Box: return &mesh_shape<coal::Box>;
+      case Shape::Sphere: return &mesh_shape<coal::Sphere>;
+      case Shape::Capsule: return &mesh_shape<coal::Capsule>;
+      case Shape::Cylinder: return &mesh_shape<coal::Cylinder>;
+      case Shape::Cone: return &mesh_shape<coal::Cone>;
+      case Shape::Ellipsoid: return &mesh_shape<coal::Ellipsoid>;
+      case Shape::Convex: return &mesh_shape<coal::ConvexBase>;
+      case Shape::Triangle: return &mesh_shape<coal::TriangleP>;
+    }
+  }
+  switch (s1) {
+    case Shape::Box: return shape_row<coal::Box>(s2);
+    case Shape::Sphere: return shape_row<coal::Sphere>(s2);
+    case Shape::Capsule: return shape_row<coal::Capsule>(s2);
+    case Shape::Cylinder: return shape_row<coal::Cylinder>(s2);
+    case Shape::Cone: return shape_row<coal::Cone>(s2);
+    case Shape::Ellipsoid: return shape_row<coal::Ellipsoid>(s2);
+    case Shape::Convex: return shape_row<coal::ConvexBase>(s2);
+    case Shape::Triangle: return shape_row<coal::TriangleP>(s2);
+    case Shape::Mesh: break;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------- Distance
+Distance::Distance(const World& w) : w_(w) {
+  request_.gjk_initial_guess = coal::GJKInitialGuess::DefaultGuess;
+  request_.gjk_variant = coal::GJKVariant::DefaultGJK;
+  request_.gjk_convergence_criterion = coal::GJKConvergenceCriterion::Default;
+  request_.gjk_convergence_criterion_type = coal::GJKConvergenceCriterionType::Relative;
+  request_.enable_contact = false;
+  request_.num_max_contacts = 1;
+  solver_.set(request_);
+}
+
+namespace {
+
+struct Placed {
+  const Transform3s* tf;
+  const Vec3s* cap;  // a, b
+};
+
+inline Placed placed(const World& w, const Point& p, int body) {
+  const Body& b = w.bodies[(size_t)body];
+  if (b.slot < 0) return {&w.static_tf[(size_t)body], &w.static_cap[2 * (size_t)body]};
+  return {&p.tf[(size_t)b.slot], &p.cap[2 * (size_t)b.slot]};
+}
+
+inline double capsule_lb(const World& w, const Pair& pr, const Placed& a, const Placed& b) {
+  const double r = w.bodies[(size_t)pr.a].capsule.radius + w.bodies[(size_t)pr.b].capsule.radius;
+  return segment_distance(a.cap[0], a.cap[1], b.cap[0], b.cap[1]) - r - kRoundingSlack;
+}
+
+}  // namespace
+
+double Distance::coal_eta(int k, Point& p, double margin, double brk, Stats& st, bool& within) {
+  if (fault_countdown_ > 0 && --fault_countdown_ == 0) throw std::runtime_error("injected fault (test hook)");
+  const Pair& pr = w_.pairs[(size_t)k];
+  const Body& A = w_.bodies[(size_t)pr.a];
+  const Body& B = w_.bodies[(size_t)pr.b];
+  const Placed pa = placed(w_, p, pr.a), pb = placed(w_, p, pr.b);
+  const bool swap = A.shape != Shape::Mesh && B.shape == Shape::Mesh;
+  const Body& F = swap ? B : A;
+  const Body& G = swap ? A : B;
+  const Transform3s& tf = swap ? *pb.tf : *pa.tf;
+  const Transform3s& tg = swap ? *pa.tf : *pb.tf;
+  const QueryFn fn = dispatch(F.shape, G.shape);
+  if (fn == nullptr) throw std::logic_error("no coal query for this pair of shapes");
+  request_.security_margin = margin;
+  request_.break_distance = brk;
+  request_.gjk_max_iterations = gjk_iterations_;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    result_.clear();  // a stale contact would make the query return at once
+    Outcome out;
+    fn(F.geometry.get(), tf, G.geometry.get(), tg, solver_, request_, result_, out);
+    st.pair_queries += 1;
+    if (out.within) {  // only converged leaves report collisions: a real (pseudo-)collision
+      within = true;
+      return -1.0;
+    }
+    const double D = out.lb + margin;
+    if (!out.failed && D >= 0.0 && D < 1e12) {
+      within = false;
+      return std::max(0.0, D - request_.gjk_tolerance * (1.0 + D) - kRoundingSlack);
+    }
+    request_.gjk_max_iterations = 16 * gjk_iterations_;  // no bound: try once more, then give up here
+  }
+  st.unbounded += 1;
+  if (++unbounded_in_check_ > kMaxUnboundedPerCheck)
+    throw CertificationFailure("no usable distance bound: coal's GJK did not converge for pair " + A.name + " / " +
+                               B.name + " (and " + std::to_string(kMaxUnboundedPerCheck) +
+                               " other queries of this check); nothing can be proven here");
+  within = false;
+  return 0.0;
+}
+
+double Distance::eta(int k, Point& p, double margin, double need, double cap, Stats& st) {
+  const Pair& pr = w_.pairs[(size_t)k];
+  if (use_capsules_) {
+    const double lb = capsule_lb(w_, pr, placed(w_, p, pr.a), placed(w_, p, pr.b));
+    // Enough when it proves both what the certificate needs and that the pair is farther than
+    // its margin at this evaluated configuration (paper §3.1's pseudo-collision rule).
+    if (lb >= need && lb > margin) {
+      st.capsule_bounds += 1;
+      return lb;
+    }
+  }
+  bool within = false;
+  const double brk = need <= 0.0 ? 0.0 : (need < cap ? need : cap);
+  const double e = coal_eta(k, p, margin, brk, st, within);
+  return within ? -1.0 : e;
+}
+
+double Distance::capsule_bound(int k, const Point& p) const {
+  if (!use_capsules_) return -kInf;
+  const Pair& pr = w_.pairs[(size_t)k];
+  return capsule_lb(w_, pr, placed(w_, p, pr.a), placed(w_, p, pr.b));
+}
+
+double Distance::static_bound(int k, Point& p, double margin, Stats& st) {
+  const Pair& pr = w_.pairs[(size_t)k];
+  if (use_capsules_) {
+    const double lb = capsule_lb(w_, pr, placed(w_, p, pr.a), placed(w_, p, pr.b));
+    if (lb > margin) {
+      st.capsule_bounds += 1;
+      return lb;
+    }
+  }
+  bool within = false;
+  const double e = coal_eta(k, p, margin, 0.0, st, within);
+  return within ? -1.0 : e;
+}
+
+}  // namespace oe

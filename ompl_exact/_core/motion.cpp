@@ -1,0 +1,111 @@
+// Motion bounds λ (paper §3.3): how far any point of a body can travel, relative to the other
+// body of its pair, along a straight c-space segment — from the kinematic tree, no Jacobians.
+//
+// The derivation is the one of ompl_exact/motion.py (the Python reference states it at length):
+// along q(t) = qa + t (qb − qa) a point p of a body on joint J moves with
+//     |ṗ| ≤ Σ_{k ∈ chain(J)} w_k |Δq_k|,  w_k = E_k (revolute: a bound on the distance from the
+//     body to joint k's axis over all configurations within the limits) or 1 (prismatic),
+// so λ = Σ w_k |Δq_k| bounds the length of its curve. E_k is bounded level by level down the
+// chain in the frame of joint k (rotations about axes parallel to k's keep the distance to k's
+// axis; otherwise fall back to the distance to the joint origin, D). Maxima over the body are
+// taken over its hull points plus the hull radius (max of a convex function over conv(P) ⊕
+// ball(r) ≤ max over P + r). A pair's bound drops the joints at and above the deepest common
+// ancestor of its two bodies: they move both rigidly, and curve lengths may be measured in that
+// joint's frame (distances are frame-independent).
+//
+// Assumptions, each checked where the data comes in: every joint is 1-DOF revolute or
+// prismatic with finite limits; endpoints are within the limits widened by the tolerance the
+// validation admits (JointInfo::max_abs_q includes it).
+#include <cmath>
+
+#include "core.hpp"
+
+namespace oe {
+
+namespace {
+
+constexpr double kParallelTol = 1e-12;  // |a × b| below this: axes parallel (unit vectors)
+
+double perp_norm(const Vec3s& axis, const Vec3s& v) {
+  const double along = v.dot(axis);
+  return std::sqrt(std::max(0.0, v.squaredNorm() - along * along));
+}
+
+std::vector<int> chain_of(const pinocchio::Model& m, int joint) {
+  std::vector<int> out;
+  for (int j = joint; j != 0; j = (int)m.parents[(size_t)j]) out.push_back(j);
+  return std::vector<int>(out.rbegin(), out.rend());
+}
+
+// D for chain[pos]: bound on |p − o| over the body's points and all configurations.
+double origin_bound(const World& w, const std::vector<int>& chain, size_t pos, const Body& b) {
+  double d = 0.0;
+  for (const Vec3s& x : b.hull) d = std::max(d, x.norm());
+  d += b.hull_radius;
+  for (size_t i = chain.size() - 1; i > pos; --i) {
+    const int ci = chain[i];
+    d += w.model.jointPlacements[(size_t)ci].translation().norm();
+    if (!w.joints[(size_t)ci].revolute) d += w.joints[(size_t)ci].max_abs_q;
+  }
+  return d;
+}
+
+// E for the revolute joint chain[pos]: bound on the distance from its axis to the body's points.
+double axis_bound(const World& w, const std::vector<int>& chain, size_t pos, const Body& b) {
+  Vec3s axis = w.joints[(size_t)chain[pos]].axis;
+  double total = 0.0;
+  for (size_t i = pos + 1; i < chain.size(); ++i) {
+    const int ci = chain[i];
+    const pinocchio::SE3& M = w.model.jointPlacements[(size_t)ci];
+    total += perp_norm(axis, M.translation());
+    axis = M.rotation().transpose() * axis;
+    const JointInfo& ji = w.joints[(size_t)ci];
+    if (!ji.revolute) {
+      total += perp_norm(axis, ji.axis) * ji.max_abs_q;
+      continue;
+    }
+    if (axis.cross(ji.axis).norm() < kParallelTol) continue;  // rotation keeps the axis distance
+    return total + origin_bound(w, chain, i, b);
+  }
+  double m = 0.0;
+  for (const Vec3s& x : b.hull) m = std::max(m, perp_norm(axis, x));
+  return total + m + b.hull_radius;
+}
+
+}  // namespace
+
+void compute_lambda_weights(World& w) {
+  const pinocchio::Model& m = w.model;
+  // Per body, one weight per joint of its chain.
+  std::vector<std::vector<std::pair<int, double>>> body_w(w.bodies.size());
+  std::vector<std::vector<int>> chains(w.bodies.size());
+  for (size_t g = 0; g < w.bodies.size(); ++g) {
+    const Body& b = w.bodies[g];
+    chains[g] = chain_of(m, b.joint);
+    for (size_t pos = 0; pos < chains[g].size(); ++pos) {
+      const int k = chains[g][pos];
+      const double wk = w.joints[(size_t)k].revolute ? axis_bound(w, chains[g], pos, b) : 1.0;
+      body_w[g].emplace_back(m.joints[(size_t)k].idx_v(), wk);
+    }
+  }
+  w.w_dof.clear();
+  w.w_val.clear();
+  for (Pair& p : w.pairs) {
+    const std::vector<int>& ca = chains[(size_t)p.a];
+    const std::vector<int>& cb = chains[(size_t)p.b];
+    size_t common = 0;  // joints shared from the root: they move both bodies rigidly
+    while (common < ca.size() && common < cb.size() && ca[common] == cb[common]) ++common;
+    std::vector<double> dense((size_t)m.nv, 0.0);
+    for (size_t i = common; i < ca.size(); ++i) dense[(size_t)body_w[(size_t)p.a][i].first] += body_w[(size_t)p.a][i].second;
+    for (size_t i = common; i < cb.size(); ++i) dense[(size_t)body_w[(size_t)p.b][i].first] += body_w[(size_t)p.b][i].second;
+    p.w_begin = (int)w.w_dof.size();
+    for (int v = 0; v < m.nv; ++v)
+      if (dense[(size_t)v] != 0.0) {
+        w.w_dof.push_back(v);
+        w.w_val.push_back(dense[(size_t)v]);
+      }
+    p.w_end = (int)w.w_dof.size();
+  }
+}
+
+}  // namespace oe

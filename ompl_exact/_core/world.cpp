@@ -1,0 +1,259 @@
+// The World: Pinocchio model, coal geometries, bodies, pairs — built once from the arrays the
+// Python face hands over (ompl_exact/_compiled.py), immutable afterwards.
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <coal/BVH/BVH_model.h>
+#include <coal/shape/convex.h>
+#include <coal/shape/geometric_shapes.h>
+#include <pinocchio/multibody/joint/joint-prismatic-unaligned.hpp>
+#include <pinocchio/multibody/joint/joint-prismatic.hpp>
+#include <pinocchio/multibody/joint/joint-revolute-unaligned.hpp>
+#include <pinocchio/multibody/joint/joint-revolute.hpp>
+
+#include "core.hpp"
+
+namespace oe {
+
+namespace {
+
+std::invalid_argument bad(const std::string& what) { return std::invalid_argument(what); }
+
+std::shared_ptr<coal::CollisionGeometry> make_geometry(const GeometrySpec& g, size_t index) {
+  const std::vector<double>& p = g.params;
+  auto need = [&](size_t n) {
+    if (p.size() != n) {
+      std::ostringstream os;
+      os << "geometry " << index << ": expected " << n << " parameters, got " << p.size();
+      throw bad(os.str());
+    }
+  };
+  std::shared_ptr<coal::CollisionGeometry> out;
+  switch (g.shape) {
+    case Shape::Mesh: {
+      const size_t nv = g.vertices.size() / 3, nt = g.triangles.size() / 3;
+      if (nv < 3 || nt < 1 || g.vertices.size() % 3 || g.triangles.size() % 3) throw bad("malformed mesh");
+      auto m = std::make_shared<coal::BVHModel<coal::OBBRSS>>();
+      std::vector<Vec3s> V(nv);
+      std::vector<coal::Triangle> T(nt);
+      for (size_t i = 0; i < nv; ++i) V[i] = Vec3s(g.vertices[3 * i], g.vertices[3 * i + 1], g.vertices[3 * i + 2]);
+      for (size_t i = 0; i < nt; ++i) {
+        for (int k = 0; k < 3; ++k) {
+          const int64_t v = g.triangles[3 * i + (size_t)k];
+          if (v < 0 || (size_t)v >= nv) throw bad("mesh triangle index out of range");
+        }
+        T[i] = coal::Triangle((coal::Triangle::index_type)g.triangles[3 * i], (coal::Triangle::index_type)g.triangles[3 * i + 1],
+                              (coal::Triangle::index_type)g.triangles[3 * i + 2]);
+      }
+      m->beginModel((unsigned)nt, (unsigned)nv);
+      m->addSubModel(V, T);
+      m->endModel();
+      out = m;
+      break;
+    }
+    case Shape::Box: need(3); out = std::make_shared<coal::Box>(p[0], p[1], p[2]); break;
+    case Shape::Sphere: need(1); out = std::make_shared<coal::Sphere>(p[0]); break;
+    case Shape::Capsule: need(2); out = std::make_shared<coal::Capsule>(p[0], p[1]); break;
+    case Shape::Cylinder: need(2); out = std::make_shared<coal::Cylinder>(p[0], p[1]); break;
+    case Shape::Cone: need(2); out = std::make_shared<coal::Cone>(p[0], p[1]); break;
+    case Shape::Ellipsoid: need(3); out = std::make_shared<coal::Ellipsoid>(p[0], p[1], p[2]); break;
+    case Shape::Triangle:
+      need(9);
+      out = std::make_shared<coal::TriangleP>(Vec3s(p[0], p[1], p[2]), Vec3s(p[3], p[4], p[5]), Vec3s(p[6], p[7], p[8]));
+      break;
+    case Shape::Convex: {
+      const size_t n = g.vertices.size() / 3;
+      if (n < 4) throw bad("a convex needs at least 4 points");
+      auto pts = std::make_shared<std::vector<Vec3s>>(n);
+      for (size_t i = 0; i < n; ++i) (*pts)[i] = Vec3s(g.vertices[3 * i], g.vertices[3 * i + 1], g.vertices[3 * i + 2]);
+      out.reset(coal::ConvexBase::convexHull(pts, (unsigned)n, false, nullptr));
+      break;
+    }
+  }
+  if (g.shape != Shape::Mesh) {
+    if (!(g.swept_radius >= 0.0 && std::isfinite(g.swept_radius))) throw bad("swept-sphere radius must be finite and >= 0");
+    std::static_pointer_cast<coal::ShapeBase>(out)->setSweptSphereRadius(g.swept_radius);
+  }
+  out->computeLocalAABB();
+  return out;
+}
+
+// Points P and radius r with geometry ⊆ conv(P) ⊕ ball(r), local frame (as geometry.hull_points:
+// the maximum of a convex function over that set is at most its maximum over P plus r).
+void hull(const GeometrySpec& g, const coal::CollisionGeometry& geom, std::vector<Vec3s>& P, double& r) {
+  const std::vector<double>& p = g.params;
+  P.clear();
+  r = 0.0;
+  switch (g.shape) {
+    case Shape::Mesh:
+    case Shape::Convex:
+      for (size_t i = 0; i + 2 < g.vertices.size(); i += 3) P.emplace_back(g.vertices[i], g.vertices[i + 1], g.vertices[i + 2]);
+      break;
+    case Shape::Box:
+      for (int sx : {-1, 1})
+        for (int sy : {-1, 1})
+          for (int sz : {-1, 1}) P.emplace_back(0.5 * sx * p[0], 0.5 * sy * p[1], 0.5 * sz * p[2]);
+      break;
+    case Shape::Sphere: P.emplace_back(0, 0, 0); r = p[0]; break;
+    case Shape::Capsule:
+    case Shape::Cylinder:
+    case Shape::Cone:  // ⊆ axis segment ⊕ radius (a capsule around them)
+      P.emplace_back(0, 0, -0.5 * p[1]);
+      P.emplace_back(0, 0, 0.5 * p[1]);
+      r = p[0];
+      break;
+    case Shape::Ellipsoid:
+      for (int sx : {-1, 1})
+        for (int sy : {-1, 1})
+          for (int sz : {-1, 1}) P.emplace_back(sx * p[0], sy * p[1], sz * p[2]);
+      break;
+    case Shape::Triangle:
+      for (int i = 0; i < 3; ++i) P.emplace_back(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+      break;
+  }
+  (void)geom;
+  r += g.swept_radius;  // coal inflates a primitive by it in every query
+}
+
+// A capsule containing conv(P) ⊕ ball(r): axis along the points' principal direction; every
+// point projects inside [smin, smax] on the axis and lies within the radius of it.
+Capsule fit_capsule(const std::vector<Vec3s>& P, double r) {
+  Vec3s c = Vec3s::Zero();
+  for (const Vec3s& x : P) c += x;
+  c /= (double)P.size();
+  Matrix3s C = Matrix3s::Zero();
+  for (const Vec3s& x : P) C += (x - c) * (x - c).transpose();
+  Vec3s u = Vec3s::UnitX();
+  if (P.size() > 1 && C.norm() > 0.0) {
+    Eigen::SelfAdjointEigenSolver<Matrix3s> es(C);
+    u = es.eigenvectors().col(2).normalized();
+  }
+  double smin = 0.0, smax = 0.0, perp = 0.0;
+  bool first = true;
+  for (const Vec3s& x : P) {
+    const double s = (x - c).dot(u);
+    const double d = ((x - c) - s * u).norm();
+    if (first || s < smin) smin = s;
+    if (first || s > smax) smax = s;
+    first = false;
+    if (d > perp) perp = d;
+  }
+  Capsule cap;
+  cap.a = c + smin * u;
+  cap.b = c + smax * u;
+  cap.radius = perp + r + kRoundingSlack;  // and round up: it must contain, not nearly
+  return cap;
+}
+
+}  // namespace
+
+std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
+                                         const std::vector<GeometrySpec>& geometries,
+                                         const std::vector<BodySpec>& bodies,
+                                         const std::vector<std::pair<int, int>>& pairs,
+                                         double limit_tolerance) {
+  auto w = std::make_shared<World>();
+  w->joints.resize(joints.size() + 1);
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const JointSpec& j = joints[i];
+    if (j.parent < 0 || (size_t)j.parent > i) throw bad("joint " + j.name + ": parent must precede it");
+    const pinocchio::SE3 M(j.R, j.t);
+    const Eigen::VectorXd big = Eigen::VectorXd::Constant(1, 1e3);
+    const Eigen::VectorXd lo = Eigen::VectorXd::Constant(1, j.lower), hi = Eigen::VectorXd::Constant(1, j.upper);
+    JointInfo& info = w->joints[i + 1];
+    info.revolute = j.type < 4;
+    switch (j.type) {
+      case 0: w->model.addJoint(j.parent, pinocchio::JointModelRX(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitX(); break;
+      case 1: w->model.addJoint(j.parent, pinocchio::JointModelRY(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitY(); break;
+      case 2: w->model.addJoint(j.parent, pinocchio::JointModelRZ(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitZ(); break;
+      case 3: info.axis = j.axis.normalized(); w->model.addJoint(j.parent, pinocchio::JointModelRevoluteUnaligned(info.axis), M, j.name, big, big, lo, hi); break;
+      case 4: w->model.addJoint(j.parent, pinocchio::JointModelPX(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitX(); break;
+      case 5: w->model.addJoint(j.parent, pinocchio::JointModelPY(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitY(); break;
+      case 6: w->model.addJoint(j.parent, pinocchio::JointModelPZ(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitZ(); break;
+      case 7: info.axis = j.axis.normalized(); w->model.addJoint(j.parent, pinocchio::JointModelPrismaticUnaligned(info.axis), M, j.name, big, big, lo, hi); break;
+      default: throw bad("joint " + j.name + ": unknown joint type code");
+    }
+    if (!(j.lower <= j.upper) || !std::isfinite(j.lower) || !std::isfinite(j.upper)) throw bad("joint " + j.name + ": bad limits");
+    info.max_abs_q = std::max(std::fabs(j.lower), std::fabs(j.upper)) + limit_tolerance;
+  }
+  w->nq = w->model.nq;
+  if (w->model.nv != w->model.nq) throw bad("only 1-DOF joints are supported");
+
+  std::vector<std::shared_ptr<coal::CollisionGeometry>> geoms(geometries.size());
+  std::vector<std::vector<Vec3s>> hulls(geometries.size());
+  std::vector<double> hull_r(geometries.size());
+  for (size_t i = 0; i < geometries.size(); ++i) {
+    geoms[i] = make_geometry(geometries[i], i);
+    hull(geometries[i], *geoms[i], hulls[i], hull_r[i]);
+  }
+  w->bodies.resize(bodies.size());
+  w->static_tf.resize(bodies.size());
+  w->static_cap.resize(2 * bodies.size());
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    const BodySpec& s = bodies[i];
+    Body& b = w->bodies[i];
+    if (s.geometry < 0 || (size_t)s.geometry >= geometries.size()) throw bad("body " + s.name + ": bad geometry index");
+    if (s.joint < 0 || s.joint >= (int)w->model.njoints) throw bad("body " + s.name + ": bad joint index");
+    b.name = s.name;
+    b.joint = s.joint;
+    b.placement = Transform3s(s.R, s.t);
+    b.shape = geometries[(size_t)s.geometry].shape;
+    b.geometry = geoms[(size_t)s.geometry];
+    b.hull_radius = hull_r[(size_t)s.geometry];
+    for (const Vec3s& x : hulls[(size_t)s.geometry]) b.hull.push_back(s.R * x + s.t);
+    b.capsule = fit_capsule(b.hull, b.hull_radius);
+    if (b.joint != 0) {
+      b.slot = (int)w->moving.size();
+      w->moving.push_back((int)i);
+    } else {
+      // Static bodies hang on the universe: their joint-frame placement is the world one.
+      w->static_tf[i] = b.placement;
+      w->static_cap[2 * i] = b.capsule.a;
+      w->static_cap[2 * i + 1] = b.capsule.b;
+    }
+  }
+  w->pairs.resize(pairs.size());
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const int a = pairs[k].first, b = pairs[k].second;
+    if (a < 0 || b < 0 || (size_t)a >= bodies.size() || (size_t)b >= bodies.size() || a == b)
+      throw bad("bad collision pair");
+    w->pairs[k].a = a;
+    w->pairs[k].b = b;
+  }
+  compute_lambda_weights(*w);
+  return w;
+}
+
+// ---------------------------------------------------------------------- kinematics
+Kinematics::Kinematics(const World& w) : w_(w), oMi_((size_t)w.model.njoints), q_(w.nq) {
+  jdata_.reserve((size_t)w.model.njoints);
+  for (int i = 0; i < (int)w.model.njoints; ++i) jdata_.push_back(w.model.joints[(size_t)i].createData());
+}
+
+void Kinematics::place(Point& p) {
+  const pinocchio::Model& m = w_.model;
+  for (int i = 0; i < w_.nq; ++i) q_[i] = p.q[(size_t)i];
+  // pinocchio::forwardKinematics' zero-order pass (ForwardKinematicZeroStep), joint by joint.
+  for (pinocchio::JointIndex i = 1; i < (pinocchio::JointIndex)m.njoints; ++i) {
+    m.joints[i].calc(jdata_[i], q_);
+    const pinocchio::SE3 liMi = m.jointPlacements[i] * jdata_[i].M();
+    const pinocchio::JointIndex parent = m.parents[i];
+    oMi_[i] = parent > 0 ? oMi_[parent] * liMi : liMi;
+  }
+  const size_t n = w_.moving.size();
+  p.tf.resize(n);
+  p.cap.resize(2 * n);
+  for (size_t s = 0; s < n; ++s) {
+    const Body& b = w_.bodies[(size_t)w_.moving[s]];
+    const pinocchio::SE3& J = oMi_[(size_t)b.joint];
+    const Matrix3s R = J.rotation() * b.placement.getRotation();
+    const Vec3s t = J.rotation() * b.placement.getTranslation() + J.translation();
+    p.tf[s] = Transform3s(R, t);
+    p.cap[2 * s] = J.rotation() * b.capsule.a + J.translation();
+    p.cap[2 * s + 1] = J.rotation() * b.capsule.b + J.translation();
+  }
+  p.placed = true;
+}
+
+}  // namespace oe

@@ -1,0 +1,300 @@
+"""The compiled core (ompl_exact._core): it is there, it states the same bounds as the Python
+reference, its verdicts are those of the reference and of the independent oracle, GJK failures
+are never bounds, batches on threads equal sequential checks, and a KeyboardInterrupt leaves it
+sound. Nothing here skips: CI installs the core, and these tests fail if it did not build.
+"""
+
+from __future__ import annotations
+
+import _thread
+import math
+import shutil
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import coal
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import ompl_exact as oe
+from conftest import GADGET_CHAIN, free_configurations, gadget_world, robot_oracle, rot
+from ompl_exact import _compiled
+from ompl_exact.distance import MIN_MARGIN, ROUNDING_SLACK
+from ompl_exact.settings import CheckerConfig, pair_settings
+from oracle import Oracle, chain_exclusions
+
+WORLDS = ["ur5_thin", "panda_thin", "gadget"]
+
+
+def _oracle(name, world):
+    return Oracle(world, chain_exclusions(GADGET_CHAIN)) if name == "gadget" else robot_oracle(world, name.split("_")[0])
+
+
+def _engine(world, clearance=1e-3, cache_size=0, **options):
+    config = CheckerConfig(clearance)
+    return _compiled.CompiledEngine(world, pair_settings(world, config), config, cache_size, options)
+
+
+def _segments(world, rng, n, scale=(0.1, 1.5)):
+    qs = free_configurations(world, 2 * n, rng)
+    out = []
+    for i in range(n):
+        qa = qs[2 * i]
+        if i % 2:
+            d = rng.normal(size=world.nq)
+            qb = np.clip(qa + d / np.linalg.norm(d) * rng.uniform(*scale), world.lower, world.upper)
+            qb = qb if world.is_valid(qb) else qs[2 * i + 1]
+        else:
+            qb = qs[2 * i + 1]
+        out.append((qa, qb))
+    return out
+
+
+# ------------------------------------------------------------------ the build
+def test_the_core_is_installed_and_links_the_wheels_libraries():
+    assert _compiled.available(), _compiled.unavailable_reason()
+    from ompl_exact import _core
+
+    assert _core.MIN_MARGIN == MIN_MARGIN and _core.ROUNDING_SLACK == ROUNDING_SLACK  # stated once each side
+    so = Path(_core.__file__)
+    readelf = shutil.which("readelf")
+    if readelf is None:
+        pytest.fail("readelf (binutils) is needed to check the core's RUNPATH")
+    dyn = subprocess.run([readelf, "-d", str(so)], capture_output=True, text=True, check=True).stdout
+    assert "$ORIGIN/../cmeel.prefix/lib" in dyn  # relative: the installed venv's libraries, no build path
+    assert "libcoal.so" in dyn and "libpinocchio_default.so" in dyn
+
+
+# ------------------------------------------------------------------ the same bounds
+@pytest.mark.parametrize("name", WORLDS)
+def test_kinematics_and_lambda_weights_equal_the_reference(request, name):
+    world = request.getfixturevalue(name)
+    eng = _engine(world)
+    rng = np.random.default_rng(7)
+    worst = 0.0
+    for _ in range(50):
+        q = world.random_configuration(rng)
+        P = np.array(eng._engine.placements(q, world.nq)).reshape(-1, 12)
+        for g, M in enumerate(world.placements(q)):
+            worst = max(worst, float(np.abs(P[g, :9].reshape(3, 3) - M.rotation).max()),
+                        float(np.abs(P[g, 9:] - M.translation).max()))
+    assert worst <= 1e-12, worst  # Pinocchio's joint calc and composition, as pin.forwardKinematics
+    mb = oe.MotionBounds.from_world(world)
+    cw = _compiled.core_world(world)
+    for k in range(len(world.pairs)):
+        assert np.allclose(cw.pair_weights(k), mb.pair[k], rtol=1e-12, atol=1e-15), world.pairs[k]
+
+
+@pytest.mark.parametrize("name, n", [("gadget", 500), ("ur5_thin", 200), ("panda_thin", 150)])
+def test_eta_is_below_the_exact_distance(request, name, n):
+    world = request.getfixturevalue(name)
+    eng = _engine(world)
+    rng = np.random.default_rng(13)
+    within = 0
+    for _ in range(n):
+        q = world.random_configuration(rng)
+        for need in (0.0, 0.02):  # the cheapest bound and a refined one
+            etas = np.array(eng._engine.eta_all(q, world.nq, need))
+            d = world.pair_distances(q)
+            ok = ~np.isnan(etas)
+            assert np.all(etas[ok] <= d[ok]), (name, q)
+            assert np.all(d[~ok] <= 1e-3 + 1e-6)  # "within the margin" is true
+            within += int((~ok).sum())
+    assert within > 0  # the collision branch was exercised
+
+
+def test_capsules_contain_their_bodies(request):
+    for name in WORLDS:
+        world = request.getfixturevalue(name)
+        cw = _compiled.core_world(world)
+        for g, go in enumerate(world.collision_model.geometryObjects):
+            a, b, r = cw.capsule(g)
+            a, b = np.array(a), np.array(b)
+            P, hr = oe.geometry.hull_points(go.geometry)
+            P = (np.asarray(go.placement.rotation) @ P.T).T + np.asarray(go.placement.translation)
+            u = b - a
+            s = np.clip(((P - a) @ u) / max(u @ u, 1e-300), 0, 1)
+            d = np.linalg.norm(P - (a + s[:, None] * u), axis=1)
+            assert np.all(d + hr <= r + 1e-12), go.name
+
+
+# ------------------------------------------------------------------ verdicts
+@pytest.mark.parametrize("name, n", [("gadget", 300), ("ur5_thin", 120), ("panda_thin", 80)])
+def test_verdicts_equal_the_reference_and_the_oracle(request, name, n):
+    """Clearance 0 (margin 10 µm): the two backends may only disagree where the segment really
+    passes within 10 µm (each evaluates other configurations); the oracle judges every free."""
+    world = request.getfixturevalue(name)
+    oracle = _oracle(name, world)
+    compiled = oe.SegmentChecker(world, 0.0, backend="compiled")
+    python = oe.SegmentChecker(world, 0.0, backend="python")
+    counts = {"free": 0, "collision": 0}
+    for qa, qb in _segments(world, np.random.default_rng(17), n):
+        c, p = compiled.check(qa, qb), python.check(qa, qb)
+        counts["free" if c.free else "collision"] += 1
+        if c.free:
+            assert not oracle.check(qa, qb).collides
+        else:
+            assert oracle.pair_distance(oracle.names.index(c.pair), c.q) <= c.distance_bound + 1e-9
+            assert np.allclose(c.q, qa + c.t * (qb - qa), atol=1e-12)
+        if c.free != p.free:
+            assert oracle.check(qa, qb, contact=2 * MIN_MARGIN).collides, "verdicts differ on a clear segment"
+    assert counts["free"] > 0.1 * n and counts["collision"] > 0.1 * n, counts
+
+
+def test_paths_of_every_shape_agree(ur5_thin):
+    from test_path import _paths
+
+    rng = np.random.default_rng(29)
+    ref = oe.PathChecker(ur5_thin, 0.0, cache_size=64, backend="python")
+    eng = oe.PathChecker(ur5_thin, 0.0, cache_size=64, backend="compiled")
+    oracle = robot_oracle(ur5_thin, "ur5")
+    paths = _paths(ur5_thin, rng, 25, 5)
+    calls = []
+    for i, p in enumerate(paths):  # new, reversed, overlapping, a repeated segment, one vertex
+        calls += [p, p[::-1], p[1:3] + paths[i - 1][:2], [p[0], p[1], p[0]], [p[2]], [p[0], p[0], p[1]]]
+    n_free = n_col = 0
+    for path in calls:
+        a, b = ref.check(path), eng.check(path)
+        if a.free != b.free:
+            assert any(oracle.check(x, y, contact=2 * MIN_MARGIN).collides for x, y in zip(path, path[1:]))
+        if b.free:
+            n_free += 1
+            assert not oracle.path_collides(path)
+        else:
+            n_col += 1
+            assert oracle.pair_distance(oracle.names.index(b.pair), b.q) <= b.distance_bound + 1e-9
+    assert n_free > 20 and n_col > 20
+
+
+def test_cache_reuse_and_resume(ur5_thin):
+    rng = np.random.default_rng(1)
+    qs = free_configurations(ur5_thin, 40, rng)
+    eng = oe.PathChecker(ur5_thin, 1e-3, cache_size=64, backend="compiled")
+    for i in range(0, 38, 2):
+        first = eng.check([qs[i], qs[i + 1]])
+        again = eng.check([qs[i], qs[i + 1]])
+        back = eng.check([qs[i + 1], qs[i]])
+        assert first.free == again.free == back.free
+        assert again.reused == 1 and again.stats.pair_queries == 0
+        if not first.free:
+            assert back.t == pytest.approx(1.0 - first.t)
+    eng.clear_cache()
+    assert eng._engine.counters["cached_segments"] == 0
+
+
+def test_deterministic_and_world_changes():
+    w = gadget_world()
+    segs = _segments(w, np.random.default_rng(31), 30)
+    a, b = oe.SegmentChecker(w, backend="compiled"), oe.SegmentChecker(w, backend="compiled")
+    for qa, qb in segs:
+        ra, rb = a.check(qa, qb), b.check(qa, qb)
+        assert (ra.free, ra.t, ra.pair, ra.stats) == (rb.free, rb.t, rb.pair, rb.stats)
+    w.add_obstacle("late", coal.Sphere(0.01), [2.0, 2.0, 2.0])
+    with pytest.raises(oe.WorldChangedError):
+        a.check(*segs[0])
+
+
+def test_static_checks_equal_pinocchio(request):
+    for name in ("ur5_thin", "gadget"):
+        world = request.getfixturevalue(name)
+        fast = world.static_checker(1e-3)
+        slow = oe.world.StaticChecker(world, 1e-3, backend="python")
+        rng = np.random.default_rng(3)
+        for _ in range(400):
+            q = world.random_configuration(rng)
+            assert fast(q) == slow(q)
+
+
+# ------------------------------------------------------------------ GJK that does not converge
+def curved_world():
+    """Cylinders and cones (GJK iterates on curved shapes) sliding and turning past each other."""
+    model = pin.Model()
+    j1 = model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "x", np.array([1e3]), np.array([1e3]),
+                        np.array([-0.5]), np.array([0.5]))
+    j2 = model.addJoint(j1, pin.JointModelRZ(), pin.SE3.Identity(), "yaw", np.array([1e3]), np.array([1e3]),
+                        np.array([-math.pi]), np.array([math.pi]))
+    gm = pin.GeometryModel()
+    gm.addGeometryObject(pin.GeometryObject("cyl", j2, 0, pin.SE3(rot("x", 1.2), np.array([0.1, 0, 0])),
+                                            coal.Cylinder(0.03, 0.3)))
+    gm.addGeometryObject(pin.GeometryObject("cone", j2, 0, pin.SE3(rot("y", 0.7), np.array([-0.1, 0, 0])),
+                                            coal.Cone(0.04, 0.2)))
+    w = oe.CollisionWorld.from_model(model, gm)
+    w.add_obstacle("post", coal.Cylinder(0.02, 1.0), [0.0, 0.12, 0.0])
+    w.add_obstacle("ball", coal.Ellipsoid(0.05, 0.03, 0.04), [0.2, -0.14, 0.02])
+    return w
+
+
+def test_gjk_failures_are_never_bounds():
+    w = curved_world()
+    oracle = Oracle(w)
+    eng = _engine(w, 0.0, gjk_max_iterations=1, use_capsules=False)  # GJK out of iterations, often
+    rng = np.random.default_rng(41)
+    certified = refused = 0
+    for _ in range(60):
+        qa, qb = free_configurations(w, 2, rng)
+        try:
+            r = eng.check_segment(qa, qb)
+        except oe.CertificationError:
+            refused += 1  # coal bounds nothing here: an error, never a verdict
+            continue
+        if r.free:
+            certified += 1
+            assert not oracle.check(qa, qb).collides
+        else:
+            assert oracle.pair_distance(oracle.names.index(r.pair), r.q) <= r.distance_bound + 1e-9
+    assert eng._engine.totals.unbounded > 0, "GJK never ran out of iterations: the test does not test"
+    assert refused > 0 and certified + refused > 0
+
+
+# ------------------------------------------------------------------ threads and interrupts
+@pytest.mark.parametrize("threads", [1, 2, 4])
+def test_check_many_equals_sequential_checks(ur5_thin, threads):
+    segs = _segments(ur5_thin, np.random.default_rng(5), 60)
+    sc = oe.SegmentChecker(ur5_thin, 1e-3, backend="compiled")
+    seq = [sc.check(a, b) for a, b in segs]
+    batch = sc.check_many(segs, threads=threads)
+    assert [(r.free, r.t, r.pair) for r in batch] == [(r.free, r.t, r.pair) for r in seq]
+    assert oe.SegmentChecker(ur5_thin, 1e-3, backend="python").check_many(segs[:5], threads=threads)[0].free == seq[0].free
+    with pytest.raises(oe.InvalidArgumentError):
+        sc.check_many(segs, threads=0)
+
+
+def test_keyboard_interrupt_inside_the_core_leaves_it_sound():
+    """A KeyboardInterrupt arriving while the core runs (GIL released) is raised at the next poll
+    between two steps (the state is consistent there); the checker then gives the same verdicts
+    as a fresh one, on the interrupted path and on a colliding one."""
+    model, gm = oe.linkage(12, length=0.15, radius=0.01, axes="zyx")
+    w = oe.CollisionWorld.from_model(model, gm)
+    w.add_obstacle("wire", coal.Capsule(0.0005, 3.0), (rot("y", math.pi / 2), np.array([0.0, 0.9, 0.4])))
+    rng = np.random.default_rng(0)
+    walk = free_configurations(w, 1, rng)
+    while len(walk) < 400:  # a long free path of small steps: ~40 ms of work
+        q = np.clip(walk[-1] + 0.05 * rng.normal(size=w.nq), w.lower, w.upper)
+        if w.is_valid(q):
+            walk.append(q)
+    bad = next(q for q in (w.random_configuration(rng) for _ in range(10000)) if not w.is_valid(q))
+    fresh = oe.PathChecker(w, 0.0, cache_size=0, backend="compiled")
+    expected_walk, expected_bad = fresh.check(walk), fresh.check(walk[:50] + [bad])
+    assert expected_walk.free and not expected_bad.free
+    pc = oe.PathChecker(w, 0.0, cache_size=1024, backend="compiled")
+    interrupted = 0
+    for delay in np.linspace(0.001, 0.03, 12):
+        pc.clear_cache()
+        timer = threading.Timer(float(delay), _thread.interrupt_main)
+        try:
+            timer.start()
+            pc.check(walk)
+            time.sleep(0.05)  # an interrupt that arrives after the check is raised here
+        except KeyboardInterrupt:
+            interrupted += 1
+        finally:
+            timer.cancel()
+            timer.join()
+        r = pc.check(walk)  # resumes whatever the interrupt left in the caches
+        assert r.free == expected_walk.free
+        b = pc.check(walk[:50] + [bad])
+        assert (b.free, b.segment) == (expected_bad.free, expected_bad.segment)
+    assert interrupted >= 6
