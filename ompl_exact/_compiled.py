@@ -152,7 +152,7 @@ class CompiledEngine:
         world: the world; settings: its :class:`~ompl_exact.settings.PairSettings`;
         config: the :class:`~ompl_exact.settings.CheckerConfig`; cache_size: segment states kept.
         options: core settings beyond the public ones, for tests and lever measurements
-            (``use_capsules``, ``reuse_probe_bounds``, ``gjk_max_iterations``; see core.hpp).
+            (``use_capsules``, ``use_fronts``, ``segment_lambda``, ``gjk_max_iterations``; see core.hpp).
     """
 
     def __init__(self, world, settings, config, cache_size: int = 0, options: dict | None = None):

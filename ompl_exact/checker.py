@@ -25,7 +25,7 @@ from .errors import InvalidArgumentError, OmplExactError, UnknownNameError, Worl
 from .motion import MotionBounds
 from .reference import ReferenceEngine
 from .results import CheckStats, LastFreeResult, SegmentResult
-from .settings import CheckerConfig, PairSettings, pair_settings
+from .settings import DEFAULT_PROBE_DEPTH, CheckerConfig, PairSettings, pair_settings
 
 __all__ = ["SegmentChecker", "SegmentResult", "LastFreeResult", "CheckStats", "CheckerConfig", "BACKENDS",
            "BackendUnavailableError", "make_engine"]
@@ -78,7 +78,7 @@ class SegmentChecker:
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, probe_resolution: float = 0.01,
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH, probe_resolution: float = 0.01,
                  backend: str = "auto"):
         self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth,
                                     probe_resolution)

@@ -24,7 +24,7 @@ from .distance import DEFAULT_BREAK_DISTANCE
 from .errors import EmptyPathError, InvalidArgumentError, WorldChangedError
 from .reference import ReferenceEngine
 from .results import PathResult
-from .settings import CheckerConfig, pair_settings
+from .settings import DEFAULT_PROBE_DEPTH, CheckerConfig, pair_settings
 
 __all__ = ["PathChecker", "PathResult"]
 
@@ -46,7 +46,7 @@ class PathChecker:
 
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = 4, probe_resolution: float = 0.01,
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH, probe_resolution: float = 0.01,
                  cache_size: int = 1024, backend: str = "auto"):
         if not isinstance(cache_size, int) or isinstance(cache_size, bool) or cache_size < 0:
             raise InvalidArgumentError(f"cache_size must be an integer >= 0, got {cache_size!r}")

@@ -21,7 +21,12 @@ import numpy as np
 from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
 from .errors import InvalidArgumentError, UnknownNameError
 
-__all__ = ["CheckerConfig", "PairSettings", "pair_settings", "probe_spacing"]
+__all__ = ["CheckerConfig", "PairSettings", "pair_settings", "probe_spacing", "DEFAULT_PROBE_DEPTH"]
+
+#: Probe levels before the bisection (7 static tests on a long segment). Measured on the UR5 in
+#: the 3 mm cage (scripts/bench_levers.py, results/levers.md): depth 3 vs 4 takes 0.80× the time
+#: on free segments and the same on colliding ones; depth 2 makes colliding segments 5× slower.
+DEFAULT_PROBE_DEPTH = 3
 
 
 @dataclass(frozen=True)
@@ -36,9 +41,9 @@ class CheckerConfig:
             fine meshes.
         probe_depth: before computing any bound, test the first ``2**probe_depth − 1`` bisection
             points of the segment (t = 1/2, then 1/4 and 3/4, ...) with the cheapest query that
-            decides collision, for every pair (0..8; 0 disables). Colliding segments are mostly
-            caught there. A collision found there is a real witness (a pair within its margin),
-            so exactness is unaffected; the compiled core reuses the bounds those tests produce.
+            decides collision, for every pair (0..8; 0 disables; the Python reference does not
+            probe). Colliding segments are mostly caught there. A collision found there is a real
+            witness (a pair within its margin), so exactness is unaffected.
         probe_resolution: probes stop at the level where their spacing along the segment drops
             below this fraction of the joint-limit box's diagonal (the metric of OMPL's state
             validity checking resolution; 0 = always ``probe_depth`` levels). Short segments —
@@ -49,7 +54,7 @@ class CheckerConfig:
     strict: bool = False
     pair_clearance: Mapping[tuple[str, str], float] = field(default_factory=dict)
     break_distance: float = DEFAULT_BREAK_DISTANCE
-    probe_depth: int = 4
+    probe_depth: int = DEFAULT_PROBE_DEPTH
     probe_resolution: float = 0.01
 
     def __post_init__(self) -> None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ompl_exact.bench import cli as bench_cli
+from bench import cli as bench_cli
 from ompl_exact.errors import OmplExactError
 
 

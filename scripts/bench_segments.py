@@ -1,6 +1,6 @@
 """Exact checker vs OMPL's DiscreteMotionValidator on the same random segments (UR5 in a cage of
-thin wires): ms per segment (median, p95) for free and colliding segments, missed collisions of
-each discrete resolution, pair queries per segment, and time share inside Pinocchio/coal."""
+thin wires), all in one run: ms per segment (medians and means) for free and colliding segments,
+missed collisions of each discrete resolution, coal queries per segment, and the ratios."""
 
 from __future__ import annotations
 
@@ -10,7 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ompl_exact.bench import segments as bench
+from bench import segments as bench
+from bench.segments import DEFAULT_BREAK_DISTANCE  # noqa: F401 (re-exported for --help)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -25,6 +26,10 @@ def main(argv: list[str] | None = None) -> int:
                    help="discrete resolutions (fraction of the space's maximum extent)")
     p.add_argument("--break-distance", type=float, default=bench.DEFAULT_BREAK_DISTANCE,
                    help="coal traversal break distance [m]")
+    p.add_argument("--backends", nargs="+", default=["compiled", "python"], choices=["compiled", "python"],
+                   help="exact checker backends to time (default: both)")
+    p.add_argument("--statics", nargs="+", default=list(bench.STATIC_CHECKS), choices=list(bench.STATIC_CHECKS),
+                   help="static checks for the discrete validator (default: both)")
     p.add_argument("--out", type=Path, help="also write the Markdown report here")
     args = p.parse_args(argv)
     if args.n <= 0:
@@ -32,7 +37,8 @@ def main(argv: list[str] | None = None) -> int:
     world = bench.cage_world(args.robot, args.wire_radius)
     segs = bench.random_segments(world, args.n, np.random.default_rng(args.seed))
     label = f"{args.robot} in a cage of {args.wire_radius * 1e3:g} mm wires, seed {args.seed}"
-    result = bench.run(world, label, segs, args.clearances, args.resolutions, args.break_distance)
+    result = bench.run(world, label, segs, args.clearances, args.resolutions, args.break_distance,
+                       backends=args.backends, statics=args.statics)
     report = bench.format_report(result)
     print(report)
     if args.out:

@@ -10,7 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ompl_exact.bench import report, time_split
+from bench import report, time_split
 from ompl_exact.errors import InvalidArgumentError
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ompl_exact.bench import eps_rule, report
+from bench import eps_rule, report
 from ompl_exact.errors import InvalidArgumentError
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ompl_exact.bench import eps_rule
+from bench import eps_rule
 
 
 def _doc(configs_per_scene: dict, resolution: float | None = None) -> dict:

@@ -13,10 +13,10 @@ import sys
 import numpy as np
 import pytest
 
-from ompl_exact.bench import experiments as ex
-from ompl_exact.bench import report
-from ompl_exact.bench.planners_table import merge_logs, split_log
-from ompl_exact.cli import main
+from bench import experiments as ex
+from bench import report
+from bench.planners_table import merge_logs, split_log
+from bench.cli import main
 
 EXPERIMENTS = list(ex.ORDER)
 
@@ -101,7 +101,7 @@ def test_bounds_match_the_paper_formula_and_hold(tiny):
 def test_planar_curve_length_agrees_with_pinocchio_forward_kinematics():
     import pinocchio as pin
 
-    from ompl_exact.bench.bounds import planar_length
+    from bench.bounds import planar_length
     from ompl_exact.linkage import linkage
 
     rng = np.random.default_rng(1)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ompl_exact.bench import time_split
+from bench import time_split
 
 
 def test_split_on_cage_is_consistent():

@@ -47,9 +47,9 @@ def test_covered_without_bisection(SC):
     # One bound per endpoint: a coal query (Python) or the bodies' capsules (compiled core).
     assert r.stats.pair_queries + r.stats.capsule_bounds == 2
     assert r.clearance_bound > 0.2  # (η_a + η_b − λ)/2 with η ≈ 0.44 m, λ = 0.4 m
-    # With the default probes (compiled core: 15 static tests first, t = 1/2, 1/4, ...), same verdict.
+    # With the default probes (compiled core: 2^depth − 1 static tests first, t = 1/2, 1/4, ...), same verdict.
     r = SC(w, 1e-3).check([-0.2], [0.2])
-    assert r.free and r.stats.probes == (15 if c.backend == "compiled" else 0)
+    assert r.free and r.stats.probes == (2 ** oe.settings.DEFAULT_PROBE_DEPTH - 1 if c.backend == "compiled" else 0)
 
 
 def test_bisection_needed_then_free(SC):

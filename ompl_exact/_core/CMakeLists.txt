@@ -29,7 +29,7 @@ find_package(nanobind CONFIG REQUIRED)
 find_package(pinocchio REQUIRED)
 find_package(coal REQUIRED)
 
-nanobind_add_module(_core NB_STATIC NOMINSIZE
+nanobind_add_module(_core NB_STATIC NOMINSIZE NOSTRIP
   bindings.cpp world.cpp motion.cpp distance.cpp engine.cpp)
 target_link_libraries(_core PRIVATE pinocchio::pinocchio_default coal::coal)
 target_compile_options(_core PRIVATE -Wall -Wno-deprecated-declarations)

@@ -87,11 +87,27 @@ struct Body {
   std::vector<Vec3s> hull;          // points P with body ⊆ conv(P) ⊕ ball(hull_radius), joint frame
   double hull_radius = 0.0;
   int slot = -1;                    // index among moving bodies (-1: static)
+  struct Link {                     // a joint of the body's chain, deepest first
+    int joint, idx_v;
+    bool revolute;
+    double weight;                  // the global bound w_j (motion.cpp) [m/rad or 1]
+  };
+  std::vector<Link> chain;
+  // Large static meshes: a front of their BVH (node index, world bounding sphere of the node's
+  // triangles). A query against such a mesh starts coal's traversal at the front nodes that a
+  // capsule-vs-sphere test does not settle, instead of at the root (distance.cpp, "fronts").
+  struct FrontNode {
+    int bv;
+    Vec3s center;
+    double radius;
+  };
+  std::vector<FrontNode> front;
 };
 
 struct Pair {
   int a = 0, b = 0;                 // body indices (a < b)
   int w_begin = 0, w_end = 0;       // λ weights: World::w_dof / w_val [w_begin, w_end)
+  int below_a = 0, below_b = 0;     // joints of each body's chain below the common ancestor
 };
 
 struct JointInfo {                  // what λ needs of each Pinocchio joint (index = joint id)
@@ -158,6 +174,12 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
 // motion.cpp: the λ weights of body points on a joint chain (paper §3.3) and of pairs.
 void compute_lambda_weights(World& w);
 
+struct Point;
+// λ of pair k on a sub-segment of c-space length factor `len` (Δq = len·dq) that has the
+// placed configuration `ref` as one of its points, from the bodies' actual distances to the
+// joint axes at `ref` (motion.cpp, "λ per sub-segment"); never more than the global bound.
+double local_lambda(const World& w, int k, const Point& ref, double len, const double* dq_abs);
+
 // ---------------------------------------------------------------------- checker settings
 struct Config {
   std::vector<double> margin;       // per pair security margin [m] (>= kMinMargin)
@@ -168,8 +190,8 @@ struct Config {
   int64_t cache_size = 0;           // path checker: segment states kept (vertices: 2×)
   int gjk_max_iterations = 128;     // coal's default; tests lower it to make GJK fail
   bool use_capsules = true;         // levers, measured in scripts/bench_levers.py
-  bool reuse_probe_bounds = true;
-  bool segment_lambda = true;
+  bool segment_lambda = true;       // λ re-derived per sub-segment (local_lambda)
+  bool use_fronts = true;           // start traversals of large static meshes at a BVH front
 };
 
 struct Stats {
@@ -199,7 +221,7 @@ class Distance {
   double eta(int k, Point& p, double margin, double need, double cap, Stats& stats);
   // The cheapest bound that decides whether pair k is within `margin` at p (a static test):
   // -1 when it is, else a lower bound (> margin unless coal gave none: then 0).
-  double static_bound(int k, Point& p, double margin, Stats& stats);
+  double static_bound(int k, Point& p, double margin, Stats& stats, double brk = 0.0);
   // The capsule bound alone [m] (−inf when the capsule lever is off).
   double capsule_bound(int k, const Point& p) const;
   // Test hook: the n-th coal query from now throws (n <= 0 disarms).
@@ -207,13 +229,15 @@ class Distance {
   void begin_check() { unbounded_in_check_ = 0; }
 
  private:
-  double coal_eta(int k, Point& p, double margin, double brk, Stats& stats, bool& within);
+  // `skip`: front nodes at least this far are settled by their spheres (kInf: traverse all).
+  double coal_eta(int k, Point& p, double margin, double brk, Stats& stats, bool& within, double skip);
   const World& w_;
   coal::GJKSolver solver_;
   coal::CollisionRequest request_;
   coal::CollisionResult result_;
   int64_t fault_countdown_ = 0;
   bool use_capsules_ = true;
+  bool use_fronts_ = true;
   size_t gjk_iterations_ = 128;
   int unbounded_in_check_ = 0;
   friend class Engine;
@@ -228,7 +252,7 @@ class Distance {
 struct Point {
   std::vector<double> q;
   bool placed = false;
-  std::vector<double> known;        // probe points: per pair, the bound the probe found (NaN: none)
+  std::vector<Vec3s> axis_o, axis_u;  // per joint: world origin and unit axis (local λ)
   std::vector<Transform3s> tf;      // per moving body (slot order)
   std::vector<Vec3s> cap;           // per moving body: capsule end points a, b (2 per slot)
 };
@@ -340,7 +364,6 @@ class Engine {
   Stats totals_;
   int64_t steps_since_poll_ = 0;
   std::vector<int> static_order_;             // static_free tries the last colliding pair first
-  int64_t reused_bounds_ = 0;                 // probe bounds the bisection used
 };
 
 // Set by the bindings: acquires the GIL and raises a pending KeyboardInterrupt (polled between

@@ -162,42 +162,88 @@ struct Outcome {
   double lb = kInf;  // margin-relative (coal's distance_lower_bound)
 };
 
+// Fronts. A query against a large static mesh S (Body::front) starts coal's traversal at the
+// front nodes instead of S's root: node j whose bounding sphere is at least `skip` [m] from the
+// other body's capsule contributes that distance as its bound (every triangle of j is in the
+// sphere, the body in its capsule) and is not traversed; the others are traversed by coal from
+// (other body's root, j). The minimum over both kinds is the pair's bound. What it buys: a
+// capsule-vs-sphere distance is often a better bound than the separating-axis bound of two boxes
+// (an elongated link's box is loose), so fewer volume pairs are refined.
+struct Front {
+  const std::vector<Body::FrontNode>* nodes = nullptr;  // null: traverse from the root
+  bool on_first = false;            // the front is on the traversal's first model
+  Vec3s cap_a, cap_b;               // the other body's capsule, world frame
+  double cap_r = 0.0;
+  double skip = 0.0;                // a node at least this far is settled by its sphere [m]
+};
+
 using QueryFn = void (*)(const coal::CollisionGeometry*, const Transform3s&, const coal::CollisionGeometry*,
                          const Transform3s&, coal::GJKSolver&, const coal::CollisionRequest&, coal::CollisionResult&,
-                         Outcome&);
+                         const Front&, Outcome&);
 
-void run(coal::CollisionTraversalNodeBase& node, coal::CollisionResult& res, Outcome& out) {
-  CoalScalar sq = 0;
-  coal::collisionRecurse(&node, 0, 0, nullptr, sq);
+double point_segment_distance(const Vec3s& x, const Vec3s& a, const Vec3s& b) {
+  const Vec3s u = b - a;
+  const double uu = u.squaredNorm();
+  const double s = uu > 0.0 ? std::min(1.0, std::max(0.0, (x - a).dot(u) / uu)) : 0.0;
+  return (x - (a + s * u)).norm();
+}
+
+void run(coal::CollisionTraversalNodeBase& node, coal::CollisionResult& res, const Front& front, double margin,
+         Outcome& out) {
+  double settled = kInf;  // absolute distance bound of the nodes the spheres settle
+  if (front.nodes == nullptr) {
+    CoalScalar sq = 0;
+    coal::collisionRecurse(&node, 0, 0, nullptr, sq);
+  } else {
+    // dist − R ≥ skip ⇔ dist² ≥ (skip + R)² (both sides ≥ 0); the square root only when the
+    // node may lower the settled minimum.
+    const Vec3s u = front.cap_b - front.cap_a;
+    const double uu = u.squaredNorm();
+    const double pad = front.cap_r + kRoundingSlack;
+    for (const Body::FrontNode& f : *front.nodes) {
+      const Vec3s v = f.center - front.cap_a;
+      const double s = uu > 0.0 ? std::min(1.0, std::max(0.0, v.dot(u) / uu)) : 0.0;
+      const double d2 = (v - s * u).squaredNorm();
+      const double reach = front.skip + f.radius + pad;
+      if (d2 >= reach * reach) {
+        const double low = settled + f.radius + pad;  // this node matters only below the minimum
+        if (d2 < low * low) settled = std::sqrt(d2) - f.radius - pad;
+        continue;
+      }      CoalScalar sq = 0;
+      if (front.on_first) coal::collisionRecurse(&node, (unsigned)f.bv, 0, nullptr, sq);
+      else coal::collisionRecurse(&node, 0, (unsigned)f.bv, nullptr, sq);
+      if (res.isCollision()) break;
+    }
+  }
   out.within = res.isCollision();
-  out.lb = res.distance_lower_bound;
+  out.lb = std::min((double)res.distance_lower_bound, settled - margin);
 }
 
 void mesh_mesh(const coal::CollisionGeometry* a, const Transform3s& ta, const coal::CollisionGeometry* b,
                const Transform3s& tb, coal::GJKSolver&, const coal::CollisionRequest& req,
-               coal::CollisionResult& res, Outcome& out) {
+               coal::CollisionResult& res, const Front& front, Outcome& out) {
   MeshMeshNode node(req);
   coal::initialize(node, *static_cast<const coal::BVHModel<OBBRSS>*>(a), ta, *static_cast<const coal::BVHModel<OBBRSS>*>(b),
                    tb, res);
-  run(node, res, out);
+  run(node, res, front, req.security_margin, out);
   out.failed = node.failed;
 }
 
 template <typename S>
 void mesh_shape(const coal::CollisionGeometry* a, const Transform3s& ta, const coal::CollisionGeometry* b,
                 const Transform3s& tb, coal::GJKSolver& solver, const coal::CollisionRequest& req,
-                coal::CollisionResult& res, Outcome& out) {
+                coal::CollisionResult& res, const Front& front, Outcome& out) {
   MeshShapeNode<S> node(req);
   solver.set(req);
   coal::initialize(node, *static_cast<const coal::BVHModel<OBBRSS>*>(a), ta, *static_cast<const S*>(b), tb, &solver, res);
-  run(node, res, out);
+  run(node, res, front, req.security_margin, out);
   out.failed = node.failed;
 }
 
 template <typename S1, typename S2>
 void shape_shape(const coal::CollisionGeometry* a, const Transform3s& ta, const coal::CollisionGeometry* b,
                  const Transform3s& tb, coal::GJKSolver& solver, const coal::CollisionRequest& req,
-                 coal::CollisionResult&, Outcome& out) {
+                 coal::CollisionResult&, const Front&, Outcome& out) {
   solver.set(req);
   solver.gjk.status = coal::details::GJK::DidNotRun;  // closed-form specialisations leave it so
   Vec3s p1, p2, n;
@@ -286,7 +332,7 @@ inline double capsule_lb(const World& w, const Pair& pr, const Placed& a, const 
 
 }  // namespace
 
-double Distance::coal_eta(int k, Point& p, double margin, double brk, Stats& st, bool& within) {
+double Distance::coal_eta(int k, Point& p, double margin, double brk, Stats& st, bool& within, double skip) {
   if (fault_countdown_ > 0 && --fault_countdown_ == 0) throw std::runtime_error("injected fault (test hook)");
   const Pair& pr = w_.pairs[(size_t)k];
   const Body& A = w_.bodies[(size_t)pr.a];
@@ -302,10 +348,25 @@ double Distance::coal_eta(int k, Point& p, double margin, double brk, Stats& st,
   request_.security_margin = margin;
   request_.break_distance = brk;
   request_.gjk_max_iterations = gjk_iterations_;
+  Front front;
+  if (use_fronts_) {  // a large static mesh on one side, a moving body (with a capsule) on the other
+    const Body* S = !F.front.empty() ? &F : (!G.front.empty() ? &G : nullptr);
+    if (S != nullptr) {
+      const bool s_is_a = S == &A;
+      const Placed& other = s_is_a ? pb : pa;
+      const Body& O = s_is_a ? B : A;
+      front.nodes = &S->front;
+      front.on_first = S == &F;
+      front.cap_a = other.cap[0];
+      front.cap_b = other.cap[1];
+      front.cap_r = O.capsule.radius;
+      front.skip = std::max(skip, margin) + kRoundingSlack;
+    }
+  }
   for (int attempt = 0; attempt < 2; ++attempt) {
     result_.clear();  // a stale contact would make the query return at once
     Outcome out;
-    fn(F.geometry.get(), tf, G.geometry.get(), tg, solver_, request_, result_, out);
+    fn(F.geometry.get(), tf, G.geometry.get(), tg, solver_, request_, result_, front, out);
     st.pair_queries += 1;
     if (out.within) {  // only converged leaves report collisions: a real (pseudo-)collision
       within = true;
@@ -340,7 +401,9 @@ double Distance::eta(int k, Point& p, double margin, double need, double cap, St
   }
   bool within = false;
   const double brk = need <= 0.0 ? 0.0 : (need < cap ? need : cap);
-  const double e = coal_eta(k, p, margin, brk, st, within);
+  // Spheres settle only what proves the full need (not the capped break distance): a bound
+  // short of it would cost the bisection more than the traversal it saves.
+  const double e = coal_eta(k, p, margin, brk, st, within, need);
   return within ? -1.0 : e;
 }
 
@@ -350,18 +413,19 @@ double Distance::capsule_bound(int k, const Point& p) const {
   return capsule_lb(w_, pr, placed(w_, p, pr.a), placed(w_, p, pr.b));
 }
 
-double Distance::static_bound(int k, Point& p, double margin, Stats& st) {
+double Distance::static_bound(int k, Point& p, double margin, Stats& st, double brk) {
   const Pair& pr = w_.pairs[(size_t)k];
+  double cap = -kInf;
   if (use_capsules_) {
-    const double lb = capsule_lb(w_, pr, placed(w_, p, pr.a), placed(w_, p, pr.b));
-    if (lb > margin) {
+    cap = capsule_lb(w_, pr, placed(w_, p, pr.a), placed(w_, p, pr.b));
+    if (cap > margin && cap >= brk) {
       st.capsule_bounds += 1;
-      return lb;
+      return cap;
     }
   }
   bool within = false;
-  const double e = coal_eta(k, p, margin, 0.0, st, within);
-  return within ? -1.0 : e;
+  const double e = coal_eta(k, p, margin, brk, st, within, std::max(margin, brk));
+  return within ? -1.0 : std::max(e, cap);
 }
 
 }  // namespace oe

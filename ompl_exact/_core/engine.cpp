@@ -12,8 +12,7 @@
 // The η an entry's midpoint must reach to cover both halves, half + 2s − min(η_a, η_b), is
 // what the query is asked for (distance.cpp: capsule bound first, then coal refining only that
 // far). Probes: before any bound, the first bisection points (t = 1/2, 1/4, 3/4, ...) are tested
-// for every pair by the cheapest query that decides collision; a "fat" collision is found there,
-// and the bounds those queries produce are kept on the point for the bisection to reuse.
+// for every pair by the cheapest query that decides collision; a "fat" collision is found there.
 //
 // Failure atomicity. A step computes the bound of its entry before taking the entry out of the
 // queue, so an exception (coal, the test hook, an interrupt raised at a signal poll between
@@ -89,6 +88,7 @@ struct Entry {
   double key;      // −deficit (min-heap on key = max-heap on the non-covered length)
   int k;
   double ta, tb, ea, eb;
+  double lam;      // λ of the pair on [ta, tb] [m]
   int pa, pb;      // point indices in the segment
   int depth;
 };
@@ -102,11 +102,12 @@ struct EntryAfter {  // strict total order (key, pair, ta): deterministic
 
 struct Vertex {
   PointPtr point;
-  std::vector<double> eta;  // per pair: coal η at the vertex (NaN: not computed yet)
+  std::vector<double> eta;   // per pair: coal η at the vertex (NaN: not computed yet; −1: within)
+  std::vector<double> upto;  // per pair: the η that query was asked to prove (it is exact below)
 };
 
 struct Segment {
-  std::vector<double> qa, qb, dq, lam;  // lam: per pair λ on the whole segment [m]
+  std::vector<double> qa, qb, dq, dq_abs, lam;  // lam: per pair global λ on the whole segment [m]
   std::vector<Entry> heap;
   std::vector<PointPtr> points;          // 0 = qa, 1 = qb
   std::unordered_map<double, int> at;    // t -> point index (dyadic: exact keys)
@@ -124,6 +125,7 @@ Engine::Engine(std::shared_ptr<const World> world, std::shared_ptr<const Config>
   if (c_.margin.size() != w_.pairs.size() || c_.strict2.size() != w_.pairs.size())
     throw std::invalid_argument("config: one margin and one strict clearance per pair");
   dist_.use_capsules_ = c_.use_capsules;
+  dist_.use_fronts_ = c_.use_fronts;
   if (c_.gjk_max_iterations < 1) throw std::invalid_argument("config: gjk_max_iterations must be >= 1");
   dist_.gjk_iterations_ = (size_t)c_.gjk_max_iterations;
   static_order_.resize(w_.pairs.size());
@@ -154,17 +156,12 @@ void Engine::poll_signals() {
   }
 }
 
-// First pair within its margin at p (the cheapest deciding query per pair), or -1. The bounds
-// the queries produce stay on the point (Point::known) for the bisection to reuse.
+// First pair within its margin at p (the cheapest deciding query per pair), or -1.
 int Engine::probe(Point& p, Stats& st) {
   place(p, st);
   st.probes += 1;
-  if (c_.reuse_probe_bounds) p.known.assign(w_.pairs.size(), std::numeric_limits<double>::quiet_NaN());
-  for (size_t k = 0; k < w_.pairs.size(); ++k) {  // fixed order: the same witness every time
-    const double b = dist_.static_bound((int)k, p, c_.margin[k], st);
-    if (b < 0.0) return (int)k;
-    if (c_.reuse_probe_bounds) p.known[k] = b;
-  }
+  for (size_t k = 0; k < w_.pairs.size(); ++k)  // fixed order: the same witness every time
+    if (dist_.static_bound((int)k, p, c_.margin[k], st) < 0.0) return (int)k;
   return -1;
 }
 
@@ -205,24 +202,27 @@ VertexPtr Engine::vertex(const double* q, Stats& st) {
   auto v = std::make_shared<Vertex>();
   v->point = new_point(q, st);
   v->eta.assign(w_.pairs.size(), std::numeric_limits<double>::quiet_NaN());
+  v->upto.assign(w_.pairs.size(), 0.0);
   vertices_.put(kq, v, 2 * c_.cache_size);  // filled lazily; a NaN entry is "not computed"
   return v;
 }
 
 // coal η of pair k at a vertex (cached on it), or -1 when within the margin.
+// coal η of pair k at a vertex, or -1 when within the margin; refined up to `need` [m] (the most
+// any entry of the segment can ask of it), kept on the vertex for other segments.
 double Engine::endpoint_eta(Vertex& v, int k, double need, Stats& st, bool& within) {
   double& e = v.eta[(size_t)k];
-  if (!std::isnan(e)) {
+  double& upto = v.upto[(size_t)k];
+  if (!std::isnan(e) && (e < 0.0 || e >= need || upto >= need)) {
     within = e < 0.0;
     return e;
   }
   place(*v.point, st);
-  // Full quality at vertices (coal at the configured break distance; the capsule bound is taken
-  // apart by the caller): vertices are shared by many segments.
-  (void)need;
   bool in = false;
-  const double got = dist_.coal_eta(k, *v.point, c_.margin[(size_t)k], c_.break_distance, st, in);
-  e = in ? -1.0 : got;  // written once complete: an exception above leaves NaN ("not computed")
+  const double brk = std::min(need, c_.break_distance);
+  const double got = dist_.coal_eta(k, *v.point, c_.margin[(size_t)k], brk, st, in, need);
+  e = in ? -1.0 : got;  // written once complete: an exception above leaves the old value
+  upto = need;
   within = in;
   return e;
 }
@@ -239,6 +239,7 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
     s->dq[(size_t)i] = qb[i] - qa[i];
     dq_abs[(size_t)i] = std::fabs(s->dq[(size_t)i]);
   }
+  s->dq_abs = dq_abs;
   s->va = va;
   s->vb = vb;
   s->points = {va->point, vb->point};
@@ -251,8 +252,11 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
   std::vector<Entry> heap;
   double clearance = kInf;
   for (size_t k = 0; k < np; ++k) {
-    const double lam = w_.pair_lambda((int)k, dq_abs.data());
+    double lam = w_.pair_lambda((int)k, dq_abs.data());
     s->lam[k] = lam;
+    if (c_.segment_lambda && lam > 0.0)  // both ends are points of the segment
+      lam = std::min({lam, local_lambda(w_, (int)k, *va->point, 1.0, dq_abs.data()),
+                      local_lambda(w_, (int)k, *vb->point, 1.0, dq_abs.data())});
     const double s2 = c_.strict2[k];
     // Capsules at both ends may settle the pair (and prove both ends beyond the margin).
     const double ca = dist_.capsule_bound((int)k, *va->point), cb = dist_.capsule_bound((int)k, *vb->point);
@@ -262,13 +266,15 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
       continue;
     }
     bool within = false;
-    double ea = endpoint_eta(*va, (int)k, 0.0, st, within);
+    // Neither end ever needs more than λ + 2s (it would cover the whole segment alone).
+    const double need = lam + s2;
+    double ea = endpoint_eta(*va, (int)k, need, st, within);
     if (within) {
       s->status = 0;
       s->witness = Witness{0.0, s->qa, (int)k, c_.margin[k]};
       return s;
     }
-    double eb = endpoint_eta(*vb, (int)k, 0.0, st, within);
+    double eb = endpoint_eta(*vb, (int)k, need, st, within);
     if (within) {
       s->status = 0;
       s->witness = Witness{1.0, s->qb, (int)k, c_.margin[k]};
@@ -280,7 +286,7 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
     if (nc < 0.0) {
       clearance = std::min(clearance, oe::clearance_bound(lam, ea, eb));
     } else {
-      heap.push_back(Entry{-nc, (int)k, 0.0, 1.0, ea, eb, 0, 1, 0});
+      heap.push_back(Entry{-nc, (int)k, 0.0, 1.0, ea, eb, lam, 0, 1, 0});
     }
   }
   std::make_heap(heap.begin(), heap.end(), EntryAfter());
@@ -312,16 +318,18 @@ int Engine::step(Segment& s, Stats& st) {
   Point& pm = *s.points[(size_t)im];
   place(pm, st);
   const size_t K = (size_t)e.k;
-  const double half = 0.5 * (e.tb - e.ta) * s.lam[K];
-  const double s2 = c_.strict2[K];
-  const double need = eta_needed(half, std::min(e.ea, e.eb), s2);
-  double em;
-  if (!pm.known.empty() && pm.known[K] >= need && pm.known[K] > c_.margin[K]) {
-    em = pm.known[K];  // a probe already proved enough here
-    reused_bounds_ += 1;
-  } else {
-    em = dist_.eta(e.k, pm, c_.margin[K], need, c_.break_distance, st);
+  // λ of the two halves: half the entry's, or re-derived from the midpoint and each half's other
+  // end, whichever is smaller (all bounds; motion.cpp, local_lambda).
+  const double half_len = 0.5 * (e.tb - e.ta);
+  double lam_l = 0.5 * e.lam, lam_r = lam_l;
+  if (c_.segment_lambda && lam_l > 0.0) {
+    const double at_m = local_lambda(w_, e.k, pm, half_len, s.dq_abs.data());
+    lam_l = std::min({lam_l, at_m, local_lambda(w_, e.k, *s.points[(size_t)e.pa], half_len, s.dq_abs.data())});
+    lam_r = std::min({lam_r, at_m, local_lambda(w_, e.k, *s.points[(size_t)e.pb], half_len, s.dq_abs.data())});
   }
+  const double s2 = c_.strict2[K];
+  const double need = std::max(eta_needed(lam_l, e.ea, s2), eta_needed(lam_r, e.eb, s2));
+  const double em = dist_.eta(e.k, pm, c_.margin[K], need, c_.break_distance, st);
   s.busy = true;
   std::pop_heap(s.heap.begin(), s.heap.end(), EntryAfter());
   s.heap.pop_back();
@@ -334,18 +342,18 @@ int Engine::step(Segment& s, Stats& st) {
     s.busy = false;
     return 0;
   }
-  double nc = deficit(half, e.ea, em, s2);
+  double nc = deficit(lam_l, e.ea, em, s2);
   if (nc < 0.0) {
-    s.clearance = std::min(s.clearance, oe::clearance_bound(half, e.ea, em));
+    s.clearance = std::min(s.clearance, oe::clearance_bound(lam_l, e.ea, em));
   } else {
-    s.heap.push_back(Entry{-nc, e.k, e.ta, tm, e.ea, em, e.pa, im, depth});
+    s.heap.push_back(Entry{-nc, e.k, e.ta, tm, e.ea, em, lam_l, e.pa, im, depth});
     std::push_heap(s.heap.begin(), s.heap.end(), EntryAfter());
   }
-  nc = deficit(half, em, e.eb, s2);
+  nc = deficit(lam_r, em, e.eb, s2);
   if (nc < 0.0) {
-    s.clearance = std::min(s.clearance, oe::clearance_bound(half, em, e.eb));
+    s.clearance = std::min(s.clearance, oe::clearance_bound(lam_r, em, e.eb));
   } else {
-    s.heap.push_back(Entry{-nc, e.k, tm, e.tb, em, e.eb, im, e.pb, depth});
+    s.heap.push_back(Entry{-nc, e.k, tm, e.tb, em, e.eb, lam_r, im, e.pb, depth});
     std::push_heap(s.heap.begin(), s.heap.end(), EntryAfter());
   }
   if (s.heap.empty()) s.status = 1;

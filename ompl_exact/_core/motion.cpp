@@ -80,13 +80,17 @@ void compute_lambda_weights(World& w) {
   std::vector<std::vector<std::pair<int, double>>> body_w(w.bodies.size());
   std::vector<std::vector<int>> chains(w.bodies.size());
   for (size_t g = 0; g < w.bodies.size(); ++g) {
-    const Body& b = w.bodies[g];
+    Body& b = w.bodies[g];
     chains[g] = chain_of(m, b.joint);
     for (size_t pos = 0; pos < chains[g].size(); ++pos) {
       const int k = chains[g][pos];
       const double wk = w.joints[(size_t)k].revolute ? axis_bound(w, chains[g], pos, b) : 1.0;
       body_w[g].emplace_back(m.joints[(size_t)k].idx_v(), wk);
     }
+    b.chain.clear();
+    for (size_t pos = chains[g].size(); pos-- > 0;)
+      b.chain.push_back(Body::Link{chains[g][pos], body_w[g][pos].first, w.joints[(size_t)chains[g][pos]].revolute,
+                                   body_w[g][pos].second});
   }
   w.w_dof.clear();
   w.w_val.clear();
@@ -95,6 +99,8 @@ void compute_lambda_weights(World& w) {
     const std::vector<int>& cb = chains[(size_t)p.b];
     size_t common = 0;  // joints shared from the root: they move both bodies rigidly
     while (common < ca.size() && common < cb.size() && ca[common] == cb[common]) ++common;
+    p.below_a = (int)(ca.size() - common);
+    p.below_b = (int)(cb.size() - common);
     std::vector<double> dense((size_t)m.nv, 0.0);
     for (size_t i = common; i < ca.size(); ++i) dense[(size_t)body_w[(size_t)p.a][i].first] += body_w[(size_t)p.a][i].second;
     for (size_t i = common; i < cb.size(); ++i) dense[(size_t)body_w[(size_t)p.b][i].first] += body_w[(size_t)p.b][i].second;
@@ -106,6 +112,56 @@ void compute_lambda_weights(World& w) {
       }
     p.w_end = (int)w.w_dof.size();
   }
+}
+
+
+// ---------------------------------------------------------------------- λ per sub-segment
+// On a sub-segment S = {q(t)} that contains the placed configuration q_r, a point p of body b
+// is, at every t, at most  e_j(q_r) + ℓ_j(S)  from joint j's axis, where e_j(q_r) is its distance
+// there (≤ the body capsule's farthest end point from the axis plus the capsule radius: a convex
+// function of p) and ℓ_j(S) the length of p's curve relative to joint j's frame over S — the axis
+// is fixed in that frame, joints above j move axis and point rigidly, j itself turns p about it.
+// ℓ_j(S) ≤ Σ_{i below j} w_i |Δq_i| (the same bound, one joint deeper), so the weights are built
+// from the body's own joint upwards: w_j = min(W_j, e_j(q_r) + Σ_{i below j} w_i |Δq_i|) for a
+// revolute j (W_j the global bound), 1 for a prismatic one. λ of the pair = the sum of both
+// bodies' w_j |Δq_j| over the joints below their common ancestor (as the global bound).
+namespace {
+
+double point_axis_distance(const Vec3s& x, const Vec3s& o, const Vec3s& u) {
+  const Vec3s v = x - o;
+  const double along = v.dot(u);
+  return std::sqrt(std::max(0.0, v.squaredNorm() - along * along));
+}
+
+double body_local_lambda(const World& w, const Body& b, int below, const Point& ref, double len,
+                         const double* dq_abs) {
+  if (below == 0) return 0.0;
+  const Vec3s& ca = ref.cap[2 * (size_t)b.slot];
+  const Vec3s& cb = ref.cap[2 * (size_t)b.slot + 1];
+  double acc = 0.0;  // λ of the body relative to the frame of the joint being considered
+  for (int i = 0; i < below; ++i) {
+    const Body::Link& l = b.chain[(size_t)i];
+    const double dq = len * dq_abs[l.idx_v];
+    double wj = 1.0;
+    if (l.revolute) {
+      const Vec3s& o = ref.axis_o[(size_t)l.joint];
+      const Vec3s& u = ref.axis_u[(size_t)l.joint];
+      const double e = std::max(point_axis_distance(ca, o, u), point_axis_distance(cb, o, u)) + b.capsule.radius;
+      wj = std::min(l.weight, e + acc);
+    }
+    acc += wj * dq;
+  }
+  (void)w;
+  return acc;
+}
+
+}  // namespace
+
+double local_lambda(const World& w, int k, const Point& ref, double len, const double* dq_abs) {
+  const Pair& p = w.pairs[(size_t)k];
+  const Body& A = w.bodies[(size_t)p.a];
+  const Body& B = w.bodies[(size_t)p.b];
+  return body_local_lambda(w, A, p.below_a, ref, len, dq_abs) + body_local_lambda(w, B, p.below_b, ref, len, dq_abs);
 }
 
 }  // namespace oe

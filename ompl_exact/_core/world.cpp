@@ -146,7 +146,35 @@ Capsule fit_capsule(const std::vector<Vec3s>& P, double r) {
   return cap;
 }
 
+// A front of at most `max_nodes` BVH nodes covering every triangle: split the node of largest
+// bounding sphere until the front is that large (or only leaves are left). Spheres in the mesh
+// frame: an OBB's centre and half-diagonal (every triangle of a node's subtree lies in its OBB).
+std::vector<Body::FrontNode> bvh_front(const coal::BVHModel<coal::OBBRSS>& m, size_t max_nodes) {
+  auto sphere = [&](int i) {
+    const coal::OBB& o = m.getBV(i).bv.obb;
+    return Body::FrontNode{i, o.To, o.extent.norm() + kRoundingSlack};
+  };
+  std::vector<Body::FrontNode> front = {sphere(0)};
+  while (front.size() < max_nodes) {
+    size_t best = front.size();
+    for (size_t i = 0; i < front.size(); ++i)
+      if (!m.getBV(front[i].bv).isLeaf() && (best == front.size() || front[i].radius > front[best].radius)) best = i;
+    if (best == front.size()) break;
+    const int node = front[best].bv;
+    front[best] = sphere(m.getBV(node).leftChild());
+    front.push_back(sphere(m.getBV(node).rightChild()));
+  }
+  return front;
+}
+
 }  // namespace
+
+// Static meshes with more triangles than this get a front of kFrontNodes nodes (distance.cpp,
+// "fronts"). Measured by instruction counts (callgrind) over 30-40 random segments, front nodes
+// 32 / 64 / 128 vs none: UR5 in the 3 mm cage 276 / 182 / 288 vs 294 M, workshop 112 / 142 / 315
+// vs 149 M, machine-tool 468 / 483 / 501 vs 493 M (results/levers.md has the wall-clock figures).
+constexpr unsigned kFrontMinTriangles = 256;
+constexpr size_t kFrontNodes = 64;
 
 std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
                                          const std::vector<GeometrySpec>& geometries,
@@ -211,6 +239,13 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
       w->static_tf[i] = b.placement;
       w->static_cap[2 * i] = b.capsule.a;
       w->static_cap[2 * i + 1] = b.capsule.b;
+      if (b.shape == Shape::Mesh) {
+        const auto& m = static_cast<const coal::BVHModel<coal::OBBRSS>&>(*b.geometry);
+        if (m.num_tris > kFrontMinTriangles) {
+          b.front = bvh_front(m, kFrontNodes);
+          for (Body::FrontNode& f : b.front) f.center = b.placement.transform(f.center);
+        }
+      }
     }
   }
   w->pairs.resize(pairs.size());
@@ -240,6 +275,12 @@ void Kinematics::place(Point& p) {
     const pinocchio::SE3 liMi = m.jointPlacements[i] * jdata_[i].M();
     const pinocchio::JointIndex parent = m.parents[i];
     oMi_[i] = parent > 0 ? oMi_[parent] * liMi : liMi;
+  }
+  p.axis_o.resize((size_t)m.njoints);
+  p.axis_u.resize((size_t)m.njoints);
+  for (size_t j = 1; j < (size_t)m.njoints; ++j) {
+    p.axis_o[j] = oMi_[j].translation();
+    p.axis_u[j] = oMi_[j].rotation() * w_.joints[j].axis;
   }
   const size_t n = w_.moving.size();
   p.tf.resize(n);

@@ -17,7 +17,7 @@ with an infinite cost threshold: BITstar and PRM would otherwise use the whole t
 does; ``simplify`` is off (the returned path is the planner's).
 
 One trial = one (scene, planner configuration) with ``n`` runs of ``ompl.tools.Benchmark``, in a
-**fresh Python process** (``python -m ompl_exact.bench.planners_table``) seeded with
+**fresh Python process** (``python -m bench.planners_table``) seeded with
 ``ompl.util.RNG.setSeed`` (OMPL's seed can be set once per process only), so trials are isolated
 whatever the executor; a crash of a planner ends only its trial. After every run the returned path
 is re-checked by :func:`planners.audit` (a fresh exact checker without cache): *certified* (free
@@ -47,7 +47,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InvalidArgumentError, UnknownNameError
+from ompl_exact.errors import InvalidArgumentError, UnknownNameError
 from . import paper, report
 from .executors import Task, item_seed
 from .experiments import Context, Experiment, load_scene
@@ -168,7 +168,7 @@ def run_trial(task: Task) -> dict:
         inp, outp = Path(tmp) / "spec.json", Path(tmp) / "result.json"
         inp.write_text(json.dumps(spec))
         try:
-            proc = subprocess.run([sys.executable, "-m", "ompl_exact.bench.planners_table", str(inp), str(outp)],
+            proc = subprocess.run([sys.executable, "-m", "bench.planners_table", str(inp), str(outp)],
                                   env=env, capture_output=True, text=True, timeout=limit)
             code, err = proc.returncode, proc.stderr
         except subprocess.TimeoutExpired as exc:

@@ -1,12 +1,12 @@
 """Experiments ``colliding-segments`` (paper Table 2) and ``free-segments`` (Table 3), §4.1.
 
-Segments are drawn as in :func:`ompl_exact.bench.segments.random_segments` (``qa`` uniform within
+Segments are drawn as in :func:`bench.segments.random_segments` (``qa`` uniform within
 the joint limits and ≥ 1 cm from collision, ``qb = qa + u (q_rand − qa)``, ``u ~ U(0.05, 1)``,
 ``qb`` ≥ 1 cm from collision), one item at a time from the item's own seed, and kept when they
 belong to the set:
 
 * **colliding** (Table 2): the ground-truth judge — the exact checker with the 10 µm margin, its
-  witness verified with coal's exact distance, as in :func:`~ompl_exact.bench.segments.ground_truth`
+  witness verified with coal's exact distance, as in :func:`~bench.segments.ground_truth`
   — finds a collision;
 * **free at δ** (Table 3): the exact checker with clearance δ proves the segment free (δ = 1 mm and,
   on a second set, δ = 1 cm, as the paper does).
@@ -22,7 +22,7 @@ obstacles) is valid, then the whole configuration (robot–robot pairs too) is t
 fails, every robot is drawn again. Accepted samples are uniform on the valid set because the
 per-robot draws are uniform on the product of the per-robot valid sets, which contains it.
 
-Timing (reusing :mod:`ompl_exact.bench.segments`):
+Timing (reusing :mod:`bench.segments`):
 
 * Table 2 — the exact checker with δ = 0 (``time_exact``), the simple bisection checker with ε = 0
   (:class:`ompl_exact.discrete.DiscretePathChecker` with ``resolution=0``: static checks in
@@ -46,8 +46,8 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from ..distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
-from ..errors import InvalidArgumentError
+from ompl_exact.distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
+from ompl_exact.errors import InvalidArgumentError
 from . import paper, report
 from . import segments as seglib
 from .executors import Task, chunks, item_rng
@@ -122,7 +122,7 @@ class FreeSampler:
 def draw_segment(world, rng: np.random.Generator, sampler: FreeSampler | None) -> tuple[np.ndarray, np.ndarray]:
     """One segment with free endpoints (``random_segments``' distribution; see module docstring).
 
-    Without a sampler: :func:`~ompl_exact.bench.segments.random_segments` itself (joint limits)."""
+    Without a sampler: :func:`~bench.segments.random_segments` itself (joint limits)."""
     if sampler is None:
         s = seglib.random_segments(world, 1, rng, endpoint_clearance=ENDPOINT_CLEARANCE, scale=SCALE)
         return s.starts[0], s.ends[0]
@@ -137,7 +137,7 @@ class _Scene:
     """Per-process objects of one scene (stateless between segments)."""
 
     def __init__(self, name: str, break_distance: float, bounds: str):
-        from ..checker import SegmentChecker  # noqa: PLC0415
+        from ompl_exact.checker import SegmentChecker  # noqa: PLC0415
 
         self.scene = load_scene(name)
         self.world = self.scene.world
@@ -151,7 +151,7 @@ class _Scene:
         self.break_distance = break_distance
 
     def free_checker(self, clearance: float):
-        from ..checker import SegmentChecker  # noqa: PLC0415
+        from ompl_exact.checker import SegmentChecker  # noqa: PLC0415
 
         c = self.free_checkers.get(clearance)
         if c is None:
@@ -187,7 +187,7 @@ def witness_distance(world, q: np.ndarray, pair: tuple[str, str]) -> float:
 
 def colliding_segment(sc: _Scene, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, int, float]:
     """(qa, qb, candidates drawn, witness distance): the first drawn segment the ground-truth judge
-    finds colliding — :func:`~ompl_exact.bench.segments.ground_truth`'s rule (exact checker with the
+    finds colliding — :func:`~bench.segments.ground_truth`'s rule (exact checker with the
     10 µm margin; witness verified by coal's exact distance), with one judge for all candidates and
     the exact distance of the witness pair only (the whole world's costs 0.44 s on car-body)."""
     for attempt in range(1, MAX_ATTEMPTS + 1):
@@ -228,7 +228,7 @@ def _colliding_items(task: Task, sc: _Scene) -> tuple[list, list]:
 
 
 def _trial_colliding(task: Task) -> list[dict]:
-    from ..discrete import DiscretePathChecker  # noqa: PLC0415
+    from ompl_exact.discrete import DiscretePathChecker  # noqa: PLC0415
 
     p = task.params
     sc = _scene(task.scene, p)
@@ -361,8 +361,8 @@ class _SegmentsBase(Experiment):
         r = p.get("default_resolution")
         if not (isinstance(r, (int, float)) and 0 < r <= 1):
             raise InvalidArgumentError(f"default_resolution must be in (0, 1], got {r!r}")
-        if p.get("backend") not in ("auto", "python", "native"):
-            raise InvalidArgumentError(f"backend must be auto, python or native, got {p.get('backend')!r}")
+        if p.get("backend") not in ("auto", "python", "compiled"):
+            raise InvalidArgumentError(f"backend must be auto, python or compiled, got {p.get('backend')!r}")
         if not isinstance(p.get("python_reference"), bool):
             raise InvalidArgumentError(f"python_reference must be true or false, got {p.get('python_reference')!r}")
         if p.get("bounds") not in BOUNDS:

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ..errors import InvalidArgumentError
+from ompl_exact.errors import InvalidArgumentError
 from . import paper, report
 from .executors import Task, item_rng
 from .experiments import Experiment, load_scene, records
@@ -34,7 +34,7 @@ SMOOTH_STEPS = {"tori": 10_000, "lattice": 2_000, "lattice-9": 20_000}
 
 def run_trial(task: Task) -> list[dict]:
     import planners  # noqa: PLC0415
-    from ..path import PathChecker  # noqa: PLC0415
+    from ompl_exact.path import PathChecker  # noqa: PLC0415
 
     p = task.params
     scene = load_scene(task.scene)

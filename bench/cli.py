@@ -15,16 +15,16 @@ import argparse
 import importlib
 import sys
 
-from .errors import OmplExactError
+from ompl_exact.errors import OmplExactError
 
 __all__ = ["main", "COMMANDS"]
 
 #: name -> (module, one-line help)
 COMMANDS = {
-    "check": ("ompl_exact.check_cli", "exact checker vs OMPL's discrete validator on random segments"),
+    "check": ("bench.check", "exact checker vs OMPL's discrete validator on random segments"),
     "scenes": ("scenes.cli", "list, show or export the built-in scenes"),
-    "plan": ("planners.cli", "run one planning query on a scene"),
-    "bench": ("ompl_exact.bench.cli", "the paper's experiments (tables and plots)"),
+    "plan": ("bench.plan", "run one planning query on a scene"),
+    "bench": ("bench.run", "the paper's experiments (tables and plots)"),
 }
 
 

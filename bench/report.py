@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InvalidArgumentError
+from ompl_exact.errors import InvalidArgumentError
 
 __all__ = ["md_table", "fmt", "ratio", "mean_std", "write_json", "read_json", "write_csv", "figure",
            "save_png", "png_info", "environment", "check_output_dir", "SCHEMA", "emit", "script_main"]
@@ -237,7 +237,7 @@ def emit(text: str, out: Path | None) -> None:
 
 def script_main(main, prog: str) -> None:
     """Run a ``scripts/`` entry point: exit with its code; a typed error is one line and exit 2."""
-    from ..errors import OmplExactError  # noqa: PLC0415
+    from ompl_exact.errors import OmplExactError  # noqa: PLC0415
 
     try:
         sys.exit(main())

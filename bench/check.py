@@ -12,9 +12,9 @@ import sys
 
 import numpy as np
 
-from .bench import segments as seg
-from .distance import DEFAULT_BREAK_DISTANCE
-from .errors import InvalidArgumentError
+from . import segments as seg
+from ompl_exact.distance import DEFAULT_BREAK_DISTANCE
+from ompl_exact.errors import InvalidArgumentError
 
 __all__ = ["add_arguments", "run", "MAX_CLEARANCE"]
 
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace, out=None) -> int:
     print(f"disagreements: {len(missed)} segment(s) the discrete validator accepts but the exact checker "
           f"rejects, {len(stricter)} the other way round", file=out)
     if len(missed):
-        from .checker import SegmentChecker
+        from ompl_exact.checker import SegmentChecker
         chk = SegmentChecker(world, args.clearance, break_distance=args.break_distance)
         for i in missed[:10]:
             r = chk.check(segments.starts[i], segments.ends[i])

@@ -7,7 +7,7 @@ included, as in the paper); at each, every pair (moving robot body, static obsta
 * **coll** — pure collision check: ``coal.collide`` (through a ``coal.ComputeCollision`` functor)
   with the margin floor (:data:`~ompl_exact.distance.MIN_MARGIN`), ``break_distance = 0``, no
   warm start;
-* **new (break 0)** — our η (:class:`ompl_exact._kernel.PythonKernel`, the checker's route: mesh
+* **new (break 0)** — our η (:class:`ompl_exact.reference.ReferenceKernel`, the Python route: mesh
   pairs through ``pin.computeCollision``, primitive pairs through coal directly) with break
   distance 0: the paper's GREEDY-DIST with δ = 0, the same traversal as **coll**;
 * **new (break b)** — the same with the checker's default break distance
@@ -42,7 +42,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from ..distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN, make_request
+from ompl_exact.distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN, make_request
 from . import paper, report
 from .executors import item_rng
 from .experiments import Experiment, load_scene, records
@@ -71,7 +71,7 @@ class _Setup:
     """Per-process query objects of one scene (stateless between configurations)."""
 
     def __init__(self, scene, params: dict):
-        from .._kernel import PythonKernel  # noqa: PLC0415
+        from ompl_exact.reference import ReferenceKernel as PythonKernel  # noqa: PLC0415
 
         world = scene.world
         self.world = world
@@ -229,7 +229,7 @@ class GreedyDist(Experiment):
         return ["cage"]
 
     def check_params(self, p: dict) -> None:
-        from ..errors import InvalidArgumentError  # noqa: PLC0415
+        from ompl_exact.errors import InvalidArgumentError  # noqa: PLC0415
 
         for k in ("break_distance", "rel_err", "abs_err"):
             if not (isinstance(p[k], (int, float)) and math.isfinite(p[k]) and p[k] >= 0):

@@ -13,9 +13,9 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .errors import UnknownNameError
-from .geometry import mesh
-from .world import CollisionWorld
+from ompl_exact.errors import UnknownNameError
+from ompl_exact.geometry import mesh
+from ompl_exact.world import CollisionWorld
 
 __all__ = ["OBSTACLE_SETS", "demo_world"]
 

@@ -71,8 +71,8 @@ def planar_weights(m: int) -> np.ndarray:
     """λ weights of the end point of the m-link unit chain, from :func:`ompl_exact.motion.point_weights`."""
     w = _WEIGHTS.get(m)
     if w is None:
-        from ..linkage import linkage  # noqa: PLC0415
-        from ..motion import point_weights  # noqa: PLC0415
+        from ompl_exact.linkage import linkage  # noqa: PLC0415
+        from ompl_exact.motion import point_weights  # noqa: PLC0415
 
         model, _ = linkage(m, length=1.0, axes="z")
         w = _WEIGHTS[m] = point_weights(model, m, np.array([[1.0, 0.0, 0.0]]))
@@ -81,8 +81,8 @@ def planar_weights(m: int) -> np.ndarray:
 
 class _Robot:
     def __init__(self, name: str):
-        from ..motion import MotionBounds  # noqa: PLC0415
-        from ..world import CollisionWorld  # noqa: PLC0415
+        from ompl_exact.motion import MotionBounds  # noqa: PLC0415
+        from ompl_exact.world import CollisionWorld  # noqa: PLC0415
 
         self.world = CollisionWorld.from_robot(name)
         self.model = self.world.model

@@ -28,7 +28,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..errors import InvalidArgumentError, UnknownNameError
+from ompl_exact.errors import InvalidArgumentError, UnknownNameError
 from . import experiments as ex
 from . import report
 from .executors import DEFAULT_DASK_TIMEOUT, TrialError, make_executor
@@ -168,7 +168,7 @@ def _command(docs: list[dict]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Standalone entry point (same as ``ompl-exact bench``)."""
-    from ..cli import main as cli_main  # noqa: PLC0415
+    from .cli import main as cli_main  # noqa: PLC0415
 
     return cli_main(["bench", *(sys.argv[1:] if argv is None else argv)])
 

@@ -7,10 +7,9 @@ noisy shared machine:
    every collision witness is verified with coal's exact distance;
 2. the exact checker at the requested clearances (ms per segment, pair queries);
 3. OMPL's own ``DiscreteMotionValidator`` (``si.checkMotion``) at a ladder of resolutions, with
-   the fastest static checker a user would write in Python: one ``pin.computeCollisions`` call
-   in C++ per state, stopping at the first collision;
-4. the share of the exact checker's time spent inside Pinocchio and coal calls (a separate,
-   instrumented run).
+   the fastest static check we know: ompl-exact's compiled one (capsules, then coal; one C++ call
+   per state, stopping at the first collision) — or, with ``static="pinocchio"``, the one a user
+   would write in Python: one ``pin.computeCollisions`` call per state.
 
 A discrete setting *misses* a segment when the ground truth has a verified collision and the
 discrete validator accepts it. The "needed" resolution is the coarsest one of the ladder that
@@ -26,14 +25,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._kernel import PythonKernel
-from ..checker import SegmentChecker
-from ..distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
-from ..errors import InvalidArgumentError
-from ..validator import array_to_state, make_setup
+from ompl_exact.checker import SegmentChecker
+from ompl_exact.distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
+from ompl_exact.errors import InvalidArgumentError
+from ompl_exact.validator import array_to_state, make_setup
 
 __all__ = ["SegmentSet", "random_segments", "MAX_DRAWS_PER_SEGMENT", "ground_truth", "time_exact", "time_discrete",
-           "kernel_share", "SegmentBenchmark", "run", "format_report"]
+           "SegmentBenchmark", "run", "format_report", "STATIC_CHECKS"]
+
+#: Static checks the discrete validator can use (see the module docstring).
+STATIC_CHECKS = ("compiled", "pinocchio")
 
 
 @dataclass(frozen=True)
@@ -126,9 +127,16 @@ def time_exact(world, segments: SegmentSet, clearance: float, break_distance: fl
 
 
 def time_discrete(world, segments: SegmentSet, resolution: float, clearance: float = 0.0,
-                  progress: bool = True) -> dict:
+                  progress: bool = True, static: str = "compiled") -> dict:
     """Per-segment wall time [s] and verdicts of OMPL's DiscreteMotionValidator."""
+    if static not in STATIC_CHECKS:
+        raise InvalidArgumentError(f"static must be one of {', '.join(STATIC_CHECKS)}, got {static!r}")
     ss = make_setup(world, "discrete", resolution=resolution, clearance=clearance)
+    if static == "pinocchio":
+        from ompl_exact.world import StaticChecker
+
+        test, n = StaticChecker(world, clearance, backend="python"), world.nq
+        ss.setStateValidityChecker(lambda state: test(np.array(state[0:n], dtype=float)))
     si = ss.getSpaceInformation()
     si.setup()
     sa = [array_to_state(si, q) for q in segments.starts]
@@ -146,51 +154,6 @@ def time_discrete(world, segments: SegmentSet, resolution: float, clearance: flo
     return {"times": np.array(times), "free": np.array(free)}
 
 
-class _TimedKernel(PythonKernel):
-    """PythonKernel that accumulates the time spent inside Pinocchio and coal calls."""
-
-    def __init__(self, *args):
-        super().__init__(*args)
-        self.inside = 0.0
-        self._pin_collide = self._timed(self._pin_collide)
-        self._pin_collide_all = self._timed(self._pin_collide_all)
-        self._fk = self._timed(self._fk)
-        self._placements = self._timed(self._placements)
-        self._pair_data = [(via, a, b, None if f is None else self._timed(f), req, res, m, tol)
-                           for via, a, b, f, req, res, m, tol in self._pair_data]
-
-    def _timed(self, f: Callable) -> Callable:
-        def call(*args):
-            t = time.perf_counter()
-            try:
-                return f(*args)
-            finally:
-                self.inside += time.perf_counter() - t
-        return call
-
-    def _transform(self, point, body):
-        import coal
-        if self._fk_point is not point:
-            self._place(point)
-        t = time.perf_counter()
-        tf = coal.Transform3s(self.geometry_data.oMg[body])
-        self.inside += time.perf_counter() - t
-        point.tfs[body] = tf
-        return tf
-
-
-def kernel_share(world, segments: SegmentSet, clearance: float, break_distance: float) -> float:
-    """Fraction of the Python checker's wall time spent inside Pinocchio/coal calls."""
-    chk = SegmentChecker(world, clearance, break_distance=break_distance, backend="python")
-    eng = chk._engine
-    eng.kernel = _TimedKernel(world, np.array(eng.kernel.margins), break_distance)
-    t0 = time.perf_counter()
-    for qa, qb in zip(segments.starts, segments.ends):
-        chk.check(qa, qb)
-    total = time.perf_counter() - t0
-    return eng.kernel.inside / total if total > 0 else 0.0
-
-
 @dataclass
 class SegmentBenchmark:
     """All measurements of one run (times in seconds)."""
@@ -198,33 +161,28 @@ class SegmentBenchmark:
     world_label: str
     segments: SegmentSet
     colliding: np.ndarray
-    exact: dict[float, dict] = field(default_factory=dict)
-    discrete: dict[float, dict] = field(default_factory=dict)
-    kernel_share: dict[float, float] = field(default_factory=dict)
+    exact: dict[tuple[float, str], dict] = field(default_factory=dict)
+    discrete: dict[tuple[float, str], dict] = field(default_factory=dict)
     break_distance: float = 0.0
 
 
 def run(world, world_label: str, segments: SegmentSet, clearances: Sequence[float],
         resolutions: Sequence[float], break_distance: float, progress: bool = True,
-        backends: Sequence[str] = ("python", "native")) -> SegmentBenchmark:
-    """Measure everything on ``segments`` (see the module docstring).
-
-    Each backend of ``backends`` that is available is timed (the compiled one is skipped when it
-    does not build here).
-    """
-    from .. import native
-
+        backends: Sequence[str] = ("compiled", "python"), statics: Sequence[str] = STATIC_CHECKS) -> SegmentBenchmark:
+    """Measure everything on ``segments`` (see the module docstring), all in this one run."""
     bench = SegmentBenchmark(world_label, segments, ground_truth(world, segments, progress),
                              break_distance=break_distance)
     for c in clearances:
         for backend in backends:
-            if backend == "native" and not native.available():
-                continue
             bench.exact[(c, backend)] = time_exact(world, segments, c, break_distance, progress, backend)
-        bench.kernel_share[c] = kernel_share(world, segments, c, break_distance)
     for r in sorted(resolutions, reverse=True):
-        bench.discrete[r] = time_discrete(world, segments, r, 0.0, progress)
+        for static in statics:
+            bench.discrete[(r, static)] = time_discrete(world, segments, r, 0.0, progress, static)
     return bench
+
+
+def _stat(x: np.ndarray, f) -> float:
+    return float(f(x)) if len(x) else float("nan")
 
 
 def _ms(x: np.ndarray) -> str:
@@ -234,46 +192,52 @@ def _ms(x: np.ndarray) -> str:
 
 
 def format_report(b: SegmentBenchmark) -> str:
-    """Markdown report with medians, p95, misses and ratios."""
+    """Markdown report: medians and means, misses, and ratios measured in this one run."""
     col = b.colliding
     free = ~col
     lines = [f"# Segment benchmark: {b.world_label}", "",
              f"{len(b.segments)} segments ({b.segments.kind}); ground truth: {int(free.sum())} free, "
-             f"{int(col.sum())} colliding (witnesses verified by exact distance). "
-             f"Break distance {b.break_distance:g} m.", "",
-             "| checker | free ms (median / p95) | colliding ms (median / p95) | missed collisions | "
-             "pair queries / segment (median) |",
-             "|---|---|---|---|---|"]
-    for (c, backend), e in b.exact.items():
+             f"{int(col.sum())} colliding (every witness verified by coal's exact distance). "
+             f"Break distance {b.break_distance:g} m. Times per segment [ms].", "",
+             "| checker | free median | free mean | colliding median | colliding mean | missed collisions | "
+             "coal queries / free segment (median) |",
+             "|---|---|---|---|---|---|---|"]
+
+    def row(label, e, queries):
+        t = e["times"]
         wrong = int(np.sum(e["free"] & col))
-        lines.append(f"| exact δ={c:g} m ({backend}) | {_ms(e['times'][free])} | {_ms(e['times'][col])} | {wrong} | "
-                     f"{int(np.median(e['queries']))} |")
-    needed = None
-    for r, d in sorted(b.discrete.items(), reverse=True):
-        missed = int(np.sum(d["free"] & col))
-        if missed == 0 and needed is None:
-            needed = r
-        lines.append(f"| discrete ε={r:g} | {_ms(d['times'][free])} | {_ms(d['times'][col])} | {missed} | – |")
+        lines.append(f"| {label} | {_stat(1e3 * t[free], np.median):.3f} | {_stat(1e3 * t[free], np.mean):.3f} | "
+                     f"{_stat(1e3 * t[col], np.median):.3f} | {_stat(1e3 * t[col], np.mean):.3f} | {wrong} | {queries} |")
+
+    for (c, backend), e in b.exact.items():
+        row(f"exact δ={c:g} m ({backend})", e, int(np.median(e["queries"][free])) if free.any() else "–")
+    needed: dict[str, float] = {}
+    for (r, static), d in sorted(b.discrete.items(), key=lambda x: (x[0][1], -x[0][0])):
+        if int(np.sum(d["free"] & col)) == 0 and static not in needed:
+            needed[static] = r
+        row(f"discrete ε={r:g} ({static} static check)", d, "–")
     lines.append("")
-    for c, share in b.kernel_share.items():
-        lines.append(f"- exact δ={c:g}, Python backend: {100 * share:.0f}% of the time inside Pinocchio/coal "
-                     "calls (instrumented run), the rest is Python bookkeeping.")
-    if needed is None:
-        lines.append("- every discrete resolution on the ladder misses collisions: extend the ladder.")
-    else:
-        d = b.discrete[needed]
-        lines.append(f"- coarsest discrete resolution missing no collision on this set: ε = {needed:g}.")
+    for static in sorted({s for _, s in b.discrete}):
+        if static not in needed:
+            lines.append(f"- {static} static check: every discrete resolution on the ladder misses collisions.")
+            continue
+        r = needed[static]
+        d = b.discrete[(r, static)]
+        lines.append(f"- coarsest discrete resolution missing no collision on this set ({static} static check): "
+                     f"ε = {r:g}.")
         for (c, backend), e in b.exact.items():
             if free.any():
-                ratio = np.median(d["times"][free]) / np.median(e["times"][free])
-                lines.append(f"- free segments: exact δ={c:g} ({backend}) is {ratio:.2f}× faster than discrete "
-                             f"ε={needed:g} (ratio of medians).")
-    if 0.01 in b.discrete and col.any():
-        d = b.discrete[0.01]
-        for (c, backend), e in b.exact.items():
-            ratio = np.median(d["times"][col]) / np.median(e["times"][col])
-            lines.append(f"- colliding segments: exact δ={c:g} ({backend}) takes {1 / ratio:.2f}× the time of "
-                         "discrete ε=0.01 (OMPL default), ratio of medians.")
+                med = np.median(d["times"][free]) / np.median(e["times"][free])
+                mean = np.mean(d["times"][free]) / np.mean(e["times"][free])
+                lines.append(f"  - free segments: exact δ={c:g} ({backend}) is {med:.2f}× faster (medians), "
+                             f"{mean:.2f}× (means) than discrete ε={r:g}.")
+    for static in sorted({s for _, s in b.discrete}):
+        if (0.01, static) in b.discrete and col.any():
+            d = b.discrete[(0.01, static)]
+            for (c, backend), e in b.exact.items():
+                med = np.median(e["times"][col]) / np.median(d["times"][col])
+                lines.append(f"- colliding segments: exact δ={c:g} ({backend}) takes {med:.2f}× the median time of "
+                             f"discrete ε=0.01 (OMPL's default, {static} static check).")
     return "\n".join(lines)
 
 
@@ -281,8 +245,8 @@ def cage_world(robot: str = "ur5", wire_radius: float = 0.003, spacing: float = 
     """``robot`` at the origin inside a box cage of thin wires (one merged BVH), paper Fig. 6."""
     from scenes import meshes  # the procedural obstacle meshes live with the scenes
 
-    from ..geometry import mesh
-    from ..world import CollisionWorld
+    from ompl_exact.geometry import mesh
+    from ompl_exact.world import CollisionWorld
 
     world = CollisionWorld.from_robot(robot)
     cage = meshes.cage(wire_radius=wire_radius, spacing=spacing)

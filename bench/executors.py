@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InvalidArgumentError, OmplExactError
+from ompl_exact.errors import InvalidArgumentError, OmplExactError
 
 __all__ = [
     "Task",

@@ -1,0 +1,44 @@
+"""Each speed lever of the compiled core switched off in turn, on the same segments in one run:
+medians and means of free and colliding segments, and the ratio to the default (bench.levers)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from bench import levers
+from bench import segments as seglib
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--scene", default="ur5-cage",
+                   help="'ur5-cage' (UR5 in a 3 mm wire cage) or a built-in scene name (default ur5-cage)")
+    p.add_argument("--n", type=int, default=200, help="number of segments (default 200)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--repeats", type=int, default=3, help="runs per segment and variant; the minimum counts")
+    p.add_argument("--variants", nargs="+", default=list(levers.VARIANTS), choices=list(levers.VARIANTS))
+    p.add_argument("--out", type=Path, help="also write the Markdown report here")
+    args = p.parse_args(argv)
+    if args.n <= 0 or args.repeats <= 0:
+        p.error("--n and --repeats must be positive")
+    if args.scene == "ur5-cage":
+        world, label = seglib.cage_world("ur5", 0.003), "UR5 in a cage of 3 mm wires"
+    else:
+        import scenes
+
+        world, label = scenes.load(args.scene).world, f"scene {args.scene}"
+    segs = seglib.random_segments(world, args.n, np.random.default_rng(args.seed))
+    result = levers.measure(world, list(zip(segs.starts, segs.ends)), variants=args.variants, repeats=args.repeats)
+    report = levers.format_report(f"{label}, seed {args.seed}", result)
+    print(report)
+    if args.out:
+        args.out.write_text(report + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
