@@ -131,6 +131,7 @@ NB_MODULE(_core, m) {
       .def_rw("gjk_max_iterations", &oe::Config::gjk_max_iterations)
       .def_rw("use_capsules", &oe::Config::use_capsules)
       .def_rw("use_fronts", &oe::Config::use_fronts)
+      .def_rw("use_sweep", &oe::Config::use_sweep)
       .def_rw("segment_lambda", &oe::Config::segment_lambda);
 
   nb::class_<oe::Stats>(m, "Stats")

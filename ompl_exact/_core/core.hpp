@@ -125,6 +125,9 @@ struct World {
   std::vector<int> moving;          // indices of moving bodies (slot order)
   std::vector<Transform3s> static_tf;  // world placement of every body (meaningful if static)
   std::vector<Vec3s> static_cap;       // world capsule end points a, b of every body (if static)
+  // Broad phase (engine.cpp, "sweep"): pair index by body pair, static bodies' world boxes.
+  std::unordered_map<uint64_t, int> pair_of;
+  std::vector<Vec3s> box_lo, box_hi;   // per body: world AABB of its hull (static bodies only)
   std::vector<int32_t> w_dof;       // λ weights, CSR: velocity index ...
   std::vector<double> w_val;        // ... and weight [m per rad or m per m]
   int nq = 0;
@@ -192,6 +195,7 @@ struct Config {
   bool use_capsules = true;         // levers, measured in scripts/bench_levers.py
   bool segment_lambda = true;       // λ re-derived per sub-segment (local_lambda)
   bool use_fronts = true;           // start traversals of large static meshes at a BVH front
+  bool use_sweep = true;            // static tests of many pairs: sweep-and-prune on body boxes
 };
 
 struct Stats {
@@ -342,6 +346,9 @@ class Engine {
   PointPtr new_point(const double* q, Stats& st);
   void place(Point& p, Stats& st);
   int probe(Point& p, Stats& st);
+  // Pairs whose bodies' boxes (inflated by the largest margin) overlap at p, ascending; the
+  // others are farther apart than any margin (a separating axis of the boxes).
+  void candidates(Point& p, std::vector<int>& out);
   VertexPtr vertex(const double* q, Stats& st);
   SegmentPtr new_segment(const double* qa, const double* qb, const VertexPtr& va, const VertexPtr& vb,
                          Stats& st);
@@ -364,6 +371,10 @@ class Engine {
   Stats totals_;
   int64_t steps_since_poll_ = 0;
   std::vector<int> static_order_;             // static_free tries the last colliding pair first
+  std::vector<int> cand_;                     // scratch: candidate pairs of a static test
+  std::vector<std::pair<double, int>> sweep_; // scratch: boxes sorted along x
+  std::vector<Vec3s> lo_, hi_;                // scratch: body boxes at the point
+  double max_margin_ = 0.0;
 };
 
 // Set by the bindings: acquires the GIL and raises a pending KeyboardInterrupt (polled between

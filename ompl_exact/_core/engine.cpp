@@ -130,6 +130,7 @@ Engine::Engine(std::shared_ptr<const World> world, std::shared_ptr<const Config>
   dist_.gjk_iterations_ = (size_t)c_.gjk_max_iterations;
   static_order_.resize(w_.pairs.size());
   for (size_t k = 0; k < static_order_.size(); ++k) static_order_[k] = (int)k;
+  for (double m : c_.margin) max_margin_ = std::max(max_margin_, m);
 }
 
 std::string Engine::key(const double* q) const {
@@ -156,10 +157,59 @@ void Engine::poll_signals() {
   }
 }
 
+// Sweep: the bodies' world boxes at p (capsule ends ± radius for moving bodies, the hull's box
+// for static ones), each grown by half the largest margin, sorted along x; pairs of boxes that
+// overlap on all three axes are the candidates. Any other pair is separated along some axis by
+// more than the largest margin, so farther apart than its own margin: free at p. Worth it from a
+// few dozen pairs on (car-body: 1,125 pairs, lattice-9: 16,299).
+constexpr size_t kSweepMinPairs = 64;
+
+void Engine::candidates(Point& p, std::vector<int>& out) {
+  out.clear();
+  const size_t nb = w_.bodies.size();
+  lo_.resize(nb);
+  hi_.resize(nb);
+  const double pad = 0.5 * max_margin_ + kRoundingSlack;
+  for (size_t i = 0; i < nb; ++i) {
+    const Body& b = w_.bodies[i];
+    if (b.slot < 0) {
+      lo_[i] = w_.box_lo[i] - Vec3s::Constant(pad);
+      hi_[i] = w_.box_hi[i] + Vec3s::Constant(pad);
+    } else {
+      const Vec3s& a = p.cap[2 * (size_t)b.slot];
+      const Vec3s& c = p.cap[2 * (size_t)b.slot + 1];
+      const Vec3s r = Vec3s::Constant(b.capsule.radius + pad);
+      lo_[i] = a.cwiseMin(c) - r;
+      hi_[i] = a.cwiseMax(c) + r;
+    }
+  }
+  sweep_.resize(nb);
+  for (size_t i = 0; i < nb; ++i) sweep_[i] = {lo_[i][0], (int)i};
+  std::sort(sweep_.begin(), sweep_.end());
+  for (size_t x = 0; x < nb; ++x) {
+    const int i = sweep_[x].second;
+    for (size_t y = x + 1; y < nb && sweep_[y].first <= hi_[(size_t)i][0]; ++y) {
+      const int j = sweep_[y].second;
+      if (lo_[(size_t)j][1] > hi_[(size_t)i][1] || lo_[(size_t)i][1] > hi_[(size_t)j][1] ||
+          lo_[(size_t)j][2] > hi_[(size_t)i][2] || lo_[(size_t)i][2] > hi_[(size_t)j][2])
+        continue;
+      auto it = w_.pair_of.find(((uint64_t)std::min(i, j) << 32) | (uint64_t)std::max(i, j));
+      if (it != w_.pair_of.end()) out.push_back(it->second);
+    }
+  }
+  std::sort(out.begin(), out.end());
+}
+
 // First pair within its margin at p (the cheapest deciding query per pair), or -1.
 int Engine::probe(Point& p, Stats& st) {
   place(p, st);
   st.probes += 1;
+  if (c_.use_sweep && w_.pairs.size() >= kSweepMinPairs) {
+    candidates(p, cand_);
+    for (int k : cand_)  // ascending: the same witness as the plain loop
+      if (dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) return k;
+    return -1;
+  }
   for (size_t k = 0; k < w_.pairs.size(); ++k)  // fixed order: the same witness every time
     if (dist_.static_bound((int)k, p, c_.margin[k], st) < 0.0) return (int)k;
   return -1;
@@ -184,12 +234,21 @@ bool Engine::static_free(const double* q) {
   p.q.assign(q, q + w_.nq);
   place(p, st);
   bool free = true;
-  for (size_t i = 0; i < static_order_.size(); ++i) {
-    const int k = static_order_[i];
-    if (dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) {
-      if (i > 0) std::rotate(static_order_.begin(), static_order_.begin() + (long)i, static_order_.begin() + (long)i + 1);
-      free = false;
-      break;
+  if (c_.use_sweep && w_.pairs.size() >= kSweepMinPairs) {
+    candidates(p, cand_);
+    for (int k : cand_)
+      if (dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) {
+        free = false;
+        break;
+      }
+  } else {
+    for (size_t i = 0; i < static_order_.size(); ++i) {
+      const int k = static_order_[i];
+      if (dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) {
+        if (i > 0) std::rotate(static_order_.begin(), static_order_.begin() + (long)i, static_order_.begin() + (long)i + 1);
+        free = false;
+        break;
+      }
     }
   }
   totals_ += st;

@@ -1,6 +1,7 @@
 // The World: Pinocchio model, coal geometries, bodies, pairs — built once from the arrays the
 // Python face hands over (ompl_exact/_compiled.py), immutable afterwards.
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
@@ -17,6 +18,8 @@
 namespace oe {
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::invalid_argument bad(const std::string& what) { return std::invalid_argument(what); }
 
@@ -255,6 +258,21 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
       throw bad("bad collision pair");
     w->pairs[k].a = a;
     w->pairs[k].b = b;
+    w->pair_of[((uint64_t)std::min(a, b) << 32) | (uint64_t)std::max(a, b)] = (int)k;
+  }
+  w->box_lo.assign(bodies.size(), Vec3s::Zero());
+  w->box_hi.assign(bodies.size(), Vec3s::Zero());
+  for (size_t i = 0; i < bodies.size(); ++i) {  // static bodies' world boxes (the hull's, rounded out)
+    const Body& b = w->bodies[i];
+    if (b.slot >= 0) continue;
+    Vec3s lo = Vec3s::Constant(kInf), hi = Vec3s::Constant(-kInf);
+    for (const Vec3s& x : b.hull) {
+      const Vec3s y = b.placement.transform(x);
+      lo = lo.cwiseMin(y);
+      hi = hi.cwiseMax(y);
+    }
+    w->box_lo[i] = lo - Vec3s::Constant(b.hull_radius + kRoundingSlack);
+    w->box_hi[i] = hi + Vec3s::Constant(b.hull_radius + kRoundingSlack);
   }
   compute_lambda_weights(*w);
   return w;
