@@ -152,7 +152,8 @@ class CompiledEngine:
         world: the world; settings: its :class:`~ompl_exact.settings.PairSettings`;
         config: the :class:`~ompl_exact.settings.CheckerConfig`; cache_size: segment states kept.
         options: core settings beyond the public ones, for tests and lever measurements
-            (``use_capsules``, ``use_fronts``, ``segment_lambda``, ``gjk_max_iterations``; see core.hpp).
+            (``use_capsules``, ``use_fronts``, ``segment_lambda``, ``use_sweep``, ``record``,
+            ``gjk_max_iterations``; see core.hpp).
     """
 
     def __init__(self, world, settings, config, cache_size: int = 0, options: dict | None = None):
@@ -170,6 +171,10 @@ class CompiledEngine:
         self._engine = _core.Engine(self._world, self._config)
         self._nq = world.nq
         self.cache_size = cache_size
+        self.record = bool(self._config.record)
+        #: With the ``record`` option: after a free ``check_path``, per segment (path orientation)
+        #: an array (n, 8) of covered entries ``pair, ta, tb, λ, ref_t, ref_len, η_a, η_b``.
+        self.last_covers: list[np.ndarray] | None = None
 
     def _segment_result(self, o):
         from .results import SegmentResult
@@ -218,6 +223,8 @@ class CompiledEngine:
         st = _stats(o.stats)
         status = tuple(None if s < 0 else bool(s) for s in o.status)
         if o.free:
+            if self.record:
+                self.last_covers = [np.array(c, dtype=float).reshape(-1, 8) for c in o.covers]
             return PathResult(True, segment_status=status, stats=st, reused=int(o.reused),
                               clearance_bound=float(o.clearance) if status else None)
         w = o.witness

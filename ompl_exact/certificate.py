@@ -22,7 +22,12 @@ lower bound on the pair's distance anywhere on it: ``(η_a + η_b − λ) / 2``.
 
 from __future__ import annotations
 
-__all__ = ["non_covered_length", "is_covered", "clearance_lower_bound"]
+__all__ = ["non_covered_length", "is_covered", "clearance_lower_bound", "COVER_SLACK"]
+
+#: (★) is taken to hold only with this much to spare [m], in both backends: a certificate then
+#: still verifies when its bounds are re-evaluated by other code, whose sums round differently
+#: (~1e-15 m for λ up to 10 m). The compiled core states the same value (kCoverSlack).
+COVER_SLACK = 1e-12
 
 
 def non_covered_length(lam: float, eta_a: float, eta_b: float, strict_clearance: float = 0.0) -> float:
@@ -31,8 +36,9 @@ def non_covered_length(lam: float, eta_a: float, eta_b: float, strict_clearance:
 
 
 def is_covered(lam: float, eta_a: float, eta_b: float, strict_clearance: float = 0.0) -> bool:
-    """True when (★) holds: the pair is proven free (or > s apart) on the sub-segment."""
-    return lam < eta_a + eta_b - 2.0 * strict_clearance
+    """True when (★) holds with :data:`COVER_SLACK` to spare: the pair is proven free (or > s
+    apart) on the sub-segment."""
+    return lam < eta_a + eta_b - 2.0 * strict_clearance - COVER_SLACK
 
 
 def clearance_lower_bound(lam: float, eta_a: float, eta_b: float) -> float:

@@ -39,7 +39,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .certificate import clearance_lower_bound, non_covered_length
+from .certificate import COVER_SLACK, clearance_lower_bound, non_covered_length
 from .distance import ROUNDING_SLACK, UNBOUNDED, eta_from_bound, make_request
 from .errors import CertificationError
 from .geometry import is_mesh
@@ -190,10 +190,14 @@ class _Segment:
     """One segment's queue. Entries ``(-deficit, pair, ta, tb, η_a, η_b, point_a, point_b,
     depth)``; ``(pair, ta)`` is unique, so comparisons never reach the points (deterministic)."""
 
-    __slots__ = ("qa", "dq", "lam", "heap", "points", "status", "witness", "clearance", "max_depth", "busy")
+    __slots__ = ("qa", "dq", "lam", "heap", "points", "status", "witness", "clearance", "max_depth", "busy",
+                 "covers")
 
-    def __init__(self, qa, qb, lam):
+    def __init__(self, qa, qb, lam, record: bool = False):
         self.qa, self.dq, self.lam = qa, qb - qa, lam
+        #: With ``record``: the covered entries ``(pair, ta, tb, λ, ref_t, ref_len, η_a, η_b)``
+        #: (global λ: ref_t = −1, ref_len = 1), the material of a certificate.
+        self.covers: list | None = [] if record else None
         self.heap: list = []
         self.points: dict[float, Point] = {}
         self.status: bool | None = None  # True free, False collision, None undecided
@@ -207,8 +211,10 @@ class _Segment:
         heap, clearance = [], math.inf
         for k, (ea, eb) in enumerate(zip(etas_a, etas_b)):
             nc = non_covered_length(self.lam[k], ea, eb, 0.5 * strict2[k])
-            if nc < 0.0:
+            if nc < -COVER_SLACK:
                 clearance = min(clearance, clearance_lower_bound(self.lam[k], ea, eb))
+                if self.covers is not None:
+                    self.covers.append((k, 0.0, 1.0, self.lam[k], -1.0, 1.0, ea, eb))
             else:
                 heap.append((-nc, k, 0.0, 1.0, ea, eb, pa, pb, 0))
         heapq.heapify(heap)
@@ -240,8 +246,10 @@ class _Segment:
         else:
             for lo, hi, e0, e1, p0, p1 in ((ta, tm, ea, em, pa, pm), (tm, tb, em, eb, pm, pb)):
                 nc = non_covered_length(half, e0, e1, s)
-                if nc < 0.0:
+                if nc < -COVER_SLACK:
                     self.clearance = min(self.clearance, clearance_lower_bound(half, e0, e1))
+                    if self.covers is not None:
+                        self.covers.append((k, lo, hi, half, -1.0, 1.0, e0, e1))
                 else:
                     heapq.heappush(self.heap, (-nc, k, lo, hi, e0, e1, p0, p1, depth + 1))
             if not self.heap:
@@ -267,8 +275,13 @@ class ReferenceEngine:
         cache_size: segment states kept between calls (vertices: twice as many; 0 = none).
     """
 
-    def __init__(self, world, settings: PairSettings, break_distance: float, cache_size: int = 0):
+    def __init__(self, world, settings: PairSettings, break_distance: float, cache_size: int = 0,
+                 record: bool = False):
         self.settings = settings
+        #: With ``record``: after a free ``check_path``, per segment (path orientation) an array
+        #: (n, 8) of covered entries ``pair, ta, tb, λ, ref_t, ref_len, η_a, η_b`` (certificates).
+        self.record = bool(record)
+        self.last_covers: list[np.ndarray] | None = None
         self.kernel = ReferenceKernel(world, settings.margins, break_distance)
         self.bounds = MotionBounds.from_world(world)
         self.cache_size = int(cache_size)
@@ -335,7 +348,7 @@ class ReferenceEngine:
                         t_path = 1.0 - t if flip else t
                         return PathResult(False, i, t_path, v.point.q.copy(), names[v.hit], self.kernel.margins[v.hit],
                                           tuple(status), self._stats(start, 0), reused)
-                seg = _Segment(a, b, self.bounds.pair_bounds(a, b).tolist())
+                seg = _Segment(a, b, self.bounds.pair_bounds(a, b).tolist(), self.record)
                 seg.start(va.point, vb.point, va.etas, vb.etas, self.settings.strict2)
                 self._store(key, seg)
                 segs[i] = seg
@@ -351,8 +364,21 @@ class ReferenceEngine:
             if st is None:
                 heapq.heappush(heap, (-segs[i].top(), i))
         depth = max(s.max_depth for s in segs)
+        if self.record:
+            self.last_covers = [self._oriented(segs[i].covers, keys[i][1]) for i in range(n_seg)]
         return PathResult(True, segment_status=(True,) * n_seg, stats=self._stats(start, depth), reused=reused,
                           clearance_bound=min(s.clearance for s in segs))
+
+    @staticmethod
+    def _oriented(covers, flip: bool) -> np.ndarray:
+        """A segment's covered entries in path orientation (states are stored canonically)."""
+        c = np.array(covers if covers is not None else [], dtype=float).reshape(-1, 8)
+        if flip and len(c):
+            c = c.copy()
+            c[:, 1], c[:, 2] = 1.0 - c[:, 2], 1.0 - c[:, 1]
+            c[:, 4] = np.where(c[:, 4] < 0.0, c[:, 4], 1.0 - c[:, 4])
+            c[:, 6], c[:, 7] = c[:, 7].copy(), c[:, 6].copy()
+        return c
 
     def last_free(self, a: np.ndarray, b: np.ndarray, tol: float) -> LastFreeResult:
         k_, names, strict2 = self.kernel, self.settings.names, self.settings.strict2
@@ -374,7 +400,7 @@ class ReferenceEngine:
             if eb[k] is None:
                 t_hit, witness = 1.0, witness or (1.0, b, k)
                 heap.append((0.0, -math.inf, k, 1.0, ea[k], None, 0))
-            elif non_covered_length(lam[k], ea[k], eb[k], 0.5 * strict2[k]) >= 0.0:
+            elif non_covered_length(lam[k], ea[k], eb[k], 0.5 * strict2[k]) >= -COVER_SLACK:
                 heap.append((0.0, -non_covered_length(lam[k], ea[k], eb[k], 0.5 * strict2[k]), k, 1.0, ea[k], eb[k], 0))
         heapq.heapify(heap)
         depth_max, t_free = 0, None
@@ -403,11 +429,11 @@ class ReferenceEngine:
                 heapq.heappush(heap, (ta, -math.inf, k, tm, e_a, None, depth + 1))
                 continue
             nc = non_covered_length(half, e_a, em, s)
-            if nc >= 0.0:
+            if nc >= -COVER_SLACK:
                 heapq.heappush(heap, (ta, -nc, k, tm, e_a, em, depth + 1))
             if tm < t_hit:
                 nc = math.inf if e_b is None else non_covered_length(half, em, e_b, s)
-                if nc >= 0.0:
+                if nc >= -COVER_SLACK:
                     heapq.heappush(heap, (tm, -nc, k, tb, em, e_b, depth + 1))
         if t_free is None:
             # The entry ending at a witness is never covered, so with a witness the loop ends at

@@ -3,6 +3,7 @@
 // released around every check, KeyboardInterrupt polled between steps, CertificationFailure.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
+#include <nanobind/stl/array.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/shared_ptr.h>
 #include <nanobind/stl/string.h>
@@ -101,6 +102,7 @@ NB_MODULE(_core, m) {
   m.attr("MIN_MARGIN") = oe::kMinMargin;
   m.attr("ROUNDING_SLACK") = oe::kRoundingSlack;
   m.attr("MAX_DEPTH") = oe::kMaxDepth;
+  m.attr("COVER_SLACK") = oe::kCoverSlack;
 
   nb::class_<oe::World>(m, "World")
       .def_prop_ro("nq", [](const oe::World& w) { return w.nq; })
@@ -132,6 +134,7 @@ NB_MODULE(_core, m) {
       .def_rw("use_capsules", &oe::Config::use_capsules)
       .def_rw("use_fronts", &oe::Config::use_fronts)
       .def_rw("use_sweep", &oe::Config::use_sweep)
+      .def_rw("record", &oe::Config::record)
       .def_rw("segment_lambda", &oe::Config::segment_lambda);
 
   nb::class_<oe::Stats>(m, "Stats")
@@ -165,6 +168,16 @@ NB_MODULE(_core, m) {
       .def_ro("witness", &oe::PathOutcome::witness)
       .def_ro("status", &oe::PathOutcome::status)
       .def_ro("reused", &oe::PathOutcome::reused)
+      .def_prop_ro("covers", [](const oe::PathOutcome& o) {
+        // per segment: (n, 8) float64: pair, ta, tb, lam, ref_t, ref_len, eta_a, eta_b
+        std::vector<std::vector<std::array<double, 8>>> out;
+        for (const auto& seg : o.covers) {
+          std::vector<std::array<double, 8>> rows;
+          for (const oe::Cover& c : seg) rows.push_back({(double)c.k, c.ta, c.tb, c.lam, c.ref_t, c.ref_len, c.eta_a, c.eta_b});
+          out.push_back(std::move(rows));
+        }
+        return out;
+      })
       .def_ro("stats", &oe::PathOutcome::stats);
 
   nb::class_<oe::Engine>(m, "Engine")

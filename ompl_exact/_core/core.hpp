@@ -61,6 +61,10 @@ constexpr int kMaxDepth = 60;
 // the bisection double its queue at every level.
 constexpr int kMaxUnboundedPerCheck = 64;
 
+// (★) is taken to hold only with this much to spare [m]: a certificate then verifies under any
+// other correct evaluation of the same bounds (the verifier's sums round differently, ~1e-15 m).
+constexpr double kCoverSlack = 1e-12;
+
 // Raised when no bound can be had (coal failing again and again, a bisection past kMaxDepth):
 // Python's CertificationError. Never a verdict.
 struct CertificationFailure : std::runtime_error {
@@ -196,6 +200,7 @@ struct Config {
   bool segment_lambda = true;       // λ re-derived per sub-segment (local_lambda)
   bool use_fronts = true;           // start traversals of large static meshes at a BVH front
   bool use_sweep = true;            // static tests of many pairs: sweep-and-prune on body boxes
+  bool record = false;              // keep every covered entry (certificates, ompl_exact.certify)
 };
 
 struct Stats {
@@ -296,12 +301,22 @@ struct LastFreeOutcome {
   Stats stats;
 };
 
+// One covered entry: (★) held for pair k on [ta, tb] with these numbers. λ = L·(tb − ta)/ref_len
+// where L is the local bound (motion.cpp, local_lambda) at configuration ref_t for a sub-segment
+// of length ref_len (every t of [ta, tb] within ref_len of ref_t), or the global bound when
+// ref_t < 0 (then ref_len = 1: λ = W·|Δq|·(tb − ta)).
+struct Cover {
+  int k;
+  double ta, tb, lam, ref_t, ref_len, eta_a, eta_b;
+};
+
 struct PathOutcome {
   bool free = false;
   double clearance = 0.0;           // when free: lower bound on every pair's distance [m]
   int segment = -1;                 // colliding segment (-1: a single configuration)
   Witness witness;
   std::vector<int8_t> status;       // per segment: 1 free, 0 colliding, -1 undecided
+  std::vector<std::vector<Cover>> covers;  // Config::record, free paths: per segment (path orientation)
   int reused = 0;
   Stats stats;
 };

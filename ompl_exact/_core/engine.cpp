@@ -89,6 +89,7 @@ struct Entry {
   int k;
   double ta, tb, ea, eb;
   double lam;      // λ of the pair on [ta, tb] [m]
+  double ref_t, ref_len;  // how λ was derived (Cover)
   int pa, pb;      // point indices in the segment
   int depth;
 };
@@ -117,7 +118,18 @@ struct Segment {
   double clearance = kInf;
   int max_depth = 0;
   bool busy = false;
+  std::vector<Cover> covers;             // Config::record: the covered entries (canonical orientation)
 };
+
+namespace {
+
+// The smallest of a few λ bounds, with its derivation (Cover).
+struct Lam {
+  double lam, ref_t, ref_len;
+};
+inline Lam least(const Lam& a, const Lam& b) { return b.lam < a.lam ? b : a; }
+
+}  // namespace
 
 // ---------------------------------------------------------------------- engine
 Engine::Engine(std::shared_ptr<const World> world, std::shared_ptr<const Config> config)
@@ -311,17 +323,20 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
   std::vector<Entry> heap;
   double clearance = kInf;
   for (size_t k = 0; k < np; ++k) {
-    double lam = w_.pair_lambda((int)k, dq_abs.data());
-    s->lam[k] = lam;
-    if (c_.segment_lambda && lam > 0.0)  // both ends are points of the segment
-      lam = std::min({lam, local_lambda(w_, (int)k, *va->point, 1.0, dq_abs.data()),
-                      local_lambda(w_, (int)k, *vb->point, 1.0, dq_abs.data())});
+    Lam L{w_.pair_lambda((int)k, dq_abs.data()), -1.0, 1.0};
+    s->lam[k] = L.lam;
+    if (c_.segment_lambda && L.lam > 0.0) {  // both ends are points of the segment
+      L = least(L, Lam{local_lambda(w_, (int)k, *va->point, 1.0, dq_abs.data()), 0.0, 1.0});
+      L = least(L, Lam{local_lambda(w_, (int)k, *vb->point, 1.0, dq_abs.data()), 1.0, 1.0});
+    }
+    const double lam = L.lam;
     const double s2 = c_.strict2[k];
     // Capsules at both ends may settle the pair (and prove both ends beyond the margin).
     const double ca = dist_.capsule_bound((int)k, *va->point), cb = dist_.capsule_bound((int)k, *vb->point);
-    if (ca > c_.margin[k] && cb > c_.margin[k] && deficit(lam, ca, cb, s2) < 0.0) {
+    if (ca > c_.margin[k] && cb > c_.margin[k] && deficit(lam, ca, cb, s2) < -kCoverSlack) {
       st.capsule_bounds += 2;
       clearance = std::min(clearance, oe::clearance_bound(lam, ca, cb));
+      if (c_.record) s->covers.push_back(Cover{(int)k, 0.0, 1.0, lam, L.ref_t, L.ref_len, ca, cb});
       continue;
     }
     bool within = false;
@@ -342,10 +357,11 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
     ea = std::max(ea, ca);  // both are lower bounds: the larger one is
     eb = std::max(eb, cb);
     const double nc = deficit(lam, ea, eb, s2);
-    if (nc < 0.0) {
+    if (nc < -kCoverSlack) {
       clearance = std::min(clearance, oe::clearance_bound(lam, ea, eb));
+      if (c_.record) s->covers.push_back(Cover{(int)k, 0.0, 1.0, lam, L.ref_t, L.ref_len, ea, eb});
     } else {
-      heap.push_back(Entry{-nc, (int)k, 0.0, 1.0, ea, eb, lam, 0, 1, 0});
+      heap.push_back(Entry{-nc, (int)k, 0.0, 1.0, ea, eb, lam, L.ref_t, L.ref_len, 0, 1, 0});
     }
   }
   std::make_heap(heap.begin(), heap.end(), EntryAfter());
@@ -380,12 +396,13 @@ int Engine::step(Segment& s, Stats& st) {
   // λ of the two halves: half the entry's, or re-derived from the midpoint and each half's other
   // end, whichever is smaller (all bounds; motion.cpp, local_lambda).
   const double half_len = 0.5 * (e.tb - e.ta);
-  double lam_l = 0.5 * e.lam, lam_r = lam_l;
-  if (c_.segment_lambda && lam_l > 0.0) {
-    const double at_m = local_lambda(w_, e.k, pm, half_len, s.dq_abs.data());
-    lam_l = std::min({lam_l, at_m, local_lambda(w_, e.k, *s.points[(size_t)e.pa], half_len, s.dq_abs.data())});
-    lam_r = std::min({lam_r, at_m, local_lambda(w_, e.k, *s.points[(size_t)e.pb], half_len, s.dq_abs.data())});
+  Lam Ll{0.5 * e.lam, e.ref_t, e.ref_len}, Lr = Ll;  // half the parent's: the same derivation
+  if (c_.segment_lambda && Ll.lam > 0.0) {
+    const Lam at_m{local_lambda(w_, e.k, pm, half_len, s.dq_abs.data()), tm, half_len};
+    Ll = least(least(Ll, at_m), Lam{local_lambda(w_, e.k, *s.points[(size_t)e.pa], half_len, s.dq_abs.data()), e.ta, half_len});
+    Lr = least(least(Lr, at_m), Lam{local_lambda(w_, e.k, *s.points[(size_t)e.pb], half_len, s.dq_abs.data()), e.tb, half_len});
   }
+  const double lam_l = Ll.lam, lam_r = Lr.lam;
   const double s2 = c_.strict2[K];
   const double need = std::max(eta_needed(lam_l, e.ea, s2), eta_needed(lam_r, e.eb, s2));
   const double em = dist_.eta(e.k, pm, c_.margin[K], need, c_.break_distance, st);
@@ -402,17 +419,19 @@ int Engine::step(Segment& s, Stats& st) {
     return 0;
   }
   double nc = deficit(lam_l, e.ea, em, s2);
-  if (nc < 0.0) {
+  if (nc < -kCoverSlack) {
     s.clearance = std::min(s.clearance, oe::clearance_bound(lam_l, e.ea, em));
+    if (c_.record) s.covers.push_back(Cover{e.k, e.ta, tm, lam_l, Ll.ref_t, Ll.ref_len, e.ea, em});
   } else {
-    s.heap.push_back(Entry{-nc, e.k, e.ta, tm, e.ea, em, lam_l, e.pa, im, depth});
+    s.heap.push_back(Entry{-nc, e.k, e.ta, tm, e.ea, em, lam_l, Ll.ref_t, Ll.ref_len, e.pa, im, depth});
     std::push_heap(s.heap.begin(), s.heap.end(), EntryAfter());
   }
   nc = deficit(lam_r, em, e.eb, s2);
-  if (nc < 0.0) {
+  if (nc < -kCoverSlack) {
     s.clearance = std::min(s.clearance, oe::clearance_bound(lam_r, em, e.eb));
+    if (c_.record) s.covers.push_back(Cover{e.k, tm, e.tb, lam_r, Lr.ref_t, Lr.ref_len, em, e.eb});
   } else {
-    s.heap.push_back(Entry{-nc, e.k, tm, e.tb, em, e.eb, lam_r, im, e.pb, depth});
+    s.heap.push_back(Entry{-nc, e.k, tm, e.tb, em, e.eb, lam_r, Lr.ref_t, Lr.ref_len, im, e.pb, depth});
     std::push_heap(s.heap.begin(), s.heap.end(), EntryAfter());
   }
   if (s.heap.empty()) s.status = 1;
@@ -600,6 +619,17 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
     status[(size_t)i] = 1;
     clearance = std::min(clearance, segs[(size_t)i]->clearance);
   }
+  if (c_.record) {  // the certificate, segment by segment in path orientation
+    out.covers.resize((size_t)n_seg);
+    for (int i = 0; i < n_seg; ++i) {
+      for (Cover c : segs[(size_t)i]->covers) {
+        if (flipped[(size_t)i]) {
+          c = Cover{c.k, 1.0 - c.tb, 1.0 - c.ta, c.lam, c.ref_t < 0.0 ? c.ref_t : 1.0 - c.ref_t, c.ref_len, c.eta_b, c.eta_a};
+        }
+        out.covers[(size_t)i].push_back(c);
+      }
+    }
+  }
   out.free = true;
   out.clearance = clearance;
   out.status = status;
@@ -675,7 +705,7 @@ LastFreeOutcome Engine::last_free(const double* qa, const double* qb, double tol
       continue;
     }
     const double nc = deficit(lam[k], ea[k], eb[k], c_.strict2[k]);
-    if (nc >= 0.0) heap.push_back(LF{0.0, -nc, (int)k, 1.0, ea[k], eb[k], 0, 1, 0});
+    if (nc >= -kCoverSlack) heap.push_back(LF{0.0, -nc, (int)k, 1.0, ea[k], eb[k], 0, 1, 0});
   }
   std::make_heap(heap.begin(), heap.end(), after);
   double t_free = 1.0;
@@ -727,13 +757,13 @@ LastFreeOutcome Engine::last_free(const double* qa, const double* qb, double tol
     }
     double nc = e.eb < 0.0 ? kInf : 0.0;
     const double left = deficit(half, e.ea, em, c_.strict2[K]);
-    if (left >= 0.0) {
+    if (left >= -kCoverSlack) {
       heap.push_back(LF{e.ta, -left, e.k, tm, e.ea, em, e.pa, im, depth});
       std::push_heap(heap.begin(), heap.end(), after);
     }
     if (tm < t_hit) {
       nc = e.eb < 0.0 ? kInf : deficit(half, em, e.eb, c_.strict2[K]);
-      if (nc >= 0.0) {
+      if (nc >= -kCoverSlack) {
         heap.push_back(LF{tm, -nc, e.k, e.tb, em, e.eb, im, e.pb, depth});
         std::push_heap(heap.begin(), heap.end(), after);
       }
