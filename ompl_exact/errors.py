@@ -23,7 +23,6 @@ __all__ = [
     "WorldChangedError",
     "ConcurrentUseError",
     "CertificationError",
-    "SceneFileError",
 ]
 
 
@@ -107,5 +106,15 @@ class CertificationError(OmplExactError, RuntimeError):
     """
 
 
-class SceneFileError(OmplExactError, ValueError):
-    """A scene file is malformed; the message names the file, the key and what was expected."""
+class PathTooShortError(EmptyPathError):
+    """A path to certify has one configuration: it needs at least two (one segment)."""
+
+
+class CertificateFormatError(OmplExactError, ValueError):
+    """A certificate's text is not one (not JSON, truncated, wrong schema, a field missing or
+    malformed); the message names the field. Its *contents* are judged by ``verify``."""
+
+
+class PathFileError(OmplExactError, ValueError):
+    """A path file (plan JSON, CSV, OMPL ``printAsMatrix`` text) cannot be read; the message names
+    the file, the line or key, and the formats accepted."""

@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from ._exclusive import ExclusiveUse, exclusive
-from .checker import make_engine
+from .checker import make_engine, resolve_threads
 from .distance import DEFAULT_BREAK_DISTANCE
 from .errors import EmptyPathError, InvalidArgumentError, WorldChangedError
 from .reference import ReferenceEngine
@@ -39,6 +39,8 @@ class PathChecker:
             segments of the path, longest first.
         cache_size: number of segments whose state is kept (>= 0; 0 disables caching).
         backend: ``"auto"``, ``"compiled"`` or ``"python"`` (see :data:`ompl_exact.checker.BACKENDS`).
+        record: keep the entries (★) covered, for certificates: after a free :meth:`check`,
+            :attr:`last_covers` (used by :func:`ompl_exact.certify`).
 
     Threads: one call at a time; a concurrent call from another thread raises
     :class:`~ompl_exact.errors.ConcurrentUseError` (use one checker per thread).
@@ -47,7 +49,7 @@ class PathChecker:
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
                  break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH, probe_resolution: float = 0.01,
-                 cache_size: int = 1024, backend: str = "auto"):
+                 cache_size: int = 1024, backend: str = "auto", record: bool = False):
         if not isinstance(cache_size, int) or isinstance(cache_size, bool) or cache_size < 0:
             raise InvalidArgumentError(f"cache_size must be an integer >= 0, got {cache_size!r}")
         self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth,
@@ -57,7 +59,19 @@ class PathChecker:
         self._revision = world.revision
         self._settings = pair_settings(world, self.config)
         self._engine = make_engine(world, self._settings, self.config, backend, cache_size)
+        if record:  # the same backend, recording
+            if isinstance(self._engine, ReferenceEngine):
+                self._engine = ReferenceEngine(world, self._settings, self.config.break_distance, cache_size, record=True)
+            else:
+                self._engine = type(self._engine)(world, self._settings, self.config, cache_size, {"record": True})
         self._exclusive = ExclusiveUse("PathChecker")
+
+    @property
+    def last_covers(self):
+        """With ``record``: after a free :meth:`check`, per segment (path orientation) an array
+        (n, 8) of the covered entries ``pair, t_a, t_b, λ [m], ref_t, ref_len, η_a [m], η_b [m]``
+        (``ref_t < 0``: global λ; else local λ about ``q(ref_t)``, valid within ``ref_len``)."""
+        return self._engine.last_covers
 
     @property
     def backend(self) -> str:
@@ -100,3 +114,28 @@ class PathChecker:
             raise EmptyPathError("a path needs at least one configuration, got none")
         qs = [self.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
         return self._engine.check_path(qs)
+
+    @exclusive
+    def check_many(self, paths: Sequence[Sequence[object]], threads: int | None = None) -> list[PathResult]:
+        """Check a batch of paths; the results in the same order.
+
+        Args:
+            paths: sequences of configurations (each at least one).
+            threads: worker threads (compiled backend: each with its own engine and segment cache,
+                the world shared, the GIL released; default: the CPUs available). This checker's
+                own cache is neither used nor fed. The Python backend checks the batch in this
+                thread, through this checker's cache.
+        """
+        if self.world.revision != self._revision:
+            raise WorldChangedError("the CollisionWorld changed after this checker was built; build a new checker")
+        threads = resolve_threads(threads)
+        batch = []
+        for j, path in enumerate(paths):
+            if path is None or len(path) == 0:
+                raise EmptyPathError(f"paths[{j}] needs at least one configuration, got none")
+            batch.append([self.world.validate(q, f"paths[{j}][{i}]") for i, q in enumerate(path)])
+        if not batch:
+            return []
+        if isinstance(self._engine, ReferenceEngine):
+            return [self._engine.check_path(qs) for qs in batch]
+        return self._engine.check_paths(batch, threads)

@@ -1,0 +1,419 @@
+r"""Replay a path certificate without search: the small, separate verifier.
+
+A certificate (:class:`ompl_exact.certify.PathCertificate`) lists for segments ``[q_i, q_{i+1}]``
+of a path and every collision pair ``k`` of a world entries ``(k, t_a, t_b, λ, ref_t, ref_len, η_a,
+η_b)``. :func:`verify` checks them from the world model alone (its Pinocchio model, collision
+geometry model and pair list) with code of its own: it imports nothing of the checker (motion,
+distance, certificate, geometry, engines) and never searches — one pass over the entries.
+
+What ``ok`` proves for a *free* certificate (paper §2–3, eq. 2; §5, eq. 3 when ``s_k > 0``): for
+every segment and pair of the world given here, the entries' intervals cover ``[0, 1]`` and each
+entry satisfies
+
+    Λ < η_a + η_b − 2 s_k                                                            (★)
+
+with ``Λ`` *this module's* bound on the length of the curve any point of either body traces
+relative to the other on ``[t_a, t_b]`` (1 below; a recorded ``λ`` below it is refused as
+inconsistent), and ``η_a``, ``η_b`` numbers this module proved, with its own coal query, to be
+lower bounds on the pair's distance at ``q(t_a)``, ``q(t_b)`` (2 below). Then the pair stays more
+than ``s_k`` apart on the interval: points closer than ``s_k`` at some ``t`` were ≥ ``η_a`` apart at
+``t_a`` and ≥ ``η_b`` at ``t_b``, so they traced together more than ``η_a + η_b − 2 s_k > Λ``.
+A *colliding* certificate is ok when its witness is a (pseudo-)collision: coal finds the pair
+within ``distance_bound`` (+1e-12 m) at the witness configuration, which lies on the named
+segment; and every segment before that one verifies as above (so it is the first colliding one).
+The world fingerprint only names a mismatch early: the proof is the replay against *this* world.
+
+1. Motion bound Λ (paper §3.3). On ``q(t) = q_a + t Δq`` a point ``p`` of a body on joint ``J``
+   moves with ``|ṗ| ≤ Σ_{j ∈ chain(J)} w_j |Δq_j|``, ``w_j`` a bound on the distance from ``p`` to the
+   axis of revolute ``j`` (1 for prismatic); Λ = (t_b − t_a) · Σ over both bodies. Two bounds for
+   ``w_j``, the smaller is used:
+
+   * global ``G_j``, over all configurations within the limits. In joint ``j``'s frame
+     ``p − o_j = t_1 + R_1 S_1 (t_2 + R_2 S_2 (… y))`` (joint placements ``(R_i, t_i)``, motions
+     ``S_i``, ``y`` the body point) and ``|P⊥_a (x + R S v)| ≤ |P⊥_a x| + |P⊥_{Rᵀa} S v|``. A revolute
+     ``S`` about an axis parallel to ``Rᵀa`` keeps ``|P⊥ S v|`` (tracking goes on); a prismatic one
+     adds ``|P⊥ u| max|q|``; any other revolute ends it with ``|P⊥ S v| ≤ |v| ≤ Σ|t_i| (+ max|q| of
+     prismatic ones) + max|y|``.
+   * local ``L_j`` about ``t_r = ref_t`` (a hint, not trusted): for ``|t − t_r| ≤ ℓ`` the distance to
+     axis ``j`` is at most its value at ``q(t_r)`` plus the length of ``p``'s curve in ``j``'s frame
+     (only joints below ``j`` move ``p`` there): ``e_j(t_r) + ℓ Σ_{i below j} w_i |Δq_i|``, built from
+     ``J`` upwards, ``ℓ = max(ref_len, |t_a − t_r|, |t_b − t_r|)`` — a wrong ``ref_len`` cannot make
+     it unsound.
+
+   Maxima over a body use a container ``conv(P) ⊕ ball(r)`` (:func:`_container`): distances to a
+   point or a line are convex, so their maximum there is ``max over P + r``. A pair measures curves
+   in the frame of its bodies' deepest common ancestor joint: joints at and above it move both
+   bodies rigidly and are left out (distances do not depend on the frame).
+2. Distances η (paper §3.2). One coal collision query per (pair, configuration) with security
+   margin ``m = 1e-5`` m and break distance ``η``, no warm start, GJK tolerance ``τ = 1e-11``
+   (relative criterion): coal refines every bounding-volume pair closer than the break distance
+   and, when it reports no collision, ``lb`` is the minimum over the pruned volume pairs'
+   separating-axis bounds and the leaves' GJK distances (each ``r`` with ``d ≥ r − τ(1 + r)``), all
+   relative to ``m``; so the distance is ``≥ D − τ(1 + |D|)``, ``D = lb + m``, and η is accepted
+   when that, less 1e-12 m for rounding, is ≥ η. A margin above τ turns GJK's "collision with a
+   residual |v| < τ" (coal reporting a penetration as free) into a collision. A genuine η lies
+   ≥ 1e-9 m under the true distance (the checker's slack), so the query confirms it. ``η ≤ 0``
+   claims nothing and is not queried.
+3. Coverage: per segment and pair, entries sorted by ``t_a`` start at 0, leave no gap, end at 1.
+
+Assumptions: Pinocchio's kinematics and coal's bounds are as stated; coal's GJK converges within
+``_GJK_ITERATIONS`` (its Python bindings do not report it); rounding (~1e-15 m) is absorbed by the
+1e-12 m above and by the 1e-12 m to spare with which the checker takes (★).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import time
+import weakref
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from .errors import InvalidTypeError, UnsupportedModelError
+
+__all__ = ["verify", "VerifyResult", "world_fingerprint", "LIMIT_SLACK"]
+
+#: Configurations may lie this far outside their joint limits [rad | m] (the world's own slack).
+LIMIT_SLACK = 1e-9
+_PARALLEL = 1e-12        # |a × b| below this: axes taken as parallel
+_MARGIN = 1e-5           # [m] security margin of our queries (docstring, 2)
+_GJK_TOL = 1e-11
+_GJK_ITERATIONS = 2000
+_ROUND = 1e-12           # [m] rounding allowance
+_JOINTS = {"JointModelRX": "RX", "JointModelRY": "RY", "JointModelRZ": "RZ", "JointModelRevoluteUnaligned": "R",
+           "JointModelPX": "PX", "JointModelPY": "PY", "JointModelPZ": "PZ", "JointModelPrismaticUnaligned": "P"}
+
+
+@dataclass(frozen=True)
+class VerifyResult:
+    """Outcome of :func:`verify`.
+
+    Attributes:
+        ok: every entry verified (and, for a collision certificate, its witness).
+        free: the certificate's claim (True: the path is free).
+        reason: why the first failing entry failed (``None`` when ok); segment, pair, interval:
+            where (segment index, body names, ``(t_a, t_b)``).
+        segments, entries, distance_queries: work done.
+        clearance_bound: ok and free: lower bound [m] on every pair's distance along the path
+            from this module's Λ, ``min (η_a + η_b − Λ) / 2``.
+        seconds: wall time [s].
+    """
+
+    ok: bool
+    free: bool
+    reason: str | None = None
+    segment: int | None = None
+    pair: tuple[str, str] | None = None
+    interval: tuple[float, float] | None = None
+    segments: int = 0
+    entries: int = 0
+    distance_queries: int = 0
+    clearance_bound: float | None = None
+    seconds: float = 0.0
+
+    def __bool__(self) -> bool:
+        return self.ok
+
+
+def _container(g, numbers: bool = False):
+    """``(P, r)``: the geometry lies in ``conv(P) ⊕ ball(r)`` (its frame; coal inflates primitives
+    by their swept-sphere radius). With ``numbers``: the numbers defining it (the fingerprint's)."""
+    swept = float(g.getSweptSphereRadius()) if hasattr(g, "getSweptSphereRadius") else 0.0
+    box = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    if isinstance(g, coal.BVHModelBase):
+        V = np.array(g.vertices(), dtype=float).reshape(-1, 3)
+        if not numbers:
+            return V, 0.0
+        return np.concatenate([V.ravel(), [g.tri_indices(i)[c] for i in range(g.num_tris) for c in range(3)]])
+    if isinstance(g, coal.Box):
+        P, r, raw = box * np.asarray(g.halfSide, float), swept, g.halfSide
+    elif isinstance(g, coal.Sphere):
+        P, r, raw = np.zeros((1, 3)), float(g.radius) + swept, [g.radius]
+    elif isinstance(g, (coal.Capsule, coal.Cylinder, coal.Cone)):  # ⊆ axis segment ⊕ radius
+        hl = float(g.halfLength)
+        P, r, raw = np.array([[0, 0, -hl], [0, 0, hl]], float), float(g.radius) + swept, [g.radius, hl]
+    elif isinstance(g, coal.Ellipsoid):  # ⊆ its box
+        P, r, raw = box * np.asarray(g.radii, float), swept, g.radii
+    elif isinstance(g, coal.TriangleP):
+        P, r, raw = np.array([g.a, g.b, g.c], float), swept, []
+    elif isinstance(g, coal.ConvexBase):
+        P, r, raw = np.array([np.asarray(p) for p in g.points()], float).reshape(-1, 3), swept, []
+    else:
+        raise InvalidTypeError(f"verify: no container for a {type(g).__name__}; supported: meshes, Box, Sphere, "
+                               "Capsule, Cylinder, Cone, Ellipsoid, TriangleP, ConvexBase")
+    return np.concatenate([np.asarray(raw, float).ravel(), P.ravel(), [swept]]) if numbers else (P, r)
+
+
+def _perp(a, v):
+    """|P⊥_a v| for a unit axis ``a`` and vectors ``v`` (..., 3)."""
+    return np.sqrt(np.maximum(np.sum(v * v, axis=-1) - (v @ a) ** 2, 0.0))
+
+
+def _sha(*parts) -> str:
+    h = hashlib.sha256()
+    for p in parts:
+        h.update(np.ascontiguousarray(p, dtype=float).tobytes() if isinstance(p, np.ndarray) else repr(p).encode())
+    return h.hexdigest()[:32]
+
+
+_CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()  # world -> (revision, parts)
+_MOTION: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()  # world -> (revision, _Motion)
+
+
+def world_fingerprint(world, margins=(), strict_clearance=()) -> dict:
+    """Digests of what a certificate is about: ``model`` (joints, tree, placements, limits),
+    ``bodies`` ({name: digest of joint, placement, geometry}), ``pairs``, ``settings`` (per-pair
+    margins and strict clearances [m]) and ``digest`` of them all."""
+    cached = _CACHE.get(world)
+    if cached is None or cached[0] != world.revision:
+        model, gm = world.model, world.collision_model
+        joints = [(model.names[j], model.joints[j].shortname(), int(model.parents[j]), model.joints[j].idx_q,
+                   np.asarray(model.jointPlacements[j].homogeneous), model.lowerPositionLimit[model.joints[j].idx_q],
+                   model.upperPositionLimit[model.joints[j].idx_q]) for j in range(1, model.njoints)]
+        bodies = {go.name: _sha(int(go.parentJoint), np.asarray(go.placement.homogeneous), type(go.geometry).__name__,
+                                _container(go.geometry, True)) for go in gm.geometryObjects}
+        cached = (world.revision, {"model": _sha(*[_sha(*j) for j in joints]), "bodies": bodies,
+                                   "pairs": _sha(tuple(world.pairs))})
+        _CACHE[world] = cached
+    parts = dict(cached[1])
+    parts["settings"] = _sha(tuple(float(m) for m in margins), tuple(float(s) for s in strict_clearance))
+    parts["digest"] = _sha(parts["model"], sorted(parts["bodies"].items()), parts["pairs"], parts["settings"])
+    return parts
+
+
+def _world_mismatch(claimed, actual) -> str | None:
+    if not isinstance(claimed, dict) or claimed.get("digest") != actual["digest"]:
+        theirs = claimed.get("bodies") if isinstance(claimed, dict) else None
+        theirs, mine = theirs if isinstance(theirs, dict) else {}, actual["bodies"]
+        for names, what in ((set(theirs) - set(mine), "missing from this world"),
+                            (set(mine) - set(theirs), "not in the certificate's world"),
+                            ({n for n in mine if n in theirs and mine[n] != theirs[n]}, "different (geometry or placement)")):
+            if names:
+                return f"different world: bodies {sorted(names)} are {what}"
+        for key, what in (("model", "kinematic model"), ("pairs", "collision pair list"),
+                          ("settings", "pair margins / strict clearances")):
+            if claimed.get(key) != actual[key]:
+                return f"different world: the {what} differs"
+        return "different world: fingerprint differs"
+    return None
+
+
+class _Motion:
+    """1. Per body: container in its joint's frame, chain (root → joint), global weights ``G``."""
+
+    def __init__(self, world):
+        model, self.model = world.model, world.model
+        self.kind, self.axis, self.qmax = {}, {}, {}
+        for j in range(1, model.njoints):
+            jm = model.joints[j]
+            code = _JOINTS.get(jm.shortname())
+            if code is None:
+                raise UnsupportedModelError(f"verify: joint {model.names[j]!r} is a {jm.shortname()}; supported: "
+                                            f"{', '.join(sorted(_JOINTS))}")
+            a = np.asarray(jm.extract().axis, float) if len(code) == 1 else np.eye(3)["XYZ".index(code[1])]
+            self.kind[j], self.axis[j] = code[0], a / np.linalg.norm(a)
+            i = jm.idx_q
+            self.qmax[j] = max(abs(model.lowerPositionLimit[i]), abs(model.upperPositionLimit[i])) + LIMIT_SLACK
+        self.bodies = []
+        for go in world.collision_model.geometryObjects:
+            P, r = _container(go.geometry)
+            chain, j = [], int(go.parentJoint)
+            while j != 0:
+                chain.insert(0, j)
+                j = int(model.parents[j])
+            PJ = P @ np.asarray(go.placement.rotation).T + np.asarray(go.placement.translation)
+            G = [1.0 if self.kind[c] == "P" else self._reach(chain, pos, PJ, r) for pos, c in enumerate(chain)]
+            self.bodies.append((P, r, chain, G, [model.joints[c].idx_v for c in chain]))
+        self.below = []  # per pair: chain positions of each body strictly below the common ancestor
+        for a, b in world.pair_indices:
+            ca, cb = self.bodies[a][2], self.bodies[b][2]
+            n = 0
+            while n < min(len(ca), len(cb)) and ca[n] == cb[n]:
+                n += 1
+            self.below.append((range(n, len(ca)), range(n, len(cb))))
+
+    def _reach(self, chain, pos, PJ, r) -> float:
+        """``G``: distance from the axis of revolute ``chain[pos]`` to the body, any configuration."""
+        b, total = self.axis[chain[pos]], 0.0
+        for i in range(pos + 1, len(chain)):
+            M = self.model.jointPlacements[chain[i]]
+            total += float(_perp(b, np.asarray(M.translation)))
+            b, u = np.asarray(M.rotation).T @ b, self.axis[chain[i]]
+            if self.kind[chain[i]] == "P":
+                total += float(_perp(b, u)) * self.qmax[chain[i]]
+            elif np.linalg.norm(np.cross(b, u)) >= _PARALLEL:  # tracking ends: |P⊥ S v| ≤ |v|
+                rest = sum(np.linalg.norm(np.asarray(self.model.jointPlacements[c].translation))
+                           + (self.qmax[c] if self.kind[c] == "P" else 0.0) for c in chain[i + 1:])
+                return total + rest + float(np.max(np.linalg.norm(PJ, axis=1))) + r
+        return total + float(np.max(_perp(b, PJ))) + r
+
+    def axis_distances(self, g, placed) -> np.ndarray:
+        """``e``: per chain joint of body ``g``, max distance from its axis to the body at a
+        configuration (``placed`` = its joint and body placements)."""
+        P, r, chain, _, _ = self.bodies[g]
+        if not chain:
+            return np.zeros(0)
+        R, t = placed[1][g]
+        D = (P @ R.T + t)[None, :, :] - np.array([placed[0][c][1] for c in chain])[:, None, :]
+        U = np.array([placed[0][c][0] @ self.axis[c] for c in chain])
+        sq = np.sum(D * D, axis=2) - np.einsum("mnk,mk->mn", D, U) ** 2
+        return np.sqrt(np.maximum(sq.max(axis=1), 0.0)) + r
+
+    def bound(self, k, pair, dq, ta, tb, e=None, ell=1.0) -> float:
+        """Λ of pair ``k`` on ``[ta, tb]``: global, or local with axis distances ``e`` (per body)."""
+        total = 0.0
+        for side, g in enumerate(pair):
+            _, _, chain, G, dofs = self.bodies[g]
+            acc = 0.0  # in the local bound: ℓ·Σ w_i|Δq_i| over the joints below the current one
+            for pos in reversed(self.below[k][side]):
+                w = G[pos] if e is None or self.kind[chain[pos]] == "P" else min(G[pos], e[side][pos] + acc)
+                acc += w * ell * dq[dofs[pos]]
+            total += acc / ell
+        return total * (tb - ta)
+
+
+class _Segment:
+    """Placements along one segment by ``t`` (kinematics once per ``t``), and 2. the coal queries."""
+
+    def __init__(self, world, qa, qb, tools):
+        self.world, self.qa, self.dq, self.tools, self.placed, self.e = world, qa, qb - qa, tools, {}, {}
+
+    def at(self, t, q=None):
+        if q is not None or t not in self.placed:
+            model, gm, data, gdata = self.tools[:4]
+            pin.forwardKinematics(model, data, self.qa + t * self.dq if q is None else q)
+            pin.updateGeometryPlacements(model, data, gm, gdata)
+            placed = ([(M.rotation.copy(), M.translation.copy()) for M in data.oMi],
+                      [(M.rotation.copy(), M.translation.copy()) for M in gdata.oMg])
+            if q is not None:
+                return placed
+            self.placed[t] = placed
+        return self.placed[t]
+
+    def query(self, k, placed, margin, break_distance):
+        """coal's collision query of pair ``k``: ``(in collision, lb)``."""
+        geoms, request, result, functors, counter = self.tools[4:]
+        a, b = self.world.pair_indices[k]
+        fn = functors.get(k) or functors.setdefault(k, coal.ComputeCollision(geoms[a], geoms[b]))
+        request.security_margin, request.break_distance = margin, break_distance
+        result.clear()  # a stale contact would make the query return at once
+        fn(coal.Transform3s(*placed[1][a]), coal.Transform3s(*placed[1][b]), request, result)
+        counter[0] += 1
+        return result.isCollision(), float(result.distance_lower_bound)
+
+    def at_least(self, k, t, eta) -> bool:
+        """The pair's distance at ``q(t)`` is ≥ ``eta`` [m] (docstring, 2)."""
+        if eta <= 0.0:
+            return True
+        hit, lb = self.query(k, self.at(t), _MARGIN, eta)
+        D = lb + _MARGIN
+        return not hit and D - _GJK_TOL * (1.0 + abs(D)) - _ROUND >= eta
+
+
+def _tools(world):
+    model, gm = world.model, world.collision_model
+    req = coal.CollisionRequest()
+    req.gjk_tolerance, req.gjk_max_iterations = _GJK_TOL, _GJK_ITERATIONS
+    req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+    req.gjk_variant, req.gjk_convergence_criterion = coal.GJKVariant.DefaultGJK, coal.GJKConvergenceCriterion.Default
+    req.gjk_convergence_criterion_type = coal.GJKConvergenceCriterionType.Relative
+    req.enable_contact, req.num_max_contacts = False, 1
+    return (model, gm, model.createData(), pin.GeometryData(gm), [go.geometry for go in gm.geometryObjects], req,
+            coal.CollisionResult(), {}, [0])
+
+
+def verify(world, certificate, *, progress=None) -> VerifyResult:
+    """Check ``certificate`` against ``world`` entry by entry (module docstring); the first failing
+    entry is reported, never raised. ``progress(done, total)`` is called after every segment."""
+    c, t0 = certificate, time.perf_counter()
+    missing = [a for a in ("free", "path", "entries", "witness", "fingerprint", "strict_clearance", "margins")
+               if not hasattr(c, a)]
+    if missing:
+        raise InvalidTypeError(f"verify needs a PathCertificate, got {type(c).__name__} (no {', '.join(missing)})")
+    tools, counts = _tools(world), {"segments": 0, "entries": 0}
+
+    def result(ok, reason=None, segment=None, pair=None, interval=None, clearance=None):
+        return VerifyResult(ok, bool(c.free), reason, segment, pair, interval, clearance_bound=clearance,
+                            seconds=time.perf_counter() - t0, distance_queries=tools[-1][0], **counts)
+
+    why = _world_mismatch(c.fingerprint, world_fingerprint(world, c.margins, c.strict_clearance))
+    if why:
+        return result(False, why)
+    names, model, n_pairs = world.pairs, world.model, len(world.pairs)
+    Q = np.asarray(c.path, float)
+    lo, hi = np.asarray(model.lowerPositionLimit) - LIMIT_SLACK, np.asarray(model.upperPositionLimit) + LIMIT_SLACK
+    if Q.ndim != 2 or Q.shape[1] != model.nq or len(Q) < 2:
+        return result(False, f"path must be (n >= 2, {model.nq}) configurations, got shape {Q.shape}")
+    bad = np.argwhere(~((Q >= lo) & (Q <= hi)))  # NaN too
+    if len(bad):
+        i, j = bad[0]
+        return result(False, f"path[{i}][{j}] = {Q[i, j]!r} is outside its limits [{lo[j]!r}, {hi[j]!r}]", int(i))
+    w = c.witness
+    n_proven = len(Q) - 1 if c.free else getattr(w, "segment", -1)
+    if not isinstance(n_proven, int) or not 0 <= n_proven < len(Q) or (c.free and w is not None):
+        return result(False, f"the witness {w!r} does not name a segment of the path")
+    if len(c.entries) != n_proven:
+        return result(False, f"{len(c.entries)} segments of entries; the certificate's claim needs {n_proven}")
+    s2 = 2.0 * np.asarray(c.strict_clearance, float)
+    if s2.shape != (n_pairs,) or not (s2 >= 0).all():
+        return result(False, f"strict_clearance must be {n_pairs} numbers >= 0")
+    motion, clearance = _MOTION.get(world, (None, None)), math.inf
+    if motion[0] != world.revision:
+        _MOTION[world] = motion = (world.revision, _Motion(world))
+    motion = motion[1]
+    for i, rows in enumerate(c.entries):
+        seg, dq = _Segment(world, Q[i], Q[i + 1], tools), np.abs(Q[i + 1] - Q[i])
+        rows = np.asarray(rows, float).reshape(-1, 8) if np.size(rows) else np.zeros((0, 8))
+        if not np.isfinite(rows).all() or not np.isin(rows[:, 0], np.arange(n_pairs)).all():
+            return result(False, f"entries must be finite and name pairs 0..{n_pairs - 1}", i)
+        rows = rows[np.lexsort((rows[:, 1], rows[:, 0]))]
+        starts, proven = np.searchsorted(rows[:, 0], np.arange(n_pairs + 1)), set()
+        for k, pair in enumerate(world.pair_indices):
+            end = 0.0
+            for _, ta, tb, lam, rt, rl, ea, eb in rows[starts[k]:starts[k + 1]]:
+                counts["entries"] += 1
+                iv, why = (ta, tb), None
+                if not 0.0 <= ta < tb <= 1.0:
+                    why = f"interval [{ta!r}, {tb!r}] is empty or not within [0, 1]"
+                elif ta > end:
+                    iv, why = (end, ta), f"[{end!r}, {ta!r}] is covered by no entry"
+                else:
+                    L = motion.bound(k, pair, dq, ta, tb)
+                    if 0.0 <= rt <= 1.0 and L > 0.0:  # the local bound about q(ref_t)
+                        e = [seg.e[rt, g] if (rt, g) in seg.e else seg.e.setdefault((rt, g), motion.axis_distances(
+                            g, seg.at(rt))) for g in pair]
+                        L = min(L, motion.bound(k, pair, dq, ta, tb, e, max(rl, abs(ta - rt), abs(tb - rt))))
+                    if lam < L - _ROUND * (1.0 + L):
+                        why = f"recorded λ = {lam!r} m is below the verifier's motion bound {L!r} m"
+                    elif not L < ea + eb - s2[k]:
+                        why = f"(★) fails: λ = {L!r} m is not below η_a + η_b − 2s = {ea + eb - s2[k]!r} m"
+                    for t, eta in ((ta, ea), (tb, eb)):
+                        if why is None and (k, t, eta) not in proven:  # neighbours share an end
+                            if not seg.at_least(k, t, eta):
+                                why = f"η = {eta!r} m at t = {t!r} is not a lower bound: coal finds the pair closer"
+                            proven.add((k, t, eta))
+                if why is not None:
+                    return result(False, why, i, names[k], iv)
+                end, clearance = max(end, tb), min(clearance, 0.5 * (ea + eb - L))
+            if end < 1.0:
+                return result(False, f"[{end!r}, 1] is covered by no entry", i, names[k], (end, 1.0))
+        counts["segments"] = i + 1
+        if progress is not None:
+            progress(i + 1, len(c.entries))
+    if not c.free:  # the claim is the witness: its pair is within distance_bound there
+        try:
+            k, q, t, bound = names.index(tuple(w.pair)), np.asarray(w.q, float), float(w.t), float(w.distance_bound)
+        except (ValueError, TypeError, AttributeError) as exc:
+            return result(False, f"the witness is malformed ({exc})", n_proven)
+        seg = _Segment(world, Q[n_proven], Q[n_proven + 1], tools)
+        if not math.isfinite(bound) or q.shape != (model.nq,) or not 0.0 <= t <= 1.0 or not np.allclose(q, seg.qa + t * seg.dq, rtol=0, atol=1e-9):
+            return result(False, "the witness configuration is not the point t of its segment", n_proven, names[k])
+        if not seg.query(k, seg.at(t, q), max(bound, 0.0) + _ROUND, 0.0)[0]:
+            return result(False, f"the witness is no collision: coal finds the pair farther than {bound!r} m",
+                          n_proven, names[k], (t, t))
+        return result(True)
+    return result(True, clearance=clearance if math.isfinite(clearance) else None)
