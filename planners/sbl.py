@@ -53,6 +53,11 @@ checker before it is reported. For :class:`ASBL` a failing audit is a bug: it is
 and the planner returns CRASH, never the path. :class:`SBL` returns the path (that is what the
 baseline does) and keeps the verdict in :attr:`SBLCore.last_audit`.
 
+Where the pieces live: :mod:`planners.tree` (milestones, density grid, nearest index — every
+per-iteration operation O(1) or sublinear in the tree size, sized for 10^5 milestones),
+:mod:`planners.lazy` (steps 4-5: path tests, edge flags, transfers), :mod:`planners.config`
+(parameters), :mod:`planners.audit` (the certification re-check).
+
 Bindings notes (OMPL 2.0.1, nanobind): ``getPlannerData`` must not be overridden (the process
 aborts), use :meth:`SBLCore.export_planner_data`; ``params()`` is broken, parameters live in
 :class:`~planners.config.ASBLConfig`; exceptions inside ``solve`` would escape to the caller, so
@@ -82,6 +87,10 @@ from ompl_exact.validator import ExactMotionValidator
 from .audit import AuditResult, audit, audit_settings
 from .config import ASBLConfig, ResolvedConfig
 
+from . import lazy
+from .lazy import GOAL as _GOAL, START as _START
+from .tree import Node, Tree, check_trees
+
 __all__ = ["ASBL", "SBL", "SBLCore", "SBLStats"]
 
 # Failures and warnings go to OMPL's log (ou.OMPL_ERROR/OMPL_WARN: what OMPL users read, filtered
@@ -90,7 +99,6 @@ __all__ = ["ASBL", "SBL", "SBLCore", "SBLStats"]
 _log = logging.getLogger("planners")
 _log.addHandler(logging.NullHandler())
 
-_START, _GOAL = 0, 1
 
 
 @dataclass
@@ -147,102 +155,6 @@ class SBLStats:
 
     def as_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in fields(self)}
-
-
-class _Node:
-    """A milestone. ``safe`` is the flag of the edge to ``parent`` (True = certified)."""
-
-    __slots__ = ("q", "parent", "children", "safe", "tree", "slot", "cell")
-
-    def __init__(self, q: np.ndarray, parent: "_Node | None", tree: int):
-        self.q = q
-        self.parent = parent
-        self.children: list[_Node] = []
-        self.safe = parent is None
-        self.tree = tree
-        self.slot = -1
-        self.cell: tuple | None = None
-
-
-class _Tree:
-    """Milestones of one tree: a density grid (cell → milestones) and an array for nearest queries."""
-
-    def __init__(self, index: int, dim: int):
-        self.index = index
-        self.Q = np.empty((64, dim))
-        self.nodes: list[_Node] = []
-        self.cells: dict[tuple, list[_Node]] = {}
-        self.keys: list[tuple] = []            # non-empty cells, for uniform cell selection
-        self.key_pos: dict[tuple, int] = {}
-        self.roots: list[_Node] = []
-
-    def __len__(self) -> int:
-        return len(self.nodes)
-
-    def add(self, node: _Node, key: tuple) -> None:
-        n = len(self.nodes)
-        if n == self.Q.shape[0]:
-            self.Q = np.concatenate([self.Q, np.empty_like(self.Q)])
-        self.Q[n] = node.q
-        node.slot = n
-        node.tree = self.index
-        node.cell = key
-        self.nodes.append(node)
-        cell = self.cells.get(key)
-        if cell is None:
-            self.cells[key] = [node]
-            self.key_pos[key] = len(self.keys)
-            self.keys.append(key)
-        else:
-            cell.append(node)
-
-    def remove(self, node: _Node) -> None:
-        last = self.nodes.pop()
-        if last is not node:
-            self.nodes[node.slot] = last
-            self.Q[node.slot] = last.q
-            last.slot = node.slot
-        node.slot = -1
-        key = node.cell
-        cell = self.cells[key]
-        cell.remove(node)
-        if not cell:
-            del self.cells[key]
-            pos = self.key_pos.pop(key)
-            moved = self.keys.pop()
-            if moved != key:
-                self.keys[pos] = moved
-                self.key_pos[moved] = pos
-        if node in self.roots:
-            self.roots.remove(node)
-
-    def select(self, rng: np.random.Generator) -> _Node:
-        cell = self.cells[self.keys[int(rng.integers(len(self.keys)))]]
-        return cell[int(rng.integers(len(cell)))]
-
-    def nearest(self, q: np.ndarray) -> tuple[_Node, float]:
-        n = len(self.nodes)
-        d2 = np.einsum("ij,ij->i", self.Q[:n] - q, self.Q[:n] - q)
-        i = int(np.argmin(d2))
-        return self.nodes[i], math.sqrt(float(d2[i]))
-
-
-def _subtree(node: _Node) -> list[_Node]:
-    out, stack = [], [node]
-    while stack:
-        u = stack.pop()
-        out.append(u)
-        stack.extend(u.children)
-    return out
-
-
-def _chain(node: _Node) -> list[_Node]:
-    """``node`` and its ancestors up to the root (node first)."""
-    out = []
-    while node is not None:
-        out.append(node)
-        node = node.parent
-    return out
 
 
 def _static_margin(checker) -> float:
@@ -387,40 +299,10 @@ class SBLCore(ob.Planner):
         return export_trees(self)
 
     def check_trees(self) -> list[str]:
-        """Consistency of the tree bookkeeping (for tests and debugging): a list of violations.
-
-        Checks parent/child symmetry, that every milestone is reachable from a root of its own
-        tree without cycles, and that grid cells and the nearest-neighbour array agree with the
-        tree membership.
-        """
-        problems = []
-        for tree in self._trees:
-            roots = {id(r) for r in tree.roots}
-            members = {id(n) for n in tree.nodes}
-            for k, node in enumerate(tree.nodes):
-                if node.tree != tree.index or node.slot != k or not np.array_equal(tree.Q[k], node.q):
-                    problems.append(f"tree {tree.index}: milestone {k} has stale tree/slot/array data")
-                if node not in tree.cells.get(node.cell, []):
-                    problems.append(f"tree {tree.index}: milestone {k} missing from its grid cell")
-                if (node.parent is None) != (id(node) in roots):
-                    problems.append(f"tree {tree.index}: milestone {k} root flag inconsistent")
-                if node.parent is not None:
-                    if id(node.parent) not in members:
-                        problems.append(f"tree {tree.index}: milestone {k} has a parent in another tree")
-                    if node not in node.parent.children:
-                        problems.append(f"tree {tree.index}: milestone {k} missing from its parent's children")
-                for c in node.children:
-                    if c.parent is not node:
-                        problems.append(f"tree {tree.index}: milestone {k} lists a child that is not its own")
-                seen, u = 0, node
-                while u.parent is not None and seen <= len(tree.nodes):
-                    u, seen = u.parent, seen + 1
-                if seen > len(tree.nodes) or id(u) not in roots:
-                    problems.append(f"tree {tree.index}: milestone {k} does not reach a root of its tree")
-            n_cells = sum(len(c) for c in tree.cells.values())
-            if n_cells != len(tree.nodes) or set(tree.keys) != set(tree.cells):
-                problems.append(f"tree {tree.index}: grid holds {n_cells} milestones for {len(tree.nodes)} in the tree")
-        return problems
+        """Consistency of the tree bookkeeping (for tests and debugging): a list of violations
+        (:func:`planners.tree.check_trees`: parent/child symmetry, roots reachable without cycles,
+        grid cells, slots and the nearest index agree with the tree membership)."""
+        return check_trees(self._trees)
 
     def safe_edges(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """Every tree edge currently flagged safe, as (parent configuration, child configuration)."""
@@ -428,7 +310,7 @@ class SBLCore(ob.Planner):
 
     # ------------------------------------------------------------------ internals
     def _reset(self) -> None:
-        self._trees = [_Tree(_START, self._dim), _Tree(_GOAL, self._dim)]
+        self._trees = [Tree(_START, self._dim), Tree(_GOAL, self._dim)]
         self._turn = _START
         self.last_path = None
         self.last_audit = None
@@ -467,14 +349,12 @@ class SBLCore(ob.Planner):
         """Root test: the static check and the checker's own vertex test (all pairs, every margin)."""
         return self._valid(q) and bool(self.checker.check([q]).free)
 
-    def _add(self, tree: _Tree, q: np.ndarray, parent: _Node | None) -> _Node:
+    def _add(self, tree: Tree, q: np.ndarray, parent: Node | None) -> Node:
         q.flags.writeable = False
-        node = _Node(q, parent, tree.index)
-        if parent is None:
-            tree.roots.append(node)
-        else:
+        node = Node(q, parent, tree.index)
+        if parent is not None:
             parent.children.append(node)
-        tree.add(node, self._key(q))
+        tree.add(node, self._key(q))          # a parentless node becomes one of the tree's roots
         return node
 
     def _state(self, q: np.ndarray):
@@ -570,14 +450,14 @@ class SBLCore(ob.Planner):
             if other is not None:
                 if len(other) == 0:
                     continue
-                near, d = other.nearest(node.q)
-                if d > res.connect_distance:
+                near, _ = other.nearest(node.q, res.connect_distance)
+                if near is None:
                     continue
-                path = self._test_bridge(node, near, stats)
+                path = lazy.check_bridge(self, node, near, stats)
             else:
                 if not goal.isSatisfied(self._state(node.q)):
                     continue
-                path = self._test_branch(node, stats)
+                path = lazy.check_branch(self, node, stats)
             if path is not None:
                 return self._finish(pdef, path, stats)
         return ob.PlannerStatus.TIMEOUT
@@ -621,7 +501,7 @@ class SBLCore(ob.Planner):
                          np.round(q, 6).tolist())
             st = pis.nextGoal() if not blocking or ptc() else pis.nextGoal(ptc)
 
-    def _expand(self, tree: _Tree, rng, half: float, tries: int, stats: SBLStats) -> _Node | None:
+    def _expand(self, tree: Tree, rng, half: float, tries: int, stats: SBLStats) -> Node | None:
         """Draw near a selected milestone in the box of half-side ``half/i`` (try i), clipped."""
         m = tree.select(rng)
         lo, hi = self._lo, self._hi
@@ -647,137 +527,6 @@ class SBLCore(ob.Planner):
         stats.checked_points += r.stats.points
         stats.probes += getattr(r.stats, "probes", 0)
         return r
-
-    def _test_bridge(self, a: _Node, b: _Node, stats: SBLStats) -> list[np.ndarray] | None:
-        """Test start … — … goal through the bridge a–b; update flags and trees on collision."""
-        stats.bridges += 1
-        s_end, g_end = (a, b) if a.tree == _START else (b, a)
-        s_chain = _chain(s_end)[::-1]          # start root … s_end
-        g_chain = _chain(g_end)                # g_end … goal root
-        verts = s_chain + g_chain
-        ns = len(s_chain)
-        # edges[i] joins verts[i] and verts[i+1]: the child node holding the flag, or None (bridge).
-        edges: list[_Node | None] = s_chain[1:] + [None] + g_chain[:-1]
-        unchecked = [e is None or not e.safe for e in edges]
-        first = unchecked.index(True)
-        last = len(unchecked) - 1 - unchecked[::-1].index(True)
-        stats.edges_tested += sum(unchecked[first:last + 1])
-        r = self._check([v.q for v in verts[first:last + 2]], stats)
-        bridge_safe = False
-        for k, st in enumerate(r.segment_status):
-            if st is True:
-                e = edges[first + k]
-                if e is None:
-                    bridge_safe = True
-                elif not e.safe:
-                    e.safe = True
-                    stats.edges_proven += 1
-        if r.free:
-            return [v.q for v in verts]
-        bad = self._vertex_hit(r, verts[first:last + 2])
-        if bad is not None:
-            self._drop(bad, stats)
-            return None
-        hit = first + r.segment
-        edge = edges[hit]
-        if edge is None:
-            stats.bridge_collisions += 1
-            return None
-        stats.edge_collisions += 1
-        # The edge (edge.parent, edge) collides. The cut-off part holds this side's bridge end;
-        # SBL (paper) moves it to the other tree through the bridge.
-        if hit < ns - 1:
-            here, there = s_end, g_end
-        else:
-            here, there = g_end, s_end
-        self._cut(edge)
-        self._reroot(here)
-        here.parent = there
-        here.safe = bridge_safe
-        there.children.append(here)
-        src, dst = self._trees[edge.tree], self._trees[there.tree]
-        moved = _subtree(here)
-        for u in moved:
-            src.remove(u)
-            dst.add(u, u.cell)
-        stats.transfers += 1
-        stats.nodes_transferred += len(moved)
-        return None
-
-    def _test_branch(self, node: _Node, stats: SBLStats) -> list[np.ndarray] | None:
-        """Single-tree mode: test root … node (node satisfies the goal); delete on collision."""
-        stats.bridges += 1
-        chain = _chain(node)[::-1]
-        edges = chain[1:]
-        unchecked = [not e.safe for e in edges]
-        if not any(unchecked):
-            return [v.q for v in chain]
-        first = unchecked.index(True)
-        last = len(unchecked) - 1 - unchecked[::-1].index(True)
-        stats.edges_tested += sum(unchecked[first:last + 1])
-        r = self._check([v.q for v in chain[first:last + 2]], stats)
-        for k, st in enumerate(r.segment_status):
-            e = edges[first + k]
-            if st is True and not e.safe:
-                e.safe = True
-                stats.edges_proven += 1
-        if r.free:
-            return [v.q for v in chain]
-        bad = self._vertex_hit(r, chain[first:last + 2])
-        if bad is not None:
-            self._drop(bad, stats)
-            return None
-        edge = edges[first + r.segment]
-        stats.edge_collisions += 1
-        self._cut(edge)
-        tree = self._trees[edge.tree]
-        gone = _subtree(edge)
-        for u in gone:
-            tree.remove(u)
-        stats.nodes_deleted += len(gone)
-        return None
-
-    @staticmethod
-    def _vertex_hit(r, window: list[_Node]) -> _Node | None:
-        """The milestone the checker rejected as a vertex (closer than its margin), if that is
-        what ``r`` reports. Bisection and probe witnesses are interior (0 < t < 1); a vertex hit
-        is reported at t = 0 or 1 of an adjacent segment."""
-        if r.t not in (0.0, 1.0):
-            return None
-        node = window[r.segment + (1 if r.t == 1.0 else 0)]
-        return node if np.array_equal(node.q, r.q) else None
-
-    def _drop(self, node: _Node, stats: SBLStats) -> None:
-        """Delete a milestone the static prefilter accepted but the checker's vertex test rejects
-        (a borderline case of the two margins), with its subtree."""
-        if node.parent is None:
-            raise RuntimeError("a root milestone failed the checker's vertex test after being accepted")
-        self._cut(node)
-        tree = self._trees[node.tree]
-        gone = _subtree(node)
-        for u in gone:
-            tree.remove(u)
-        stats.nodes_deleted += len(gone)
-        stats.vertex_rejections += 1
-
-    @staticmethod
-    def _cut(child: _Node) -> None:
-        child.parent.children.remove(child)
-        child.parent = None
-        child.safe = False
-
-    @staticmethod
-    def _reroot(x: _Node) -> None:
-        """Make ``x`` the root of its (parentless-rooted) tree, reversing the edges on the way."""
-        path = _chain(x)
-        flags = [u.safe for u in path[:-1]]          # flag of edge (path[i], path[i+1])
-        for i in range(len(path) - 1):
-            child, par = path[i], path[i + 1]
-            par.children.remove(child)
-            child.children.append(par)
-            par.parent = child
-            par.safe = flags[i]
-        x.parent = None
 
     def _finish(self, pdef, path: list[np.ndarray], stats: SBLStats):
         settings = audit_settings(self.checker) or {"clearance": self.config.clearance}
