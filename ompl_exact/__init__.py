@@ -26,6 +26,9 @@ from .errors import (
     WorldChangedError,
     ConcurrentUseError,
     CertificationError,
+    PathTooShortError,
+    CertificateFormatError,
+    PathFileError,
 )
 from .geometry import as_placement, load_mesh, mesh
 from .judge import Judge, Judgement
@@ -35,6 +38,8 @@ from .path import PathChecker
 from .robots import robot_names
 from .validator import ExactMotionValidator, make_setup, make_space
 from .world import Body, CollisionWorld, DistanceReport, StaticChecker
+from .certify import PathCertificate, Witness, certify
+from .verify import VerifyResult, verify, world_fingerprint
 
 __all__ = [
     "CollisionWorld",
@@ -75,6 +80,15 @@ __all__ = [
     "WorldChangedError",
     "ConcurrentUseError",
     "CertificationError",
+    "PathTooShortError",
+    "CertificateFormatError",
+    "PathFileError",
+    "certify",
+    "PathCertificate",
+    "Witness",
+    "verify",
+    "VerifyResult",
+    "world_fingerprint",
     "SceneFileError",
 ]
 

@@ -23,6 +23,10 @@ __all__ = [
     "WorldChangedError",
     "ConcurrentUseError",
     "CertificationError",
+    "PathTooShortError",
+    "CertificateFormatError",
+    "PathFileError",
+    "SceneFileError",
 ]
 
 
@@ -104,6 +108,10 @@ class CertificationError(OmplExactError, RuntimeError):
     Raised instead of a verdict (never a silent "free"): e.g. a pair whose every query returns
     NaN. The message names the pair and the configuration.
     """
+
+
+class SceneFileError(OmplExactError, ValueError):
+    """A scene file is malformed; the message names the file, the key and what was expected."""
 
 
 class PathTooShortError(EmptyPathError):
