@@ -355,7 +355,8 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
     w = c.witness
     n_proven = len(Q) - 1 if c.free else getattr(w, "segment", -1)
     if not isinstance(n_proven, int) or not 0 <= n_proven < len(Q) or (c.free and w is not None):
-        return result(False, f"the witness {w!r} does not name a segment of the path")
+        return result(False, f"the witness segment {getattr(w, 'segment', w)!r} is not a segment of the path"
+                             if not c.free else "a free certificate has no witness")
     if len(c.entries) != n_proven:
         return result(False, f"{len(c.entries)} segments of entries; the certificate's claim needs {n_proven}")
     s2 = 2.0 * np.asarray(c.strict_clearance, float)
@@ -374,7 +375,7 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
         starts, proven = np.searchsorted(rows[:, 0], np.arange(n_pairs + 1)), set()
         for k, pair in enumerate(world.pair_indices):
             end = 0.0
-            for _, ta, tb, lam, rt, rl, ea, eb in rows[starts[k]:starts[k + 1]]:
+            for _, ta, tb, lam, rt, rl, ea, eb in rows[starts[k]:starts[k + 1]].tolist():
                 counts["entries"] += 1
                 iv, why = (ta, tb), None
                 if not 0.0 <= ta < tb <= 1.0:
@@ -410,9 +411,10 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
         except (ValueError, TypeError, AttributeError) as exc:
             return result(False, f"the witness is malformed ({exc})", n_proven)
         seg = _Segment(world, Q[n_proven], Q[n_proven + 1], tools)
-        if not math.isfinite(bound) or q.shape != (model.nq,) or not 0.0 <= t <= 1.0 or not np.allclose(q, seg.qa + t * seg.dq, rtol=0, atol=1e-9):
-            return result(False, "the witness configuration is not the point t of its segment", n_proven, names[k])
-        if not seg.query(k, seg.at(t, q), max(bound, 0.0) + _ROUND, 0.0)[0]:
+        if not (math.isfinite(bound) and bound >= 0.0) or q.shape != (model.nq,) or not 0.0 <= t <= 1.0 or not np.allclose(q, seg.qa + t * seg.dq, rtol=0, atol=1e-9):
+            return result(False, "the witness is not the point t of its segment with a distance bound >= 0",
+                          n_proven, names[k])
+        if not seg.query(k, seg.at(t, q), bound + _ROUND, 0.0)[0]:
             return result(False, f"the witness is no collision: coal finds the pair farther than {bound!r} m",
                           n_proven, names[k], (t, t))
         return result(True)

@@ -1,0 +1,188 @@
+"""``verify``: accepts every genuine certificate (both backends, primitives and meshes, strict
+and not, free and colliding) and rejects every tampered one in a fuzz test — an interval removed
+or shrunk, an η raised above coal's exact distance (the oracle's), a λ lowered, entries missing,
+a different world (and a forged fingerprint over a world the path collides in), a moved witness,
+truncated JSON. Bad input gives typed errors. The verifier imports nothing of the checker."""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+from pathlib import Path
+
+import coal
+import numpy as np
+import pytest
+
+import ompl_exact as oe
+from conftest import free_configurations, gadget_world
+from oracle import Oracle
+from test_adversarial import slider_graze
+
+BACKENDS = ["python", "compiled"]
+
+
+def _paths(world, rng, n_paths, n_points, step):
+    out = []
+    for q in free_configurations(world, n_paths, rng):
+        path = [q]
+        for _ in range(n_points - 1):
+            d = rng.normal(size=world.nq)
+            path.append(np.clip(path[-1] + step * d / np.linalg.norm(d), world.lower, world.upper))
+        out.append(path)
+    return out
+
+
+@pytest.fixture(scope="module")
+def genuine(gadget, ur5_thin):
+    """(world, certificate) pairs: gadget paths both ways on both backends, strict and not, and
+    short UR5 paths among meshes (wires, torus)."""
+    out = []
+    for backend in BACKENDS:
+        for strict, rng in ((False, 1), (True, 2)):
+            for path in _paths(gadget, np.random.default_rng(rng), 5, 4, 0.3):
+                out.append((gadget, oe.certify(gadget, path, 2e-3, strict=strict, backend=backend)))
+        for path in _paths(ur5_thin, np.random.default_rng(3), 3, 3, 0.15):
+            out.append((ur5_thin, oe.certify(ur5_thin, path, 1e-3, backend=backend)))
+    assert sum(c.free for _, c in out) >= 8 and sum(not c.free for _, c in out) >= 4
+    return out
+
+
+def test_accepts_every_genuine_certificate(genuine):
+    for world, c in genuine:
+        for cert in (c, oe.PathCertificate.from_json(c.to_json())):
+            v = oe.verify(world, cert)
+            assert v.ok, v.reason
+            assert v.free == c.free and v.segments == len(c.entries)
+            if c.free:
+                assert v.entries == sum(len(e) for e in c.entries) and v.clearance_bound > 0.0
+
+
+def _with(c, **kw):
+    return dataclasses.replace(c, **kw)
+
+
+def _mutate_entries(c, seg, fn):
+    entries = [e.copy() for e in c.entries]
+    entries[seg] = fn(entries[seg])
+    return _with(c, entries=entries)
+
+
+def test_rejects_every_tampered_certificate(genuine):
+    """Fuzz: each mutation makes the certificate's claim unproven; verify must say so."""
+    rng = np.random.default_rng(11)
+    judges = {}
+    tried = {"removed": 0, "shrunk": 0, "eta": 0, "lambda": 0, "nan": 0, "segments": 0, "witness": 0, "free": 0}
+    for world, c in genuine:
+        oracle = judges.setdefault(id(world), Oracle(world))
+        tampered = []
+        if c.entries:
+            for _ in range(4):
+                i = int(rng.integers(len(c.entries)))
+                e = c.entries[i]
+                r = int(rng.integers(len(e)))
+                tampered.append(("removed", _mutate_entries(c, i, lambda a: np.delete(a, r, axis=0))))
+                shrink = lambda a: (a.__setitem__((r, 2), a[r, 1] + 0.5 * (a[r, 2] - a[r, 1])), a)[1]
+                tampered.append(("shrunk", _mutate_entries(c, i, shrink) if e[r, 2] > e[r, 1] else None))
+                # η raised above the exact distance at its configuration (so it is no lower bound)
+                side = int(rng.integers(2))
+                k, t = int(e[r, 0]), e[r, 1 + side]
+                q = c.path[i] + t * (c.path[i + 1] - c.path[i])
+                d = oracle.pair_distance(oracle.names.index(world.pairs[k]), q)
+                if d > 0:
+                    raise_eta = lambda a: (a.__setitem__((r, 6 + side), d + 1e-6), a)[1]
+                    tampered.append(("eta", _mutate_entries(c, i, raise_eta)))
+                if e[r, 3] > 1e-6:
+                    tampered.append(("lambda", _mutate_entries(c, i, lambda a: (a.__setitem__((r, 3), 0.0), a)[1])))
+                tampered.append(("nan", _mutate_entries(c, i, lambda a: (a.__setitem__((r, int(rng.integers(8))),
+                                                                                       np.nan), a)[1])))
+            tampered.append(("segments", _with(c, entries=c.entries[:-1])))
+        if not c.free:
+            w = c.witness
+            tampered.append(("witness", _with(c, witness=dataclasses.replace(w, q=w.q + 1e-3))))
+            tampered.append(("witness", _with(c, witness=dataclasses.replace(w, segment=w.segment + 1))
+                             if w.segment + 1 < len(c.path) - 1 else None))
+            qa, qb = c.path[w.segment], c.path[w.segment + 1]
+            if oracle.pair_distance(oracle.names.index(w.pair), w.q) > 1e-6:  # a pseudo-collision
+                tampered.append(("witness", _with(c, witness=dataclasses.replace(w, distance_bound=0.0))))
+            tampered.append(("free", _with(c, free=True)))
+            assert np.allclose(w.q, qa + w.t * (qb - qa))
+        for kind, bad in tampered:
+            if bad is None:
+                continue
+            tried[kind] += 1
+            v = oe.verify(world, bad)
+            assert not v.ok, f"{kind}: a tampered certificate verified"
+            assert v.reason
+    assert all(n > 0 for n in tried.values()), tried
+
+
+def test_reason_names_the_first_bad_entry(gadget):
+    c = next(c for c in (oe.certify(gadget, p, 1e-3) for p in _paths(gadget, np.random.default_rng(4), 6, 3, 0.2))
+             if c.free)
+    e = c.entries[1]
+    r = 0
+    v = oe.verify(gadget, _mutate_entries(c, 1, lambda a: np.delete(a, r, axis=0)))
+    k = int(e[r, 0])
+    assert not v.ok and v.segment == 1 and v.pair == gadget.pairs[k] and "covered by no entry" in v.reason
+
+
+def test_different_world_is_rejected(genuine):
+    world, c = next((w, c) for w, c in genuine if w.nq == 8 and c.free)
+    other = gadget_world()
+    assert oe.verify(other, c).ok  # the same world, built again: same fingerprint
+    other.add_obstacle("extra", coal.Sphere(0.01), [5.0, 5.0, 5.0])
+    v = oe.verify(other, c)
+    assert not v.ok and "different world" in v.reason and "extra" in v.reason
+    moved = slider_graze(1e-4)
+    v = oe.verify(moved, c)
+    assert not v.ok and "different world" in v.reason
+
+
+def test_forged_fingerprint_does_not_help():
+    """A certificate for a free pass, its fingerprint forged to match a world where the pass cuts
+    0.05 mm into the wire: the replay itself fails (the fingerprint is not what proves)."""
+    path = [np.array([-0.5]), np.array([0.5])]
+    c = oe.certify(slider_graze(1e-4), path, 0.0)
+    assert c.free and oe.verify(slider_graze(1e-4), c).ok
+    deep = slider_graze(-5e-5)
+    assert Oracle(deep).check(path[0], path[1], floor=1e-5).collides
+    forged = _with(c, fingerprint=oe.world_fingerprint(deep, c.margins, c.strict_clearance))
+    v = oe.verify(deep, forged)
+    assert not v.ok and "different world" not in v.reason
+
+
+def test_truncated_json_is_a_typed_error(genuine):
+    rng = np.random.default_rng(5)
+    for _, c in genuine[:6]:
+        text = c.to_json()
+        for cut in rng.integers(1, len(text) - 1, size=12):
+            with pytest.raises(oe.CertificateFormatError):
+                oe.PathCertificate.from_json(text[:cut])
+
+
+def test_bad_input(gadget, genuine):
+    _, c = genuine[0]
+    for bad in ("cert.json", None, {"free": True}):
+        with pytest.raises(oe.InvalidTypeError, match="PathCertificate"):
+            oe.verify(gadget, bad)
+    path = c.path.copy()
+    path[1, 0] = np.nan
+    v = oe.verify(gadget, _with(c, path=path))
+    assert not v.ok and "path[1][0]" in v.reason
+    v = oe.verify(gadget, _with(c, path=c.path[:, :3]))
+    assert not v.ok and "configurations" in v.reason
+    v = oe.verify(gadget, _with(c, fingerprint="nonsense"))
+    assert not v.ok and "different world" in v.reason
+
+
+def test_verifier_imports_nothing_of_the_checker():
+    source = Path(oe.__file__).with_name("verify.py").read_text(encoding="utf-8")
+    imported = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            imported |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom):
+            imported.add("." * node.level + (node.module or ""))
+    assert imported <= {"__future__", "hashlib", "math", "time", "weakref", "dataclasses", "coal", "numpy",
+                        "pinocchio", ".errors"}, imported
