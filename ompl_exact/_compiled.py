@@ -216,14 +216,13 @@ class CompiledEngine:
         t = float(o.t_free)
         return LastFreeResult(t, a + t * (b - a), col, st)
 
-    def check_path(self, qs: list[np.ndarray]):
+    def _path_result(self, o, record: bool):
         from .results import PathResult
 
-        o = self._run(self._engine.check_path, np.ascontiguousarray(np.stack(qs)))
         st = _stats(o.stats)
         status = tuple(None if s < 0 else bool(s) for s in o.status)
         if o.free:
-            if self.record:
+            if record:
                 self.last_covers = [np.array(c, dtype=float).reshape(-1, 8) for c in o.covers]
             return PathResult(True, segment_status=status, stats=st, reused=int(o.reused),
                               clearance_bound=float(o.clearance) if status else None)
@@ -231,6 +230,17 @@ class CompiledEngine:
         seg = None if o.segment < 0 else int(o.segment)
         return PathResult(False, seg, None if seg is None else float(w.t), np.array(w.q), self.settings.names[w.pair],
                           float(w.distance_bound), status, st, int(o.reused))
+
+    def check_path(self, qs: list[np.ndarray]):
+        o = self._run(self._engine.check_path, np.ascontiguousarray(np.stack(qs)))
+        return self._path_result(o, self.record)
+
+    def check_paths(self, paths: list[list[np.ndarray]], threads: int) -> list:
+        """Paths on ``threads`` threads, each thread with its own engine (and cache)."""
+        offsets = np.cumsum([0] + [len(p) for p in paths]).tolist()
+        vertices = np.ascontiguousarray(np.concatenate([np.stack(p) for p in paths]))
+        outs = self._run(_core.check_paths, self._world, self._config, vertices, offsets, threads)
+        return [self._path_result(o, False) for o in outs]
 
     def static_check(self, q: np.ndarray) -> int | None:
         k = self._engine.static_check(q, self._nq)

@@ -43,6 +43,15 @@ class BackendUnavailableError(OmplExactError, RuntimeError):
     """``backend="compiled"`` was asked for, but the compiled core did not import here."""
 
 
+def resolve_threads(threads: int | None) -> int:
+    """Worker threads of a batch: ``None`` → the CPUs this process may run on; else an int >= 1."""
+    if threads is None:
+        return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    if not isinstance(threads, int) or isinstance(threads, bool) or threads < 1:
+        raise InvalidArgumentError(f"threads must be an integer >= 1, got {threads!r}")
+    return threads
+
+
 def make_engine(world, settings: PairSettings, config: CheckerConfig, backend: str, cache_size: int):
     """The engine of ``backend`` for a world and its per-pair settings."""
     if backend not in BACKENDS:
@@ -148,10 +157,7 @@ class SegmentChecker:
                 the batch in this thread.
         """
         self._current()
-        if threads is None:
-            threads = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
-        if not isinstance(threads, int) or isinstance(threads, bool) or threads < 1:
-            raise InvalidArgumentError(f"threads must be an integer >= 1, got {threads!r}")
+        threads = resolve_threads(threads)
         qs = [(self.world.validate(a, f"segments[{i}][0]"), self.world.validate(b, f"segments[{i}][1]"))
               for i, (a, b) in enumerate(segments)]
         if not qs:

@@ -19,7 +19,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from ._exclusive import ExclusiveUse, exclusive
-from .checker import make_engine
+from .checker import make_engine, resolve_threads
 from .distance import DEFAULT_BREAK_DISTANCE
 from .errors import EmptyPathError, InvalidArgumentError, WorldChangedError
 from .reference import ReferenceEngine
@@ -114,3 +114,28 @@ class PathChecker:
             raise EmptyPathError("a path needs at least one configuration, got none")
         qs = [self.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
         return self._engine.check_path(qs)
+
+    @exclusive
+    def check_many(self, paths: Sequence[Sequence[object]], threads: int | None = None) -> list[PathResult]:
+        """Check a batch of paths; the results in the same order.
+
+        Args:
+            paths: sequences of configurations (each at least one).
+            threads: worker threads (compiled backend: each with its own engine and segment cache,
+                the world shared, the GIL released; default: the CPUs available). This checker's
+                own cache is neither used nor fed. The Python backend checks the batch in this
+                thread, through this checker's cache.
+        """
+        if self.world.revision != self._revision:
+            raise WorldChangedError("the CollisionWorld changed after this checker was built; build a new checker")
+        threads = resolve_threads(threads)
+        batch = []
+        for j, path in enumerate(paths):
+            if path is None or len(path) == 0:
+                raise EmptyPathError(f"paths[{j}] needs at least one configuration, got none")
+            batch.append([self.world.validate(q, f"paths[{j}][{i}]") for i, q in enumerate(path)])
+        if not batch:
+            return []
+        if isinstance(self._engine, ReferenceEngine):
+            return [self._engine.check_path(qs) for qs in batch]
+        return self._engine.check_paths(batch, threads)

@@ -32,7 +32,6 @@ from __future__ import annotations
 import math
 import threading
 import warnings
-import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from os import PathLike
@@ -43,24 +42,27 @@ import numpy as np
 import pinocchio as pin
 
 from . import robots as _robots
-from .distance import MIN_MARGIN, make_request
+from .distance import MIN_MARGIN
 from .errors import (
     InvalidArgumentError,
     InvalidConfigurationError,
-    InvalidGeometryError,
     ModelFileError,
     UnknownNameError,
-    UnsupportedModelError,
 )
-from .geometry import as_placement, hull_points, is_mesh, swept_sphere_radius, triangle_count
+from .geometry import as_placement, hull_points, triangle_count
+from .models import (
+    SUPPORTED_GEOMETRIES,
+    SUPPORTED_JOINTS,
+    adjacent_bodies,
+    check_geometry,
+    check_joints,
+    first_line,
+    lock_joints,
+    parse_srdf,
+)
+from .static import StaticChecker
 
 __all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticChecker", "SUPPORTED_JOINTS", "SUPPORTED_GEOMETRIES"]
-
-#: Pinocchio joint types the motion bounds handle (1-DOF revolute and prismatic joints).
-SUPPORTED_JOINTS = (
-    "JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned",
-    "JointModelPX", "JointModelPY", "JointModelPZ", "JointModelPrismaticUnaligned",
-)
 
 #: Joint limits are compared with this slack [rad or m], so states sampled exactly on a bound
 #: by OMPL (or rounded by interpolation) are accepted.
@@ -205,17 +207,17 @@ class CollisionWorld:
             model, collision = pin.buildModelsFromUrdf(str(urdf), package_dirs=dirs,
                                                        geometry_types=pin.COLLISION)
         except (ValueError, RuntimeError, OSError) as exc:
-            raise ModelFileError("cannot load URDF", urdf, _first_line(exc)) from exc
+            raise ModelFileError("cannot load URDF", urdf, first_line(exc)) from exc
         for go in collision.geometryObjects:
             path = go.meshPath
             if path and path not in ("BOX", "SPHERE", "CYLINDER", "CAPSULE", "CONE") and not Path(path).is_file():
                 raise ModelFileError("mesh referenced by URDF not found:", path, f"(body {go.name!r} in {urdf})")
         # Adjacency is a property of the robot as built, not of which joints are locked: locking
         # the elbow must not make the upper arm "adjacent" to the wrist and drop that pair.
-        adjacent = _adjacent_bodies(model, collision)
+        adjacent = adjacent_bodies(model, collision)
         if locked_joints:
-            model, collision = _lock_joints(model, collision, locked_joints)
-        disabled = _parse_srdf(Path(srdf)) if srdf is not None else set()
+            model, collision = lock_joints(model, collision, locked_joints)
+        disabled = parse_srdf(Path(srdf)) if srdf is not None else set()
         self._append(model, collision, prefix, base, [tuple(p) for p in disabled], adjacent)
         return self
 
@@ -229,7 +231,7 @@ class CollisionWorld:
             placement: world placement (pin.SE3, 4x4 matrix, translation, or (R, t)).
         """
         self._check_new_name(name)
-        _check_geometry(geometry, name)
+        check_geometry(geometry, name)
         go = pin.GeometryObject(name, 0, 0, as_placement(placement), geometry)
         self._collision_model.addGeometryObject(go)
         self._owner[name] = None
@@ -248,7 +250,7 @@ class CollisionWorld:
             placement: placement of the body in the link frame.
         """
         self._check_new_name(name)
-        _check_geometry(geometry, name)
+        check_geometry(geometry, name)
         if not self._model.existFrame(link):
             links = [f.name for f in self._model.frames if f.type == pin.FrameType.BODY]
             raise UnknownNameError("link", link, links)
@@ -434,16 +436,20 @@ class CollisionWorld:
             out[k] = res.min_distance
         return out
 
-    def placements(self, q: object) -> list[pin.SE3]:
-        """World placement of every body at ``q`` (geometry-object order)."""
-        return self._placements_at(self.validate(q))
+    def placements(self, q: object, bodies: Sequence[int] | None = None) -> list[pin.SE3]:
+        """World placement of every body at ``q`` (geometry-object order), or of the bodies
+        whose geometry-object indices ``bodies`` lists (in that order)."""
+        return self._placements_at(self.validate(q), bodies)
 
-    def _placements_at(self, q: np.ndarray) -> list[pin.SE3]:
-        """Copies of every body's world placement at a validated ``q`` (thread-safe)."""
+    def _placements_at(self, q: np.ndarray, bodies: Sequence[int] | None = None) -> list[pin.SE3]:
+        """Copies of the bodies' world placements at a validated ``q`` (thread-safe)."""
         b = self._build()
         with self._data_lock:
             self._place_into(q, b["geom_data"])
-            return [pin.SE3(M) for M in b["geom_data"].oMg]
+            oMg = b["geom_data"].oMg
+            if bodies is None:
+                return [pin.SE3(M) for M in oMg]
+            return [pin.SE3(oMg[int(i)]) for i in bodies]
 
     def _place_into(self, q: np.ndarray, geometry_data: pin.GeometryData) -> None:
         """Forward kinematics at ``q`` (not validated) and body placements into ``geometry_data``.
@@ -497,9 +503,9 @@ class CollisionWorld:
             raise InvalidArgumentError(
                 f"a robot with prefix {prefix!r} already exists; give each robot its own prefix "
                 f"(existing: {[r.prefix for r in self._robots]})")
-        _check_joints(model)
+        check_joints(model)
         if adjacent is None:
-            adjacent = _adjacent_bodies(model, collision)
+            adjacent = adjacent_bodies(model, collision)
         model = pin.Model(model)
         collision = collision.copy()
         if prefix:
@@ -514,7 +520,7 @@ class CollisionWorld:
                 go.name = prefix + go.name
         for go in collision.geometryObjects:
             self._check_new_name(go.name)
-            _check_geometry(go.geometry, go.name)
+            check_geometry(go.geometry, go.name)
             # Pinocchio's URDF loader leaves coal's local AABB unset (radius -1): compute it so
             # every geometry in the world is complete for any coal query.
             go.geometry.computeLocalAABB()
@@ -634,137 +640,3 @@ class CollisionWorld:
                 f"pairs={len(self.pairs)}, obstacle_triangles={self.obstacle_triangles})")
 
     __repr__ = _describe
-
-
-# ---------------------------------------------------------------------- helpers
-def _first_line(exc: BaseException) -> str:
-    text = str(exc).strip()
-    return text.splitlines()[0] if text else type(exc).__name__
-
-
-def _check_joints(model: pin.Model) -> None:
-    for j in range(1, model.njoints):
-        kind = model.joints[j].shortname()
-        if kind not in SUPPORTED_JOINTS:
-            raise UnsupportedModelError(
-                f"joint {model.names[j]!r} has type {kind}; the motion bounds support only "
-                f"{', '.join(SUPPORTED_JOINTS)} (continuous joints: give them limits in the URDF; "
-                "free-flyer and planar bases: fix the base with a base placement)")
-        lo, hi = model.lowerPositionLimit[model.joints[j].idx_q], model.upperPositionLimit[model.joints[j].idx_q]
-        if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
-            raise UnsupportedModelError(
-                f"joint {model.names[j]!r} has limits [{lo}, {hi}]; finite limits are required "
-                "(they bound the configuration space OMPL samples and the prismatic motion bounds)")
-
-
-#: Geometry types the checker can bound: λ needs a container of the body (geometry.hull_points)
-#: and η a collision traversal that honours the security margin (OBBRSS meshes, primitives).
-SUPPORTED_GEOMETRIES = (coal.BVHModelOBBRSS, coal.Box, coal.Sphere, coal.Capsule, coal.Cylinder, coal.Cone,
-                        coal.Ellipsoid, coal.ConvexBase, coal.TriangleP)
-
-
-def _check_geometry(geometry: object, name: str) -> None:
-    valid = [t.__name__ for t in SUPPORTED_GEOMETRIES]
-    if not isinstance(geometry, coal.CollisionGeometry):
-        raise InvalidGeometryError(
-            f"geometry of {name!r} must be a coal primitive or mesh (use ompl_exact.mesh / load_mesh), "
-            f"got {type(geometry).__name__}; valid types: {', '.join(valid)}")
-    if isinstance(geometry, (coal.Plane, coal.Halfspace)):
-        raise InvalidGeometryError(
-            f"geometry of {name!r} is an unbounded {type(geometry).__name__}; use a large thin coal.Box")
-    if is_mesh(geometry) and not isinstance(geometry, coal.BVHModelOBBRSS):
-        raise InvalidGeometryError(
-            f"mesh {name!r} is a {type(geometry).__name__}; use OBBRSS meshes (ompl_exact.mesh / load_mesh): "
-            "other bounding volumes ignore the security margin the distance bound relies on")
-    if not isinstance(geometry, SUPPORTED_GEOMETRIES):
-        raise InvalidGeometryError(
-            f"geometry of {name!r} is a {type(geometry).__name__}, which the checker cannot bound; "
-            f"valid types: {', '.join(valid)}")
-    swept_sphere_radius(geometry)  # raises InvalidGeometryError when not finite and >= 0
-
-
-def _adjacent_bodies(model: pin.Model, collision: pin.GeometryModel) -> set[frozenset[str]]:
-    """Pairs of bodies (geometry names) whose joints are parent and child in ``model``.
-
-    Adjacent links touch at their common joint by construction, so robots are modelled without
-    those pairs (as in Pinocchio/MoveIt set-ups). Computed on the model as loaded, before any
-    joint is locked.
-    """
-    by_joint: dict[int, list[str]] = {}
-    for go in collision.geometryObjects:
-        by_joint.setdefault(int(go.parentJoint), []).append(go.name)
-    out = set()
-    for j, names in by_joint.items():
-        if j == 0:
-            continue
-        for other in by_joint.get(int(model.parents[j]), ()):
-            for n in names:
-                out.add(frozenset((n, other)))
-    return out
-
-
-def _lock_joints(model: pin.Model, collision: pin.GeometryModel, locked: Mapping[str, float]):
-    q_ref = pin.neutral(model)
-    ids = []
-    valid = [model.names[j] for j in range(1, model.njoints)]
-    for name, value in locked.items():
-        if not model.existJointName(name):
-            raise UnknownNameError("joint to lock", name, valid)
-        jid = model.getJointId(name)
-        q_ref[model.joints[jid].idx_q] = float(value)
-        ids.append(jid)
-    reduced, reduced_geom = pin.buildReducedModel(model, collision, ids, q_ref)
-    return reduced, reduced_geom
-
-
-def _parse_srdf(path: Path) -> set[tuple[str, str]]:
-    """Disabled link pairs of an SRDF (``<disable_collisions link1=.. link2=..>``)."""
-    try:
-        root = ET.parse(path).getroot()
-    except (ET.ParseError, OSError) as exc:
-        raise ModelFileError("cannot parse SRDF", path, str(exc)) from exc
-    out = set()
-    for el in root.iter("disable_collisions"):
-        a, b = el.get("link1"), el.get("link2")
-        if not a or not b:
-            raise ModelFileError("malformed SRDF", path, "disable_collisions needs link1 and link2 attributes")
-        out.add((a, b))
-    return out
-
-
-class StaticChecker:
-    """Fast static validity test for one world, for OMPL's StateValidityChecker.
-
-    A state is valid when every pair is farther apart than the margin ``max(clearance,
-    MIN_MARGIN)`` — the same rule the exact checkers apply to the configurations they evaluate
-    with the same clearance. With the compiled core (default): one C++ call over all pairs, each
-    settled by its body capsules when they are apart, else by coal's collision traversal (no warm
-    start), stopping at the first collision and trying the last colliding pair first. Without it
-    (``OMPL_EXACT_BACKEND=python`` or no core): ``pin.computeCollisions`` with the same requests.
-    It owns its mutable data; use one per thread. ``q`` is *not* validated: OMPL states are
-    inside the bounds.
-
-    Attributes:
-        margin: the security margin in [m].
-        calls: number of configurations tested.
-    """
-
-    def __init__(self, world: CollisionWorld, clearance: float = 0.0, backend: str = "auto"):
-        import os
-
-        from . import _compiled  # the compiled backend imports this module: import it lazily
-
-        self.margin = max(float(clearance), MIN_MARGIN)
-        self.calls = 0
-        forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"
-        if backend == "compiled" or (backend == "auto" and _compiled.available() and not forced):
-            self._test = _compiled.static_tester(world, self.margin)
-        else:
-            geometry_data = world._make_geometry_data(self.margin)
-            collide_all = world._collide_all
-            self._test = lambda q: not collide_all(q, geometry_data)
-
-    def __call__(self, q: np.ndarray) -> bool:
-        """True when ``q`` is collision-free (every pair farther apart than :attr:`margin`)."""
-        self.calls += 1
-        return self._test(q)

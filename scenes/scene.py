@@ -107,20 +107,25 @@ class _Evaluator:
         self.revision = world.revision
         by_name = {b.name: b for b in world.bodies}
         geoms = world.collision_model.geometryObjects
-        self.items = []
-        for name in bodies:
-            P, r = hull_points(geoms[by_name[name].index].geometry)   # geometry-local frame
-            self.items.append((by_name[name].index, np.asarray(P, dtype=float), float(r)))
+        self.index = [by_name[name].index for name in bodies]
+        points, owner, radius = [], [], []
+        for k, i in enumerate(self.index):
+            P, r = hull_points(geoms[i].geometry)   # geometry-local frame
+            points.append(np.asarray(P, dtype=float).reshape(-1, 3))
+            owner.append(np.full(len(points[-1]), k))
+            radius.append(np.full(len(points[-1]), float(r)))
+        # All hull points in one array: the height is one product per call (the walk of Table 5
+        # evaluates it after every accepted step).
+        self.points = np.concatenate(points)
+        self.owner = np.concatenate(owner)
+        self.radius = np.concatenate(radius)
 
     def top(self, q: np.ndarray) -> float:
-        placements = self.world.placements(q)
-        best = -math.inf
-        for i, P, r in self.items:
-            M = placements[i]
-            z = float(np.max(P @ M.rotation[2] + M.translation[2])) + r
-            if z > best:
-                best = z
-        return best
+        placements = self.world.placements(q, self.index)
+        rz = np.array([M.rotation[2] for M in placements])       # rows z of R
+        tz = np.array([M.translation[2] for M in placements])
+        z = np.einsum("ij,ij->i", self.points, rz[self.owner]) + tz[self.owner] + self.radius
+        return float(z.max())
 
 
 _EVALUATORS: "weakref.WeakKeyDictionary[CollisionWorld, dict]" = weakref.WeakKeyDictionary()

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from ompl_exact import cli
+from bench import cli
 
 
 def test_check_runs_and_reports(capsys):

@@ -198,7 +198,7 @@ def test_deterministic_and_world_changes():
 
 
 def test_static_checks_equal_pinocchio(request):
-    for name in ("ur5_thin", "gadget"):
+    for name in ("ur5_thin", "gadget", "panda_thin"):  # panda_thin: the sweep-and-prune path
         world = request.getfixturevalue(name)
         fast = world.static_checker(1e-3)
         slow = oe.world.StaticChecker(world, 1e-3, backend="python")
@@ -206,6 +206,79 @@ def test_static_checks_equal_pinocchio(request):
         for _ in range(400):
             q = world.random_configuration(rng)
             assert fast(q) == slow(q)
+
+
+# ------------------------------------------------------------------ broad phases
+def _few_joint_segments(world, rng, n):
+    """Segments that move one or two joints (walks, shortcuts): most pairs keep their relative
+    placement, which the segment broad phase settles without a query."""
+    out = []
+    for qa in free_configurations(world, n, rng):
+        qb = qa.copy()
+        for j in rng.choice(world.nq, size=int(rng.integers(1, 3)), replace=False):
+            qb[j] = np.clip(qa[j] + rng.uniform(-0.6, 0.6), world.lower[j], world.upper[j])
+        out.append((qa, qb))
+    return out
+
+
+def test_broad_phases_equal_the_plain_loops(panda_thin):
+    """panda_thin has 108 pairs (the broad phases start at 64) and static bodies placed with
+    rotations (the wire, the torus): static checks and verdicts with the sweeps equal those
+    without, and the oracle finds no contact on any free segment."""
+    world = panda_thin
+    assert len(world.pair_indices) >= 64
+    on, off = _engine(world, 0.0), _engine(world, 0.0, use_sweep=False)
+    rng = np.random.default_rng(5)
+    colliding = 0
+    for _ in range(300):
+        q = world.random_configuration(rng)
+        k_on, k_off = on.static_check(q), off.static_check(q)
+        assert (k_on is None) == (k_off is None), q
+        colliding += k_on is not None
+    assert colliding > 20
+    oracle = _oracle("panda_thin", world)
+    segs = _few_joint_segments(world, np.random.default_rng(8), 60) + _segments(world, np.random.default_rng(9), 30)
+    frees = 0
+    for qa, qb in segs:
+        r_on, r_off = on.check_segment(qa, qb), off.check_segment(qa, qb)
+        if r_on.free:
+            frees += 1
+            assert not oracle.check(qa, qb).collides, (qa, qb)
+        else:
+            assert oracle.pair_distance(oracle.names.index(r_on.pair), r_on.q) <= r_on.distance_bound + 1e-9
+        if r_on.free != r_off.free:  # each evaluates other configurations: only near-contact
+            bad = r_on if not r_on.free else r_off
+            assert oracle.pair_distance(oracle.names.index(bad.pair), bad.q) <= bad.distance_bound + 1e-9
+    assert 10 < frees < len(segs)
+
+
+@pytest.mark.parametrize("name", ["panda_thin", "ur5_thin"])
+def test_recorded_entries_cover_every_pair_with_true_bounds(request, name):
+    """A free path's recorded entries: for every segment and pair, intervals that tile [0, 1],
+    each with (★) holding on the recorded numbers and η below the exact distance at its ends."""
+    world = request.getfixturevalue(name)
+    engine = _engine(world, 1e-3, record=True)
+    np_ = len(world.pair_indices)
+    checked = 0
+    for qa, qb in _few_joint_segments(world, np.random.default_rng(2), 12) + _segments(world, np.random.default_rng(4), 8):
+        r = engine.check_path([qa, qb])
+        if not r.free:
+            continue
+        covers = engine.last_covers[0]
+        for k in range(np_):
+            rows = covers[covers[:, 0] == k]
+            rows = rows[np.argsort(rows[:, 1])]
+            assert len(rows) > 0 and rows[0, 1] == 0.0 and rows[-1, 2] == 1.0, (k, rows)
+            assert np.all(rows[1:, 1] == rows[:-1, 2])  # no gap, no overlap
+            lam, ea, eb = rows[:, 3], rows[:, 6], rows[:, 7]
+            assert np.all(lam < ea + eb)
+        for row in covers[:: max(1, len(covers) // 60)]:  # a sample of entries against coal
+            k, ta, tb = int(row[0]), row[1], row[2]
+            for t, eta in ((ta, row[6]), (tb, row[7])):
+                d = world.pair_distances(qa + t * (qb - qa))[k]
+                assert eta <= d, (k, t, eta, d)
+        checked += 1
+    assert checked >= 5
 
 
 # ------------------------------------------------------------------ GJK that does not converge
@@ -260,6 +333,24 @@ def test_check_many_equals_sequential_checks(ur5_thin, threads):
     assert oe.SegmentChecker(ur5_thin, 1e-3, backend="python").check_many(segs[:5], threads=threads)[0].free == seq[0].free
     with pytest.raises(oe.InvalidArgumentError):
         sc.check_many(segs, threads=0)
+
+
+@pytest.mark.parametrize("threads", [1, 3])
+def test_path_check_many_equals_sequential_checks(ur5_thin, threads):
+    """Paths of 1–5 vertices on K threads: the verdicts, colliding segments and pairs of one
+    sequential checker per path, and the oracle agrees with every free path."""
+    rng = np.random.default_rng(11)
+    paths = [[ur5_thin.random_configuration(rng) * 0.5 for _ in range(int(rng.integers(1, 6)))] for _ in range(24)]
+    seq = [oe.PathChecker(ur5_thin, 1e-3, backend="compiled").check(p) for p in paths]
+    batch = oe.PathChecker(ur5_thin, 1e-3, backend="compiled").check_many(paths, threads=threads)
+    assert [(r.free, r.segment, r.pair) for r in batch] == [(r.free, r.segment, r.pair) for r in seq]
+    assert any(r.free for r in seq) and not all(r.free for r in seq)
+    oracle = robot_oracle(ur5_thin, "ur5")
+    for p, r in zip(paths, batch):
+        if r.free:
+            assert not any(oracle.check(a, b).collides for a, b in zip(p, p[1:]))
+    with pytest.raises(oe.EmptyPathError):
+        oe.PathChecker(ur5_thin, 1e-3).check_many([paths[0], []])
 
 
 def test_keyboard_interrupt_inside_the_core_leaves_it_sound():

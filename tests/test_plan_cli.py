@@ -19,7 +19,7 @@ import pytest
 import planners
 import scenes
 from bench.cli import main
-from planners import cli as plan_cli
+from bench import plan as plan_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -230,4 +230,15 @@ NB_MODULE(_core, m) {
     nb::gil_scoped_release nogil;
     return oe::check_many(w, c, copy, n, threads);
   }, "world"_a, "config"_a, "segments"_a, "threads"_a);
+  m.def("check_paths", [](std::shared_ptr<const oe::World> w, std::shared_ptr<const oe::Config> c, const Array2& qs,
+                          const std::vector<int64_t>& offsets, int threads) {
+    if ((int)qs.shape(1) != w->nq) throw std::invalid_argument("vertices must be (m, nq)");
+    if (offsets.empty() || offsets.front() != 0 || offsets.back() != (int64_t)qs.shape(0))
+      throw std::invalid_argument("offsets must run from 0 to the number of vertices");
+    for (size_t i = 1; i < offsets.size(); ++i)
+      if (offsets[i] <= offsets[i - 1]) throw std::invalid_argument("every path needs at least one vertex");
+    std::vector<double> copy(qs.data(), qs.data() + qs.size());
+    nb::gil_scoped_release nogil;
+    return oe::check_paths(w, c, copy, offsets, threads);
+  }, "world"_a, "config"_a, "vertices"_a, "offsets"_a, "threads"_a);
 }

@@ -321,6 +321,15 @@ struct PathOutcome {
   Stats stats;
 };
 
+// The segment broad phase's answer (engine.cpp, "segment sweep").
+struct Broad {
+  bool used = false;                // false: every pair is to be treated
+  std::vector<int> cand;            // pairs that may come within their margin on it, ascending
+  std::vector<double> cand_lam;     // their global λ on the segment [m]
+  double clearance = 0.0;           // lower bound [m] on every other pair's distance all along it
+  std::vector<Cover> covers;        // Config::record: one entry per settled pair
+};
+
 // ---------------------------------------------------------------------- the engine
 struct Segment;
 struct Vertex;
@@ -360,13 +369,24 @@ class Engine {
  private:
   PointPtr new_point(const double* q, Stats& st);
   void place(Point& p, Stats& st);
-  int probe(Point& p, Stats& st);
+  int probe(Point& p, Stats& st, const Broad* broad = nullptr);  // broad: only its moving candidates
   // Pairs whose bodies' boxes (inflated by the largest margin) overlap at p, ascending; the
   // others are farther apart than any margin (a separating axis of the boxes).
   void candidates(Point& p, std::vector<int>& out);
+  // The segment broad phase (engine.cpp, "segment sweep"): from boxes that contain each body
+  // all along the segment from `a` (placed) with |Δq| = dq_abs, the pairs that may come within
+  // their margin somewhere on it; every other pair is settled. Leaves out.used false when the
+  // world is too small for it to pay.
+  void segment_candidates(Point& a, const double* dq_abs, Broad& out);
+  // Calls on_overlap(i, j) for every pair of bodies whose boxes lo_/hi_ overlap on all axes
+  // once each is grown by `pad` [m].
+  template <typename F>
+  void sweep(double pad, F&& on_overlap);
+  // lo_/hi_: per body a world box containing it at p, moving bodies grown by grow[body] [m].
+  void fill_boxes(const Point& p, const double* grow);
   VertexPtr vertex(const double* q, Stats& st);
   SegmentPtr new_segment(const double* qa, const double* qb, const VertexPtr& va, const VertexPtr& vb,
-                         Stats& st);
+                         const Broad& broad, Stats& st);
   int step(Segment& s, Stats& st);
   PathOutcome collision(int i, const Segment& s, bool flip, std::vector<int8_t>& status,
                         const std::vector<SegmentPtr>& segs, int reused, Stats& st);
@@ -389,7 +409,10 @@ class Engine {
   std::vector<int> cand_;                     // scratch: candidate pairs of a static test
   std::vector<std::pair<double, int>> sweep_; // scratch: boxes sorted along x
   std::vector<Vec3s> lo_, hi_;                // scratch: body boxes at the point
+  std::vector<double> body_lam_;              // scratch: per body, its λ in the world frame [m]
+  std::vector<char> is_cand_;                 // scratch: per pair, a segment candidate
   double max_margin_ = 0.0;
+  int64_t vertex_capacity_ = 0, segment_capacity_ = 0;  // cache bounds (memory, engine.cpp)
 };
 
 // Set by the bindings: acquires the GIL and raises a pending KeyboardInterrupt (polled between
@@ -400,5 +423,9 @@ extern void (*signal_hook)();
 // without the GIL).
 std::vector<SegmentOutcome> check_many(std::shared_ptr<const World> world, std::shared_ptr<const Config> config,
                                        const std::vector<double>& qs, int n, int threads);
+// Paths: path i has the vertices qs[offsets[i] .. offsets[i+1]) (rows of nq); each thread's Engine
+// keeps its cache across the paths it takes (so shared segments are reused within a thread).
+std::vector<PathOutcome> check_paths(std::shared_ptr<const World> world, std::shared_ptr<const Config> config,
+                                     const std::vector<double>& qs, const std::vector<int64_t>& offsets, int threads);
 
 }  // namespace oe

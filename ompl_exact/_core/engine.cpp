@@ -34,6 +34,10 @@ namespace oe {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Worlds with at least this many pairs use the broad phases (boxes, sweep-and-prune) below.
+constexpr size_t kSweepMinPairs = 64;
+// Bytes of configurations the two caches may hold together (see Engine::Engine).
+constexpr double kCacheBudget = 256.0 * 1024 * 1024;
 }
 
 void (*signal_hook)() = nullptr;
@@ -101,14 +105,23 @@ struct EntryAfter {  // strict total order (key, pair, ta): deterministic
   }
 };
 
+struct VertexBound {
+  double eta = std::numeric_limits<double>::quiet_NaN();  // coal η (NaN: not computed; −1: within)
+  double upto = 0.0;         // the η that query was asked to prove (it is exact below)
+};
+// A path vertex and the bounds computed there, shared by the segments that meet at it. Small
+// worlds keep one slot per pair; large ones a map of the pairs actually queried (the broad
+// phase settles most of them without a query, and 16 bytes × 16,299 pairs per cached vertex
+// would be 260 kB on lattice-9).
 struct Vertex {
   PointPtr point;
-  std::vector<double> eta;   // per pair: coal η at the vertex (NaN: not computed yet; −1: within)
-  std::vector<double> upto;  // per pair: the η that query was asked to prove (it is exact below)
+  std::vector<VertexBound> dense;
+  std::unordered_map<int, VertexBound> sparse;
+  VertexBound& bound(int k) { return dense.empty() ? sparse[k] : dense[(size_t)k]; }
 };
 
 struct Segment {
-  std::vector<double> qa, qb, dq, dq_abs, lam;  // lam: per pair global λ on the whole segment [m]
+  std::vector<double> qa, qb, dq, dq_abs;
   std::vector<Entry> heap;
   std::vector<PointPtr> points;          // 0 = qa, 1 = qb
   std::unordered_map<double, int> at;    // t -> point index (dyadic: exact keys)
@@ -143,6 +156,16 @@ Engine::Engine(std::shared_ptr<const World> world, std::shared_ptr<const Config>
   static_order_.resize(w_.pairs.size());
   for (size_t k = 0; k < static_order_.size(); ++k) static_order_[k] = (int)k;
   for (double m : c_.margin) max_margin_ = std::max(max_margin_, m);
+  // The caches hold at most cache_size segments and twice as many vertices, and at most
+  // kCacheBudget bytes of configurations between them: a 180-DOF configuration with its body
+  // placements is ~35 kB, so 2,048 of them would be ~70 MB; an undecided segment keeps its
+  // bisection points (counted as 8).
+  const double point_bytes = (double)sizeof(Point) + 8.0 * w_.nq + 48.0 * (double)w_.model.njoints +
+                             (double)w_.moving.size() * (double)(sizeof(Transform3s) + 2 * sizeof(Vec3s));
+  const double vertex_bytes = point_bytes + (w_.pairs.size() < kSweepMinPairs ? 16.0 * (double)w_.pairs.size() : 4096.0);
+  vertex_capacity_ = std::min<int64_t>(2 * c_.cache_size, std::max<int64_t>(16, (int64_t)(0.5 * kCacheBudget / vertex_bytes)));
+  segment_capacity_ = std::min<int64_t>(c_.cache_size, std::max<int64_t>(16, (int64_t)(0.5 * kCacheBudget / (8.0 * point_bytes))));
+  if (c_.cache_size <= 0) vertex_capacity_ = segment_capacity_ = 0;
 }
 
 std::string Engine::key(const double* q) const {
@@ -169,53 +192,133 @@ void Engine::poll_signals() {
   }
 }
 
-// Sweep: the bodies' world boxes at p (capsule ends ± radius for moving bodies, the hull's box
-// for static ones), each grown by half the largest margin, sorted along x; pairs of boxes that
-// overlap on all three axes are the candidates. Any other pair is separated along some axis by
-// more than the largest margin, so farther apart than its own margin: free at p. Worth it from a
-// few dozen pairs on (car-body: 1,125 pairs, lattice-9: 16,299).
-constexpr size_t kSweepMinPairs = 64;
+// Sweep-and-prune on the boxes lo_/hi_ (one per body), each grown by `pad` [m]: sorted along x,
+// then every pair overlapping on x is tested on y and z.
+template <typename F>
+void Engine::sweep(double pad, F&& on_overlap) {
+  const size_t nb = w_.bodies.size();
+  sweep_.resize(nb);
+  for (size_t i = 0; i < nb; ++i) sweep_[i] = {lo_[i][0], (int)i};
+  std::sort(sweep_.begin(), sweep_.end());
+  const double grow = 2.0 * pad;
+  for (size_t x = 0; x < nb; ++x) {
+    const int i = sweep_[x].second;
+    const Vec3s& hi_i = hi_[(size_t)i];
+    const Vec3s& lo_i = lo_[(size_t)i];
+    for (size_t y = x + 1; y < nb && sweep_[y].first <= hi_i[0] + grow; ++y) {
+      const int j = sweep_[y].second;
+      const Vec3s& lo_j = lo_[(size_t)j];
+      const Vec3s& hi_j = hi_[(size_t)j];
+      if (lo_j[1] > hi_i[1] + grow || lo_i[1] > hi_j[1] + grow || lo_j[2] > hi_i[2] + grow || lo_i[2] > hi_j[2] + grow)
+        continue;
+      on_overlap(i, j);
+    }
+  }
+}
 
-void Engine::candidates(Point& p, std::vector<int>& out) {
-  out.clear();
+namespace {
+// Lower bound [m] on the distance between any point of box i and any point of box j: their
+// largest gap along an axis (negative when they overlap), less the rounding slack.
+inline double box_gap(const Vec3s& lo_i, const Vec3s& hi_i, const Vec3s& lo_j, const Vec3s& hi_j) {
+  const Vec3s g = (lo_j - hi_i).cwiseMax(lo_i - hi_j);
+  return g.maxCoeff() - kRoundingSlack;
+}
+}  // namespace
+
+// Static broad phase: the bodies' world boxes at p (capsule ends ± radius for moving bodies, the
+// hull's box for static ones; both contain the body), grown by half the largest margin; pairs of
+// boxes that overlap on all three axes are the candidates. Any other pair is separated along
+// some axis by more than the largest margin, so farther apart than its own margin: free at p.
+// Worth it from a few dozen pairs on (car-body: 1,125 pairs, lattice-9: 16,299): kSweepMinPairs.
+
+void Engine::fill_boxes(const Point& p, const double* grow) {
   const size_t nb = w_.bodies.size();
   lo_.resize(nb);
   hi_.resize(nb);
-  const double pad = 0.5 * max_margin_ + kRoundingSlack;
   for (size_t i = 0; i < nb; ++i) {
     const Body& b = w_.bodies[i];
     if (b.slot < 0) {
-      lo_[i] = w_.box_lo[i] - Vec3s::Constant(pad);
-      hi_[i] = w_.box_hi[i] + Vec3s::Constant(pad);
+      lo_[i] = w_.box_lo[i];
+      hi_[i] = w_.box_hi[i];
     } else {
       const Vec3s& a = p.cap[2 * (size_t)b.slot];
       const Vec3s& c = p.cap[2 * (size_t)b.slot + 1];
-      const Vec3s r = Vec3s::Constant(b.capsule.radius + pad);
+      const Vec3s r = Vec3s::Constant(b.capsule.radius + kRoundingSlack + (grow ? grow[i] : 0.0));
       lo_[i] = a.cwiseMin(c) - r;
       hi_[i] = a.cwiseMax(c) + r;
     }
   }
-  sweep_.resize(nb);
-  for (size_t i = 0; i < nb; ++i) sweep_[i] = {lo_[i][0], (int)i};
-  std::sort(sweep_.begin(), sweep_.end());
-  for (size_t x = 0; x < nb; ++x) {
-    const int i = sweep_[x].second;
-    for (size_t y = x + 1; y < nb && sweep_[y].first <= hi_[(size_t)i][0]; ++y) {
-      const int j = sweep_[y].second;
-      if (lo_[(size_t)j][1] > hi_[(size_t)i][1] || lo_[(size_t)i][1] > hi_[(size_t)j][1] ||
-          lo_[(size_t)j][2] > hi_[(size_t)i][2] || lo_[(size_t)i][2] > hi_[(size_t)j][2])
-        continue;
-      auto it = w_.pair_of.find(((uint64_t)std::min(i, j) << 32) | (uint64_t)std::max(i, j));
-      if (it != w_.pair_of.end()) out.push_back(it->second);
-    }
-  }
+}
+
+void Engine::candidates(Point& p, std::vector<int>& out) {
+  out.clear();
+  fill_boxes(p, nullptr);
+  sweep(0.5 * max_margin_, [&](int i, int j) {
+    auto it = w_.pair_of.find(((uint64_t)std::min(i, j) << 32) | (uint64_t)std::max(i, j));
+    if (it != w_.pair_of.end()) out.push_back(it->second);
+  });
   std::sort(out.begin(), out.end());
 }
 
+// Segment sweep (issue: segments that move few joints). Every point of body b travels at most
+// λ_b = Σ_{j ∈ chain(b)} w_j |Δq_j| in the world frame along the segment (motion.cpp: the same
+// bound as a pair's, over the whole chain), so b stays within its box at `a` grown by λ_b. Two
+// bodies whose grown boxes are more than the pair's margin apart along some axis are that far
+// apart all along the segment: the pair is settled without a query. Such a gap g is also a
+// certificate entry of the usual form: at `a` the ungrown boxes are g + λ_i + λ_j apart, at the
+// other end the bodies are still in the grown boxes (≥ g), and the pair's λ ≤ λ_i + λ_j, so
+// λ < (g + λ_i + λ_j) + g − 2s whenever g > s (margins exceed s: settings.py). Pairs farther
+// than the break distance apart are not visited at all: their distance, like coal's bounds, is
+// reported as at least that much.
+void Engine::segment_candidates(Point& a, const double* dq_abs, Broad& out) {
+  out = Broad();
+  const size_t np = w_.pairs.size();
+  if (!c_.use_sweep || np < kSweepMinPairs) return;
+  out.used = true;
+  const size_t nb = w_.bodies.size();
+  body_lam_.assign(nb, 0.0);
+  for (size_t i = 0; i < nb; ++i)
+    for (const Body::Link& l : w_.bodies[i].chain) body_lam_[i] += l.weight * dq_abs[l.idx_v];
+  fill_boxes(a, body_lam_.data());
+  const double horizon = std::max(c_.break_distance, max_margin_);
+  out.clearance = horizon;
+  sweep(0.5 * horizon + kRoundingSlack, [&](int i, int j) {  // unvisited: g > horizon
+    auto it = w_.pair_of.find(((uint64_t)std::min(i, j) << 32) | (uint64_t)std::max(i, j));
+    if (it == w_.pair_of.end()) return;
+    const int k = it->second;
+    const double g = box_gap(lo_[(size_t)i], hi_[(size_t)i], lo_[(size_t)j], hi_[(size_t)j]);
+    if (g > c_.margin[(size_t)k]) out.clearance = std::min(out.clearance, g);
+    else out.cand.push_back(k);
+  });
+  std::sort(out.cand.begin(), out.cand.end());
+  out.cand_lam.resize(out.cand.size());
+  for (size_t x = 0; x < out.cand.size(); ++x) out.cand_lam[x] = w_.pair_lambda(out.cand[x], dq_abs);
+  if (!c_.record) return;
+  // The certificate lists every pair: the settled ones with the entry derived above.
+  is_cand_.assign(np, 0);
+  for (int k : out.cand) is_cand_[(size_t)k] = 1;
+  for (size_t k = 0; k < np; ++k) {
+    if (is_cand_[k]) continue;
+    const Pair& pr = w_.pairs[k];
+    const double g = box_gap(lo_[(size_t)pr.a], hi_[(size_t)pr.a], lo_[(size_t)pr.b], hi_[(size_t)pr.b]);
+    const double grown = body_lam_[(size_t)pr.a] + body_lam_[(size_t)pr.b];
+    out.covers.push_back(Cover{(int)k, 0.0, 1.0, w_.pair_lambda((int)k, dq_abs), -1.0, 1.0, g + grown, g});
+  }
+}
+
 // First pair within its margin at p (the cheapest deciding query per pair), or -1.
-int Engine::probe(Point& p, Stats& st) {
+int Engine::probe(Point& p, Stats& st, const Broad* broad) {
   place(p, st);
   st.probes += 1;
+  if (broad != nullptr && broad->used) {
+    // Only the segment's candidates can be within a margin here, and of those the pairs that do
+    // not move relative to each other (λ = 0) are as at the segment's ends, tested there.
+    for (size_t x = 0; x < broad->cand.size(); ++x) {
+      const int k = broad->cand[x];
+      if (broad->cand_lam[x] > 0.0 && dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) return k;
+    }
+    return -1;
+  }
   if (c_.use_sweep && w_.pairs.size() >= kSweepMinPairs) {
     candidates(p, cand_);
     for (int k : cand_)  // ascending: the same witness as the plain loop
@@ -272,9 +375,8 @@ VertexPtr Engine::vertex(const double* q, Stats& st) {
   if (VertexPtr* hit = vertices_.get(kq)) return *hit;
   auto v = std::make_shared<Vertex>();
   v->point = new_point(q, st);
-  v->eta.assign(w_.pairs.size(), std::numeric_limits<double>::quiet_NaN());
-  v->upto.assign(w_.pairs.size(), 0.0);
-  vertices_.put(kq, v, 2 * c_.cache_size);  // filled lazily; a NaN entry is "not computed"
+  if (w_.pairs.size() < kSweepMinPairs) v->dense.resize(w_.pairs.size());
+  vertices_.put(kq, v, vertex_capacity_);  // filled lazily; a NaN entry is "not computed"
   return v;
 }
 
@@ -282,8 +384,9 @@ VertexPtr Engine::vertex(const double* q, Stats& st) {
 // coal η of pair k at a vertex, or -1 when within the margin; refined up to `need` [m] (the most
 // any entry of the segment can ask of it), kept on the vertex for other segments.
 double Engine::endpoint_eta(Vertex& v, int k, double need, Stats& st, bool& within) {
-  double& e = v.eta[(size_t)k];
-  double& upto = v.upto[(size_t)k];
+  VertexBound& vbk = v.bound(k);
+  double& e = vbk.eta;
+  double& upto = vbk.upto;
   if (!std::isnan(e) && (e < 0.0 || e >= need || upto >= need)) {
     within = e < 0.0;
     return e;
@@ -299,42 +402,50 @@ double Engine::endpoint_eta(Vertex& v, int k, double need, Stats& st, bool& with
 }
 
 SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexPtr& va, const VertexPtr& vb,
-                               Stats& st) {
+                               const Broad& broad, Stats& st) {
   auto s = std::make_shared<Segment>();
   const int n = w_.nq;
   s->qa.assign(qa, qa + n);
   s->qb.assign(qb, qb + n);
   s->dq.resize((size_t)n);
-  std::vector<double> dq_abs((size_t)n);
+  s->dq_abs.resize((size_t)n);
   for (int i = 0; i < n; ++i) {
     s->dq[(size_t)i] = qb[i] - qa[i];
-    dq_abs[(size_t)i] = std::fabs(s->dq[(size_t)i]);
+    s->dq_abs[(size_t)i] = std::fabs(s->dq[(size_t)i]);
   }
-  s->dq_abs = dq_abs;
+  const double* dq_abs = s->dq_abs.data();
   s->va = va;
   s->vb = vb;
   s->points = {va->point, vb->point};
   s->at[0.0] = 0;
   s->at[1.0] = 1;
-  const size_t np = w_.pairs.size();
-  s->lam.resize(np);
   place(*va->point, st);
   place(*vb->point, st);
   std::vector<Entry> heap;
-  double clearance = kInf;
-  for (size_t k = 0; k < np; ++k) {
-    Lam L{w_.pair_lambda((int)k, dq_abs.data()), -1.0, 1.0};
-    s->lam[k] = L.lam;
+  // The broad phase settled every pair but its candidates (segment_candidates).
+  const size_t count = broad.used ? broad.cand.size() : w_.pairs.size();
+  double clearance = broad.used ? broad.clearance : kInf;
+  if (c_.record) s->covers = broad.covers;
+  for (size_t x = 0; x < count; ++x) {
+    const size_t k = broad.used ? (size_t)broad.cand[x] : x;
+    Lam L{broad.used ? broad.cand_lam[x] : w_.pair_lambda((int)k, dq_abs), -1.0, 1.0};
     if (c_.segment_lambda && L.lam > 0.0) {  // both ends are points of the segment
-      L = least(L, Lam{local_lambda(w_, (int)k, *va->point, 1.0, dq_abs.data()), 0.0, 1.0});
-      L = least(L, Lam{local_lambda(w_, (int)k, *vb->point, 1.0, dq_abs.data()), 1.0, 1.0});
+      L = least(L, Lam{local_lambda(w_, (int)k, *va->point, 1.0, dq_abs), 0.0, 1.0});
+      L = least(L, Lam{local_lambda(w_, (int)k, *vb->point, 1.0, dq_abs), 1.0, 1.0});
     }
     const double lam = L.lam;
     const double s2 = c_.strict2[k];
+    // λ = 0: no joint below the pair's common ancestor moves (the bound is a sum of such
+    // joints' |Δq| with positive weights, or a body on the joint's axis), so the two bodies keep
+    // their relative placement and their distance all along: one end decides, and its bound
+    // holds at the other end too (their relative placements differ by rounding only, ~1e-15 m,
+    // far inside the slack every η keeps).
+    const bool rigid = lam == 0.0;
     // Capsules at both ends may settle the pair (and prove both ends beyond the margin).
-    const double ca = dist_.capsule_bound((int)k, *va->point), cb = dist_.capsule_bound((int)k, *vb->point);
+    const double ca = dist_.capsule_bound((int)k, *va->point);
+    const double cb = rigid ? ca : dist_.capsule_bound((int)k, *vb->point);
     if (ca > c_.margin[k] && cb > c_.margin[k] && deficit(lam, ca, cb, s2) < -kCoverSlack) {
-      st.capsule_bounds += 2;
+      st.capsule_bounds += rigid ? 1 : 2;
       clearance = std::min(clearance, oe::clearance_bound(lam, ca, cb));
       if (c_.record) s->covers.push_back(Cover{(int)k, 0.0, 1.0, lam, L.ref_t, L.ref_len, ca, cb});
       continue;
@@ -348,11 +459,14 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
       s->witness = Witness{0.0, s->qa, (int)k, c_.margin[k]};
       return s;
     }
-    double eb = endpoint_eta(*vb, (int)k, need, st, within);
-    if (within) {
-      s->status = 0;
-      s->witness = Witness{1.0, s->qb, (int)k, c_.margin[k]};
-      return s;
+    double eb = ea;
+    if (!rigid) {
+      eb = endpoint_eta(*vb, (int)k, need, st, within);
+      if (within) {
+        s->status = 0;
+        s->witness = Witness{1.0, s->qb, (int)k, c_.margin[k]};
+        return s;
+      }
     }
     ea = std::max(ea, ca);  // both are lower bounds: the larger one is
     eb = std::max(eb, cb);
@@ -470,6 +584,21 @@ double norm_diff(const double* a, const double* b, int n) {
 
 
 // ---------------------------------------------------------------------- paths
+namespace {
+// A decided segment state keeps only its verdict (and certificate entries): its points and
+// queue are dropped, so the cache holds what the next query can reuse and no more.
+void release_decided(const std::vector<SegmentPtr>& segs) {
+  for (const SegmentPtr& s : segs) {
+    if (!s || s->status == -1 || s->points.empty()) continue;
+    s->points = {};
+    s->at = {};
+    s->heap = {};
+    s->va.reset();
+    s->vb.reset();
+  }
+}
+}  // namespace
+
 PathOutcome Engine::collision(int i, const Segment& s, bool flip, std::vector<int8_t>& status,
                               const std::vector<SegmentPtr>& segs, int reused, Stats& st) {
   PathOutcome out;
@@ -477,6 +606,7 @@ PathOutcome Engine::collision(int i, const Segment& s, bool flip, std::vector<in
     if (segs[j] && segs[j]->status == 1) status[j] = 1;
     else if (segs[j].get() == &s) status[j] = 0;
   }
+  release_decided(segs);
   status[(size_t)i] = 0;
   out.free = false;
   out.segment = i;
@@ -535,6 +665,23 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
   std::vector<int> fresh;
   for (int i = 0; i < n_seg; ++i)
     if (!segs[(size_t)i] && alias[(size_t)i] == i) fresh.push_back(i);
+  // New segments' vertices (canonical orientation) and broad phases, before any probe.
+  std::vector<VertexPtr> va_of((size_t)n_seg), vb_of((size_t)n_seg);
+  std::vector<Broad> broad((size_t)n_seg);
+  {
+    std::vector<double> dq_abs((size_t)n);
+    for (int i : fresh) {
+      const bool flip = flipped[(size_t)i];
+      const double* a = qs + (size_t)(flip ? i + 1 : i) * n;
+      const double* b = qs + (size_t)(flip ? i : i + 1) * n;
+      va_of[(size_t)i] = vertex(a, st);
+      vb_of[(size_t)i] = vertex(b, st);
+      if (!c_.use_sweep || w_.pairs.size() < kSweepMinPairs) continue;
+      place(*va_of[(size_t)i]->point, st);
+      for (int j = 0; j < n; ++j) dq_abs[(size_t)j] = std::fabs(b[j] - a[j]);
+      segment_candidates(*va_of[(size_t)i]->point, dq_abs.data(), broad[(size_t)i]);
+    }
+  }
 
   // Probes on new segments, level by level, longest first: a "fat" collision anywhere on the
   // path is found before any bound. Probe points (path orientation) are kept for the bisection.
@@ -561,12 +708,12 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
           for (int j = 0; j < n; ++j) q[(size_t)j] = a[j] + t * (b[j] - a[j]);
           PointPtr p = new_point(q.data(), st);
           probed[(size_t)i][t] = p;
-          const int k = probe(*p, st);
+          const int k = probe(*p, st, &broad[(size_t)i]);
           if (k >= 0) {
             auto dead = std::make_shared<Segment>();
             dead->status = 0;
             dead->witness = Witness{flipped[(size_t)i] ? 1.0 - t : t, p->q, k, c_.margin[(size_t)k]};
-            segments_.put(keys[(size_t)i], dead, c_.cache_size);
+            segments_.put(keys[(size_t)i], dead, segment_capacity_);
             segs[(size_t)i] = dead;
             return collision(i, *dead, flipped[(size_t)i], status, segs, reused, st);
           }
@@ -579,15 +726,14 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
     const bool flip = flipped[(size_t)i];
     const double* a = qs + (size_t)(flip ? i + 1 : i) * n;
     const double* b = qs + (size_t)(flip ? i : i + 1) * n;
-    VertexPtr va = vertex(a, st), vb = vertex(b, st);
-    SegmentPtr seg = new_segment(a, b, va, vb, st);
+    SegmentPtr seg = new_segment(a, b, va_of[(size_t)i], vb_of[(size_t)i], broad[(size_t)i], st);
     for (auto& tp : probed[(size_t)i]) {
       const double t = flip ? 1.0 - tp.first : tp.first;
       if (seg->at.count(t)) continue;
       seg->points.push_back(tp.second);
       seg->at[t] = (int)seg->points.size() - 1;
     }
-    segments_.put(keys[(size_t)i], seg, c_.cache_size);
+    segments_.put(keys[(size_t)i], seg, segment_capacity_);
     segs[(size_t)i] = seg;
     if (seg->status == 0) return collision(i, *seg, flip, status, segs, reused, st);
   }
@@ -614,6 +760,7 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
       std::push_heap(path_heap.begin(), path_heap.end(), pe_after);
     }
   }
+  release_decided(segs);
   double clearance = kInf;
   for (int i = 0; i < n_seg; ++i) {
     status[(size_t)i] = 1;
@@ -814,22 +961,24 @@ void Engine::clear_cache() {
 }
 
 // ---------------------------------------------------------------------- batches on threads
-std::vector<SegmentOutcome> check_many(std::shared_ptr<const World> world, std::shared_ptr<const Config> config,
-                                       const std::vector<double>& qs, int n, int threads) {
-  std::vector<SegmentOutcome> out((size_t)n);
-  const int nq = world->nq;
+namespace {
+// Runs job(engine, i) for i in [0, n) on min(threads, n) threads (this one included), each with
+// its own Engine (the thread contract: mutable data per thread, the World shared read-only). The
+// first exception stops the others at their next item and is rethrown here.
+template <class Job>
+void run_batch(const std::shared_ptr<const World>& world, const std::shared_ptr<const Config>& config, int n,
+               int threads, Job job) {
   std::atomic<int> next{0};
   std::exception_ptr error;
   std::mutex error_lock;
   auto work = [&]() {
     try {
-      Engine engine(world, config);  // each thread its own mutable data
-      for (int i = next++; i < n; i = next++)
-        out[(size_t)i] = engine.check_segment(qs.data() + (size_t)(2 * i) * nq, qs.data() + (size_t)(2 * i + 1) * nq);
+      Engine engine(world, config);
+      for (int i = next++; i < n; i = next++) job(engine, i);
     } catch (...) {
       std::lock_guard<std::mutex> g(error_lock);
       if (!error) error = std::current_exception();
-      next = n;  // the others stop at their next segment
+      next = n;
     }
   };
   const int k = std::max(1, std::min(threads, n));
@@ -838,6 +987,28 @@ std::vector<SegmentOutcome> check_many(std::shared_ptr<const World> world, std::
   work();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+}  // namespace
+
+std::vector<SegmentOutcome> check_many(std::shared_ptr<const World> world, std::shared_ptr<const Config> config,
+                                       const std::vector<double>& qs, int n, int threads) {
+  std::vector<SegmentOutcome> out((size_t)n);
+  const size_t nq = (size_t)world->nq;
+  run_batch(world, config, n, threads, [&](Engine& e, int i) {
+    out[(size_t)i] = e.check_segment(qs.data() + 2 * (size_t)i * nq, qs.data() + (2 * (size_t)i + 1) * nq);
+  });
+  return out;
+}
+
+std::vector<PathOutcome> check_paths(std::shared_ptr<const World> world, std::shared_ptr<const Config> config,
+                                     const std::vector<double>& qs, const std::vector<int64_t>& offsets, int threads) {
+  const int n = (int)offsets.size() - 1;
+  std::vector<PathOutcome> out((size_t)std::max(n, 0));
+  const size_t nq = (size_t)world->nq;
+  run_batch(world, config, n, threads, [&](Engine& e, int i) {
+    out[(size_t)i] = e.check_path(qs.data() + (size_t)offsets[(size_t)i] * nq,
+                                  (int)(offsets[(size_t)i + 1] - offsets[(size_t)i]));
+  });
   return out;
 }
 

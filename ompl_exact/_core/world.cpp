@@ -262,14 +262,15 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
   }
   w->box_lo.assign(bodies.size(), Vec3s::Zero());
   w->box_hi.assign(bodies.size(), Vec3s::Zero());
-  for (size_t i = 0; i < bodies.size(); ++i) {  // static bodies' world boxes (the hull's, rounded out)
+  // Static bodies' world boxes: their hull's (b.hull is in the joint frame, here the world's),
+  // rounded out.
+  for (size_t i = 0; i < bodies.size(); ++i) {
     const Body& b = w->bodies[i];
     if (b.slot >= 0) continue;
     Vec3s lo = Vec3s::Constant(kInf), hi = Vec3s::Constant(-kInf);
     for (const Vec3s& x : b.hull) {
-      const Vec3s y = b.placement.transform(x);
-      lo = lo.cwiseMin(y);
-      hi = hi.cwiseMax(y);
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
     }
     w->box_lo[i] = lo - Vec3s::Constant(b.hull_radius + kRoundingSlack);
     w->box_hi[i] = hi + Vec3s::Constant(b.hull_radius + kRoundingSlack);

@@ -1,0 +1,59 @@
+"""Static validity of single configurations for OMPL's StateValidityChecker (no motion)."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .distance import MIN_MARGIN
+
+if TYPE_CHECKING:
+    from .world import CollisionWorld
+
+__all__ = ["StaticChecker"]
+
+
+class StaticChecker:
+    """Fast static validity test for one world, for OMPL's StateValidityChecker.
+
+    A state is valid when every pair is farther apart than the margin ``max(clearance,
+    MIN_MARGIN)`` — the same rule the exact checkers apply to the configurations they evaluate
+    with the same clearance. With the compiled core (default): one C++ call over all pairs — in
+    worlds of 64+ pairs the bodies' boxes are swept and pruned first, so only pairs whose boxes
+    come within the margin are tested — each settled by its body capsules when they are apart,
+    else by coal's collision traversal (no warm start), stopping at the first collision and trying
+    the last colliding pair first. Without it
+    (``OMPL_EXACT_BACKEND=python`` or no core): ``pin.computeCollisions`` with the same requests.
+    It owns its mutable data; use one per thread. ``q`` is *not* validated: OMPL states are
+    inside the bounds.
+
+    Attributes:
+        margin: the security margin in [m].
+        calls: number of configurations tested.
+    """
+
+    def __init__(self, world: "CollisionWorld", clearance: float = 0.0, backend: str = "auto"):
+        """``clearance`` in [m]; ``backend``: ``"auto"``, ``"compiled"`` or ``"python"``."""
+        import os
+
+        from . import _compiled  # the compiled backend imports this module: import it lazily
+
+        if backend not in ("auto", "compiled", "python"):
+            from .errors import UnknownNameError
+
+            raise UnknownNameError("static checker backend", backend, ["auto", "compiled", "python"])
+        self.margin = max(float(clearance), MIN_MARGIN)
+        self.calls = 0
+        forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"
+        if backend == "compiled" or (backend == "auto" and _compiled.available() and not forced):
+            self._test = _compiled.static_tester(world, self.margin)
+        else:
+            geometry_data = world._make_geometry_data(self.margin)
+            collide_all = world._collide_all
+            self._test = lambda q: not collide_all(q, geometry_data)
+
+    def __call__(self, q: np.ndarray) -> bool:
+        """True when ``q`` is collision-free (every pair farther apart than :attr:`margin`)."""
+        self.calls += 1
+        return self._test(q)
