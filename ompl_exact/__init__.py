@@ -20,7 +20,6 @@ from .errors import (
     InvalidGeometryError,
     ModelFileError,
     OmplExactError,
-    SceneFileError,
     UnknownNameError,
     UnsupportedModelError,
     WorldChangedError,
@@ -89,7 +88,6 @@ __all__ = [
     "verify",
     "VerifyResult",
     "world_fingerprint",
-    "SceneFileError",
 ]
 
 __version__ = "0.2.0"

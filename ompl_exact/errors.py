@@ -26,7 +26,6 @@ __all__ = [
     "PathTooShortError",
     "CertificateFormatError",
     "PathFileError",
-    "SceneFileError",
 ]
 
 
@@ -108,10 +107,6 @@ class CertificationError(OmplExactError, RuntimeError):
     Raised instead of a verdict (never a silent "free"): e.g. a pair whose every query returns
     NaN. The message names the pair and the configuration.
     """
-
-
-class SceneFileError(OmplExactError, ValueError):
-    """A scene file is malformed; the message names the file, the key and what was expected."""
 
 
 class PathTooShortError(EmptyPathError):

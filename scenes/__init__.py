@@ -26,14 +26,16 @@ import inspect
 import os
 from pathlib import Path
 
-from ompl_exact.errors import InvalidArgumentError, SceneFileError, UnknownNameError
+from ompl_exact.errors import InvalidArgumentError, UnknownNameError
 
 from .builtin import BUILTINS
+from .errors import SceneFileError
 from .files import export, load_file
 from .scene import GOAL_THRESHOLD, GoalRegionSpec, RegionGoal, Scene
 from .spec import build, clear_cache
 
 __all__ = [
+    "SceneFileError",
     "names",
     "load",
     "export",

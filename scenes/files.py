@@ -72,8 +72,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ompl_exact.errors import ModelFileError, SceneFileError
+from ompl_exact.errors import ModelFileError
 
+from .errors import SceneFileError
 from .spec import FORMAT_VERSION, build
 
 __all__ = ["load_file", "export", "dumps", "loads_spec"]

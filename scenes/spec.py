@@ -6,7 +6,7 @@ layout): ``robots``, ``linkages``, ``obstacles``, ``disable``, ``start``, ``goal
 (:mod:`scenes.builtin`) are specs written in Python; scene files are specs written in TOML; both go
 through :func:`build`, so a built-in scene exported to a file loads back identical by construction.
 
-Every check raises :class:`~ompl_exact.SceneFileError` whose message starts with the source (file
+Every check raises :class:`~scenes.errors.SceneFileError` whose message starts with the source (file
 path or built-in scene) and names the key (``obstacles[2].geometry.box``) and what was expected;
 missing mesh/URDF/SRDF files raise :class:`~ompl_exact.ModelFileError` with the same context.
 
@@ -30,11 +30,12 @@ import pinocchio as pin
 
 from ompl_exact import CollisionWorld, linkage, load_mesh, mesh
 from ompl_exact.distance import MIN_MARGIN, make_request
-from ompl_exact.errors import ModelFileError, OmplExactError, SceneFileError
+from ompl_exact.errors import ModelFileError, OmplExactError
 from ompl_exact.geometry import as_placement
 from ompl_exact.robots import robot_names
 
 from . import meshes
+from .errors import SceneFileError
 from .scene import GoalRegionSpec, Scene
 
 __all__ = [

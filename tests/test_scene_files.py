@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 import scenes
-from ompl_exact.errors import ModelFileError, SceneFileError
+from ompl_exact.errors import ModelFileError
+from scenes.errors import SceneFileError
 from scenes.files import dumps
 
 BOX_OBJ = "\n".join(
