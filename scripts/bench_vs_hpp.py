@@ -5,7 +5,7 @@ agreement (disagreements judged by an independent exact-distance judge) and ms p
 
 HPP runs in its own virtual environment (a subprocess: its Pinocchio build must not meet ours).
 Create it with `python3 -m venv DIR && DIR/bin/pip install hpp-core==9.0.2 hpp-python==9.0.2`,
-or pass --create-hpp-venv. Method and verdict semantics: bench/hpp.py."""
+or pass --create-hpp-venv. Method and verdict semantics: bench/hpp/."""
 
 from __future__ import annotations
 

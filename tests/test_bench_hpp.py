@@ -1,4 +1,4 @@
-"""The pure-Python parts of the HPP comparison (bench/hpp.py): no HPP venv needed.
+"""The pure-Python parts of the HPP comparison (bench/hpp/): no HPP venv needed.
 
 URDF generation (obstacles, tools, placements through rpy), STL and segment files, the world
 description handed to HPP, the placement comparison, error messages and the report formatter.
