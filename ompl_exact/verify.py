@@ -228,6 +228,16 @@ class _Motion:
             PJ = P @ np.asarray(go.placement.rotation).T + np.asarray(go.placement.translation)
             G = [1.0 if self.kind[c] == "P" else self._reach(chain, pos, PJ, r) for pos, c in enumerate(chain)]
             self.bodies.append((P, r, chain, G, [model.joints[c].idx_v for c in chain]))
+        # For axis_distances: every moving body's container points (padded by repeating one) and
+        # chain joints (padded with its last), stacked.
+        self.moving = [g for g, b in enumerate(self.bodies) if b[2]]
+        n_p, n_c = (max([len(self.bodies[g][0]) for g in self.moving] or [1]),
+                    max([len(self.bodies[g][2]) for g in self.moving] or [1]))
+        self.P = np.array([np.vstack([b[0], np.repeat(b[0][:1], n_p - len(b[0]), 0)])
+                           for b in (self.bodies[g] for g in self.moving)]).reshape(-1, n_p, 3)
+        self.C = np.array([b[2] + [b[2][-1]] * (n_c - len(b[2])) for b in (self.bodies[g] for g in self.moving)],
+                          dtype=int).reshape(-1, n_c)
+        self.A = np.array([np.zeros(3)] + [self.axis[j] for j in range(1, model.njoints)])
         self.below = []  # per pair: chain positions of each body strictly below the common ancestor
         for a, b in world.pair_indices:
             ca, cb = self.bodies[a][2], self.bodies[b][2]
@@ -251,17 +261,19 @@ class _Motion:
                 return total + rest + float(np.max(np.linalg.norm(PJ, axis=1))) + r
         return total + float(np.max(_perp(b, PJ))) + r
 
-    def axis_distances(self, g, placed) -> np.ndarray:
-        """``e``: per chain joint of body ``g``, max distance from its axis to the body at a
-        configuration (``placed`` = its joint and body placements)."""
-        P, r, chain, _, _ = self.bodies[g]
-        if not chain:
-            return np.zeros(0)
-        R, t = placed[1][g]
-        D = (P @ R.T + t)[None, :, :] - np.array([placed[0][c][1] for c in chain])[:, None, :]
-        U = np.array([placed[0][c][0] @ self.axis[c] for c in chain])
-        sq = np.sum(D * D, axis=2) - np.einsum("mnk,mk->mn", D, U) ** 2
-        return np.sqrt(np.maximum(sq.max(axis=1), 0.0)) + r
+    def axis_distances(self, placed) -> dict:
+        """``e``: {body: per chain joint, the max distance from its axis to the body} at a
+        configuration (``placed`` = its joint and body placements), every moving body at once.
+        ``|x − o|² − ((x − o)·u)²`` is expanded into products; +1e-12 m² absorbs their rounding."""
+        (JR, Jt), (BR, Bt) = placed[0], placed[1]
+        m = self.moving
+        X = np.matmul(self.P, BR[m].transpose(0, 2, 1)) + Bt[m][:, None, :]     # points, world frame
+        O, U = Jt[self.C], np.matmul(JR, self.A[:, :, None])[self.C, :, 0]     # chain joints' origins, axes
+        XT = X.transpose(0, 2, 1)
+        sq = (np.sum(X * X, axis=2)[:, None, :] - 2.0 * np.matmul(O, XT) + np.sum(O * O, axis=2)[:, :, None]
+              - (np.matmul(U, XT) - np.sum(O * U, axis=2)[:, :, None]) ** 2)
+        e = np.sqrt(np.maximum(sq.max(axis=2), 0.0) + 1e-12)
+        return {g: e[i, :len(self.bodies[g][2])] + self.bodies[g][1] for i, g in enumerate(m)}
 
     def bound(self, k, pair, dq, ta, tb, e=None, ell=1.0) -> float:
         """Λ of pair ``k`` on ``[ta, tb]``: global, or local with axis distances ``e`` (per body)."""
@@ -283,12 +295,13 @@ class _Segment:
         self.world, self.qa, self.dq, self.tools, self.placed, self.e = world, qa, qb - qa, tools, {}, {}
 
     def at(self, t, q=None):
+        """``((joint rotations, origins), (body rotations, origins), body transforms)`` at ``q(t)``."""
         if q is not None or t not in self.placed:
             model, gm, data, gdata = self.tools[:4]
             pin.forwardKinematics(model, data, self.qa + t * self.dq if q is None else q)
             pin.updateGeometryPlacements(model, data, gm, gdata)
-            placed = ([(M.rotation.copy(), M.translation.copy()) for M in data.oMi],
-                      [(M.rotation.copy(), M.translation.copy()) for M in gdata.oMg])
+            placed = tuple((np.array([M.rotation for M in Ms]), np.array([M.translation for M in Ms]))
+                           for Ms in (data.oMi, gdata.oMg)) + ([coal.Transform3s(M) for M in gdata.oMg],)
             if q is not None:
                 return placed
             self.placed[t] = placed
@@ -301,7 +314,7 @@ class _Segment:
         fn = functors.get(k) or functors.setdefault(k, coal.ComputeCollision(geoms[a], geoms[b]))
         request.security_margin, request.break_distance = margin, break_distance
         result.clear()  # a stale contact would make the query return at once
-        fn(coal.Transform3s(*placed[1][a]), coal.Transform3s(*placed[1][b]), request, result)
+        fn(placed[2][a], placed[2][b], request, result)
         counter[0] += 1
         return result.isCollision(), float(result.distance_lower_bound)
 
@@ -385,8 +398,9 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
                 else:
                     L = motion.bound(k, pair, dq, ta, tb)
                     if 0.0 <= rt <= 1.0 and L > 0.0:  # the local bound about q(ref_t)
-                        e = [seg.e[rt, g] if (rt, g) in seg.e else seg.e.setdefault((rt, g), motion.axis_distances(
-                            g, seg.at(rt))) for g in pair]
+                        if rt not in seg.e:
+                            seg.e[rt] = motion.axis_distances(seg.at(rt))
+                        e = [seg.e[rt].get(g) for g in pair]
                         L = min(L, motion.bound(k, pair, dq, ta, tb, e, max(rl, abs(ta - rt), abs(tb - rt))))
                     if lam < L - _ROUND * (1.0 + L):
                         why = f"recorded λ = {lam!r} m is below the verifier's motion bound {L!r} m"
