@@ -88,9 +88,8 @@ MIN_MARGIN = 1e-5
 
 #: Default break distance [m] of the traversal: bounding-volume pairs closer than this (relative
 #: to the margin) are refined. Larger is tighter and slower on fine meshes (paper's δ of
-#: GREEDY-DIST). UR5 in a 3 mm wire cage, free segments, δ = 1 mm: 0.003 → 433 queries / 2.4 ms,
-#: 0.01 → 337 / 1.8 ms, 0.02 → 282 / 1.4 ms, 0.03 → 248 / 1.2 ms median but a heavier tail,
-#: 0.05 → 209 queries at 29 µs each (medians of one run).
+#: GREEDY-DIST). 0.02 was the best median time with no heavy tail on the UR5 in the 3 mm cage
+#: (the sweep is in results/levers.md).
 DEFAULT_BREAK_DISTANCE = 0.02
 
 #: Absolute slack [m] subtracted from every η for floating-point rounding (module docstring).

@@ -23,9 +23,9 @@ from .errors import InvalidArgumentError, UnknownNameError
 
 __all__ = ["CheckerConfig", "PairSettings", "pair_settings", "probe_spacing", "DEFAULT_PROBE_DEPTH"]
 
-#: Probe levels before the bisection (7 static tests on a long segment). Measured on the UR5 in
-#: the 3 mm cage (scripts/bench_levers.py, results/levers.md): depth 3 vs 4 takes 0.80× the time
-#: on free segments and the same on colliding ones; depth 2 makes colliding segments 5× slower.
+#: Probe levels before the bisection (7 static tests on a long segment): probes find most
+#: collisions before any bound is computed; deeper probes cost free segments more than they save
+#: colliding ones (measured on/off: results/levers.md, scripts/bench_levers.py).
 DEFAULT_PROBE_DEPTH = 3
 
 

@@ -4,7 +4,16 @@
 # the runtime ones, so the ABI matches; the targets carry the compile definitions that must
 # match the prebuilt libraries (PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION, COAL_HAS_* ...).
 cmake_minimum_required(VERSION 3.18)
-project(ompl_exact_core LANGUAGES CXX)
+project(ompl_exact_core LANGUAGES NONE)
+# Say what to install when there is no C++ compiler (pip would otherwise show CMake's generic error).
+include(CheckLanguage)
+check_language(CXX)
+if(NOT CMAKE_CXX_COMPILER)
+  message(FATAL_ERROR "ompl-exact: no C++17 compiler found. The compiled core is built at `pip install`; "
+                      "install one (Debian/Ubuntu: apt-get install g++; Fedora: dnf install gcc-c++; "
+                      "macOS: xcode-select --install) or point CXX at it, then run pip install again.")
+endif()
+enable_language(CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
