@@ -4,6 +4,8 @@
     ompl-exact scenes  list, show or export the built-in scenes
     ompl-exact plan    one planning query on a scene
     ompl-exact bench   the paper's experiments
+    ompl-exact certify certify a path from any planner (JSON, CSV, OMPL text)
+    ompl-exact verify  replay a certificate with the independent verifier
 
 Every subcommand module defines ``add_arguments(parser)`` and ``run(args) -> int``. Bad input
 (unknown names, bad values) ends with a one-line error and exit code 2.
@@ -25,6 +27,8 @@ COMMANDS = {
     "scenes": ("scenes.cli", "list, show or export the built-in scenes"),
     "plan": ("bench.plan", "run one planning query on a scene"),
     "bench": ("bench.run", "the paper's experiments (tables and plots)"),
+    "certify": ("bench.certify", "certify a path from any planner (exit 0 free, 1 colliding, 2 bad input)"),
+    "verify": ("bench.verify_cli", "replay a path certificate (exit 0 verified free, 1 not, 2 bad input)"),
 }
 
 

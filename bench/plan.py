@@ -24,7 +24,9 @@ JSON written by ``--out`` (``"schema": "ompl-exact/plan/1"``)::
      "smoothing": {...} | null, "audit": {...} | null, "path": [[q0...], ...] | null,
      "raw_path": [[...]] | null}
 
-``path`` is the final (smoothed) path, ``raw_path`` the planner's.
+``path`` is the final (smoothed) path, ``raw_path`` the planner's. ``--certificate OUT.json``
+writes the replayable certificate of ``path`` (:func:`ompl_exact.certify`; check it with
+``ompl-exact verify --scene NAME OUT.json``).
 """
 
 from __future__ import annotations
@@ -100,6 +102,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default=None, metavar="PATH.json", help="write the result as JSON")
     parser.add_argument("--html", default=None, metavar="VIEW.html",
                         help="write a self-contained HTML page animating the path")
+    parser.add_argument("--certificate", default=None, metavar="OUT.json",
+                        help="write the certificate of the returned path (ompl_exact.certify; replay with "
+                             "ompl-exact verify)")
     parser.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
 
@@ -125,7 +130,7 @@ def _check_args(args) -> None:
         raise InvalidArgumentError(f"--seed must be >= 0, got {args.seed}")
     if args.smooth < 0:
         raise InvalidArgumentError(f"--smooth must be >= 0 steps, got {args.smooth}")
-    for opt in ("out", "html"):
+    for opt in ("out", "html", "certificate"):
         path = getattr(args, opt)
         if path is not None:
             _check_writable(f"--{opt}", path)
@@ -213,8 +218,10 @@ def _frames(path: list[np.ndarray], max_frames: int = 300) -> list[np.ndarray]:
     return out
 
 
-def write_view(path: str, world, configurations: list[np.ndarray], title: str, info: str) -> Path:
-    """Write the HTML viewer for ``configurations`` of ``world`` (see :mod:`ompl_exact.viewer`)."""
+def write_view(path: str, world, configurations: list[np.ndarray], title: str, info: str,
+               certificate=None) -> Path:
+    """Write the HTML viewer for ``configurations`` of ``world`` (see :mod:`ompl_exact.viewer`);
+    with a :class:`~ompl_exact.PathCertificate` of that path, its witness or clearance bounds."""
     from ompl_exact.viewer import ViewerBody, tessellate, write_html
 
     geoms = world.collision_model.geometryObjects
@@ -425,6 +432,19 @@ def _finish(args, result, scene, world, status_name, message, raw, planner, ss, 
                 fh.write("\n")
         except OSError as exc:
             raise InvalidArgumentError(f"--out {args.out!r}: cannot write: {exc.strerror or exc}") from exc
+    if getattr(args, "certificate", None) is not None:
+        if final is None:
+            progress.line("no path returned: no certificate written")
+        else:
+            from ompl_exact.certify import certify
+
+            cert = certify(world, final, args.clearance)
+            try:
+                Path(args.certificate).write_text(cert.to_json() + "\n", encoding="utf-8")
+            except OSError as exc:
+                raise InvalidArgumentError(f"--certificate {args.certificate!r}: cannot write: "
+                                           f"{exc.strerror or exc}") from exc
+            progress.line(f"certificate written to {args.certificate} ({'free' if cert.free else 'colliding'})")
     if args.html is not None:
         configurations = final if final is not None else [np.array(result["settings"]["start"])]
         info = _summary_lines(result)
