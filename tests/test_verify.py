@@ -186,3 +186,59 @@ def test_verifier_imports_nothing_of_the_checker():
             imported.add("." * node.level + (node.module or ""))
     assert imported <= {"__future__", "hashlib", "math", "time", "weakref", "dataclasses", "coal", "numpy",
                         "pinocchio", ".errors"}, imported
+
+
+@pytest.mark.parametrize("world_name", ["gadget", "ur5_thin"])
+def test_motion_bound_covers_the_real_motion(world_name, request):
+    """The verifier's Λ (global, and local about a reference point) is at least the length of the
+    curves the bodies' points really trace, measured densely in the frame of the pair's deepest
+    common ancestor joint — its soundness does not rest on the checker's λ."""
+    import pinocchio as pin
+
+    import importlib
+
+    from ompl_exact.viewer import tessellate
+
+    V = importlib.import_module("ompl_exact.verify")  # the module (the package exports the function)
+
+    world = request.getfixturevalue(world_name)
+    model, gm = world.model, world.collision_model
+    data, gdata = model.createData(), pin.GeometryData(gm)
+    motion = V._Motion(world)
+    tools = V._tools(world)
+    points = [tessellate(go.geometry)[0] for go in gm.geometryObjects]
+    rng = np.random.default_rng(21)
+    checked = 0
+    for _ in range(6):
+        qa, qb = world.random_configuration(rng), world.random_configuration(rng)
+        qb = qa + rng.uniform(0.05, 0.5) * (qb - qa)
+        ta, tb = np.sort(rng.uniform(0, 1, 2))
+        ts = np.linspace(ta, tb, 300)
+        frames = []
+        for t in ts:
+            pin.forwardKinematics(model, data, qa + t * (qb - qa))
+            pin.updateGeometryPlacements(model, data, gm, gdata)
+            frames.append(([M.copy() for M in data.oMi], [M.copy() for M in gdata.oMg]))
+        seg = V._Segment(world, qa, qb, tools)
+        rt = float(rng.uniform(0, 1))
+        ell = max(abs(ta - rt), abs(tb - rt))
+        e_all = motion.axis_distances(seg.at(rt))
+        for k in rng.choice(len(world.pairs), size=min(12, len(world.pairs)), replace=False):
+            pair = world.pair_indices[k]
+            chains = [motion.bodies[g][2] for g in pair]
+            n = 0
+            while n < min(map(len, chains)) and chains[0][n] == chains[1][n]:
+                n += 1
+            anc = chains[0][n - 1] if n else 0
+            length = 0.0
+            for g in pair:
+                Ms = [(f[0][anc].inverse() * f[1][g]).homogeneous for f in frames]
+                X = np.array([points[g] @ M[:3, :3].T + M[:3, 3] for M in Ms])
+                length += float(np.max(np.sum(np.linalg.norm(np.diff(X, axis=0), axis=2), axis=0)))
+            dq = np.abs(qb - qa)
+            L_global = motion.bound(k, pair, dq, ta, tb)
+            L_local = motion.bound(k, pair, dq, ta, tb, [e_all.get(g) for g in pair], ell)
+            assert length <= L_global * (1 + 1e-9) + 1e-12, (world.pairs[k], length, L_global)
+            assert length <= L_local * (1 + 1e-9) + 1e-12, (world.pairs[k], length, L_local)
+            checked += 1
+    assert checked >= 30
