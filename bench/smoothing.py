@@ -4,9 +4,18 @@ randomized shortcut smoothing, both certified by the exact checker.
 Per scene (``tori`` = Fig. 1, ``lattice`` = Fig. 8, ``lattice-9`` = the 180-DOF example (*)) and run:
 
 1. :func:`planners.random_walk` from the scene's start (chains threaded through the obstacles),
-   one DOF per step by at most ``step`` rad, with a fresh exact :class:`~ompl_exact.PathChecker`
-   (δ = ``clearance``), until every chain is below the base plate (``scene.in_goal``) or
-   ``max_segments`` segments were tested — the paper's "# segs." counts free and colliding ones;
+   one DOF per step by at most ``step`` rad (default: the walk's own default), with a fresh exact
+   :class:`~ompl_exact.PathChecker` (δ = ``clearance``), until the goal holds or ``max_segments``
+   segments were tested — the paper's "# segs." counts free and colliding ones. ``goal``:
+
+   * ``"obstacles"`` (default) — the paper's goal, "retract the linkage(s) downward out of the
+     obstacles" (§4.3): every link below the lowest point of every obstacle other than the base
+     plate (tori: z < 0.151 m, lattices: z < 0.245 m; :func:`out_of_obstacles`). In the paper the
+     chains are attached *to* the base plate, so there is nothing below it to reach;
+   * ``"scene"`` — the scene's goal region (every link below the base plate, through its holes:
+     our scenes hang each chain from a joint 0.35 m below the plate). On ``lattice-9`` this
+     makes each of the nine chains thread back down a 12 cm plate hole, a passage the paper's
+     example does not have (the walk leaves the grids but not the plate; see RESULTS.md);
 2. :func:`planners.smooth` on the walk's path (even when the goal was not reached, flagged) with
    another fresh checker, for exactly the paper's number of steps (10,000 / 2,000 / 20,000; no
    early stop), σ = length after / length before (c-space, Euclidean);
@@ -26,10 +35,37 @@ from . import paper, report
 from .executors import Task, item_rng
 from .experiments import Experiment, load_scene, records
 
-__all__ = ["EXPERIMENTS", "Smoothing", "run_trial", "SMOOTH_STEPS"]
+__all__ = ["EXPERIMENTS", "Smoothing", "run_trial", "SMOOTH_STEPS", "out_of_obstacles", "GOALS"]
+
+#: Values of the ``goal`` parameter (module docstring).
+GOALS = ("obstacles", "scene")
 
 #: The paper's number of smoothing steps per scene.
 SMOOTH_STEPS = {"tori": 10_000, "lattice": 2_000, "lattice-9": 20_000}
+
+
+def out_of_obstacles(scene, plate: str = "plate"):
+    """The paper's Table 5 goal as a predicate ``q -> bool``, and its height [m].
+
+    Every body of the scene's goal region (every link) lies strictly below ``z_low``, the lowest
+    point of the static bodies other than ``plate`` (their hull points minus radius, world frame:
+    an exact lower bound of their geometry); the test is the scene's own exact height test
+    (:class:`scenes.GoalRegionSpec`). Needs a scene with a goal region (the linkage scenes).
+    """
+    import scenes  # noqa: PLC0415
+
+    world, region = scene.world, scene.goal_region
+    if region is None:
+        raise InvalidArgumentError(f"scene {scene.name!r} has no goal region (only linkage scenes do)")
+    lows = []
+    for b in world.bodies:
+        if b.is_static and b.name != plate:
+            P, r = world.hull(b.index)
+            lows.append(float(np.min(np.asarray(P)[:, 2])) - float(r))
+    if not lows:
+        raise InvalidArgumentError(f"scene {scene.name!r} has no obstacle besides {plate!r}")
+    spec = scenes.GoalRegionSpec(min(lows), region.bodies, region.seed, region.spread)
+    return (lambda q: spec.contains(world, q)), spec.below_z
 
 
 def run_trial(task: Task) -> list[dict]:
@@ -41,12 +77,13 @@ def run_trial(task: Task) -> list[dict]:
     world = scene.world
     clearance = float(p["clearance"])
     steps = int(p["smooth_steps"] if p["smooth_steps"] is not None else SMOOTH_STEPS.get(task.scene, 2000))
+    in_goal = out_of_obstacles(scene)[0] if p["goal"] == "obstacles" else scene.in_goal
+    walk_args = {k: v for k, v in (("max_steps", p["max_segments"]), ("step", p["step"])) if v is not None}
     out = []
     for i in range(*task.items):
-        walk = planners.random_walk(world, scene.start, scene.in_goal, PathChecker(world, clearance),
+        walk = planners.random_walk(world, scene.start, in_goal, PathChecker(world, clearance),
                                     rng=item_rng(task.seed, task.experiment, task.scene, i, "walk"),
-                                    max_steps=int(p["max_segments"]), step=float(p["step"]),
-                                    time_limit=p["time_limit"])
+                                    time_limit=p["time_limit"], **walk_args)
         sm = planners.smooth(walk.path, PathChecker(world, clearance), steps,
                              rng=item_rng(task.seed, task.experiment, task.scene, i, "smooth"),
                              patience=max(1, steps), time_limit=p["time_limit"])
@@ -60,7 +97,7 @@ def run_trial(task: Task) -> list[dict]:
             "smooth_steps": sm.steps, "shortcuts": sm.shortcuts, "rejected": sm.rejected, "stopped": sm.stopped,
             "length_before": sm.length_before, "length_after": sm.length_after, "sigma": sm.ratio,
             "smoothed_vertices": len(sm.path), "audit_valid": None if audit is None else audit[0],
-            "goal_after_smoothing": bool(scene.in_goal(sm.path[-1]))},
+            "goal_after_smoothing": bool(in_goal(sm.path[-1])), "below_plate": bool(scene.in_goal(sm.path[-1]))},
             "timing": {"walk_s": walk.seconds, "smooth_s": sm.seconds,
                        "audit_s": None if audit is None else audit[1]}})
     return out
@@ -79,10 +116,14 @@ class Smoothing(Experiment):
         return ["lattice"]
 
     def check_params(self, p: dict) -> None:
-        if not (isinstance(p["max_segments"], int) and p["max_segments"] > 0):
-            raise InvalidArgumentError(f"max_segments must be a positive integer, got {p['max_segments']!r}")
-        if not (isinstance(p["step"], (int, float)) and math.isfinite(p["step"]) and p["step"] > 0):
-            raise InvalidArgumentError(f"step must be > 0 rad, got {p['step']!r}")
+        m = p["max_segments"]
+        if m is not None and not (isinstance(m, int) and m > 0):
+            raise InvalidArgumentError(f"max_segments must be a positive integer or null, got {m!r}")
+        st = p["step"]
+        if st is not None and not (isinstance(st, (int, float)) and math.isfinite(st) and st > 0):
+            raise InvalidArgumentError(f"step must be > 0 rad or null, got {st!r}")
+        if p["goal"] not in GOALS:
+            raise InvalidArgumentError(f"goal must be one of {', '.join(GOALS)}, got {p['goal']!r}")
         s = p["smooth_steps"]
         if s is not None and not (isinstance(s, int) and s >= 0):
             raise InvalidArgumentError(f"smooth_steps must be an integer >= 0 or null, got {s!r}")
@@ -122,9 +163,16 @@ class Smoothing(Experiment):
                          f"{pr['sigma']}%" if pr else "–",
                          report.ratio(r["ms_per_walk_segment"], 1e3 * pr["walk_s"] / pr["walk_segments"]) if pr else None])
         p = doc["params"]
+        from planners.random_walk import DEFAULT_MAX_STEPS, DEFAULT_STEP  # noqa: PLC0415
+
+        step = p["step"] if p.get("step") is not None else DEFAULT_STEP
+        most = p["max_segments"] if p.get("max_segments") is not None else DEFAULT_MAX_STEPS
+        goal = {"obstacles": "every link below the lowest obstacle other than the base plate (the paper's "
+                             "\"out of the obstacles\")",
+                "scene": "every link below the base plate (the scene's goal region)"}[p.get("goal", "scene")]
         lines = [f"# {self.title}", "",
-                 f"{doc['n']} run(s) per scene, seed {doc['seed']}; random walk: one DOF per step by ≤ {p['step']:g} rad, "
-                 f"at most {p['max_segments']:,} segments; smoothing: the paper's number of steps unless set "
+                 f"{doc['n']} run(s) per scene, seed {doc['seed']}; random walk: one DOF per step by ≤ {step:g} rad, "
+                 f"at most {most:,} segments, goal: {goal}; smoothing: the paper's number of steps unless set "
                  f"(`smooth_steps`={p['smooth_steps']}); exact checker δ = {p['clearance']:g} m throughout. "
                  "σ = path length after smoothing / before.", "",
                  report.md_table(["scene (paper)", "goal reached", "walk # segs", "walk s", "smooth # steps",
@@ -175,8 +223,8 @@ EXPERIMENTS = {
         title="Table 5 — random walk and smoothing on the linkage scenes",
         n_meaning="random walks (each followed by smoothing) per scene",
         default_n=1, tiny_n=1, chunk=1,
-        defaults={"step": 0.3, "max_segments": 300_000, "smooth_steps": None, "clearance": 1e-3,
-                  "time_limit": None, "audit": True},
+        defaults={"goal": "obstacles", "step": None, "max_segments": None, "smooth_steps": None,
+                  "clearance": 1e-3, "time_limit": None, "audit": True},
         tiny_params={"max_segments": 200, "smooth_steps": 20},
     ),
 }

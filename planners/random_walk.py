@@ -7,6 +7,12 @@ when ``in_goal(q)`` holds (e.g. the linkage has left the obstacles) or after ``m
 segments. It works in the paper's linkage scenes because the expected radius of gyration of a
 random chain grows like √n, so a random walk drifts out of the channels.
 
+The default step, 1 rad, was measured on the linkage scenes (goal = every link below the base
+plate, 3 seeds each, ``step`` = 0.3 / 0.6 / 1.0 rad): ``lattice`` 10.1k / 12.9k / 5.7k segments
+to the goal (paper Table 5: 6,795); the distal joints of a 20-link chain accept 90-99 % of
+0.3 rad moves, so small steps mostly waste segments on joints that could move much further
+(a per-joint adaptive step did no better: 5.9k). The paper does not give its step.
+
 Every segment of the returned path was proven free by the checker (the rejected ones are only
 counted), so the path is certified under the checker's semantics.
 """
@@ -23,7 +29,7 @@ import numpy as np
 from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
 from ompl_exact.path import PathChecker
 
-__all__ = ["RandomWalkResult", "random_walk"]
+__all__ = ["RandomWalkResult", "random_walk", "DEFAULT_STEP", "DEFAULT_MAX_STEPS"]
 
 
 @dataclass(frozen=True)
@@ -48,9 +54,17 @@ class RandomWalkResult:
     pair_queries: int
 
 
+#: Default ``step`` of :func:`random_walk` [rad or m] (see the module docstring).
+DEFAULT_STEP = 1.0
+#: Default ``max_steps`` of :func:`random_walk` (segments).
+DEFAULT_MAX_STEPS = 1_000_000
+
+
 def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: PathChecker | None = None,
-                rng: np.random.Generator | int | None = None, max_steps: int = 10_000, *,
-                step: float = 0.1, time_limit: float | None = None) -> RandomWalkResult:
+                rng: np.random.Generator | int | None = None, max_steps: int = DEFAULT_MAX_STEPS, *,
+                step: float = DEFAULT_STEP, time_limit: float | None = None,
+                progress: Callable[[dict], None] | None = None, progress_interval: float = 10.0
+                ) -> RandomWalkResult:
     """Random walk changing one DOF per step until ``in_goal`` (see module docstring).
 
     Args:
@@ -62,6 +76,8 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
         max_steps: largest number of segments tested, >= 0.
         step: largest change of one coordinate per step [rad or m], > 0.
         time_limit: seconds, > 0, or None.
+        progress: optional callable receiving ``{"segments", "free", "colliding", "seconds"}``
+            every ``progress_interval`` seconds [s, > 0] (long walks: 10^5 segments take minutes).
 
     Raises:
         InvalidConfigurationError: ``start`` is malformed, out of limits, or not free.
@@ -77,6 +93,10 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
         raise InvalidArgumentError(f"step must be a finite number > 0 [rad or m], got {step!r}")
     if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit > 0):
         raise InvalidArgumentError(f"time_limit must be > 0 seconds or None, got {time_limit!r}")
+    if progress is not None and not callable(progress):
+        raise InvalidArgumentError("progress must be a callable taking a dict, or None")
+    if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
+        raise InvalidArgumentError(f"progress_interval must be > 0 seconds, got {progress_interval!r}")
     if not callable(in_goal):
         raise InvalidArgumentError("in_goal must be a callable taking a configuration")
     if not isinstance(rng, np.random.Generator):
@@ -93,9 +113,14 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
     free = colliding = queries = 0
     reached = bool(in_goal(q))
     n = len(q)
+    next_report = t0 + progress_interval
     while not reached and free + colliding < max_steps:
-        if time_limit is not None and time.perf_counter() - t0 > time_limit:
+        now = time.perf_counter()
+        if time_limit is not None and now - t0 > time_limit:
             break
+        if progress is not None and now >= next_report:
+            progress({"segments": free + colliding, "free": free, "colliding": colliding, "seconds": now - t0})
+            next_report = now + progress_interval
         k = int(rng.integers(n))
         nxt = q.copy()
         nxt[k] = min(max(q[k] + rng.uniform(-step, step), lo[k]), hi[k])

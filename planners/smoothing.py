@@ -45,6 +45,11 @@ def path_length(path: Sequence[np.ndarray]) -> float:
     return float(np.linalg.norm(np.diff(P, axis=0), axis=1).sum())
 
 
+def _lengths(path: Sequence[np.ndarray]) -> np.ndarray:
+    """Euclidean length of every segment of a polyline (c-space units)."""
+    return np.linalg.norm(np.diff(np.asarray(path, dtype=float), axis=0), axis=1)
+
+
 @dataclass(frozen=True)
 class SmoothResult:
     """Result of :func:`smooth`.
@@ -150,7 +155,10 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
     if len(P) < 2 or before == 0.0:
         return SmoothResult(P, before, before, 0, 0, 0, "trivial", time.perf_counter() - t0, 0)
 
-    length = before
+    # Segment lengths are kept incrementally: rebuilding them from the vertices every step costs
+    # O(vertices x dimension) (a 180-DOF walk path has ~10^4-10^5 vertices: tens of ms per step).
+    seg_len = _lengths(P)
+    length = float(seg_len.sum())
     w = float(window)
     shortcuts = rejected = queries = 0
     history = [length]                  # length after each step
@@ -164,7 +172,6 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
             stopped = "converged"
             break
         done += 1
-        seg_len = np.linalg.norm(np.diff(np.asarray(P), axis=0), axis=1)
         cum = np.concatenate([[0.0], np.cumsum(seg_len)])
         total = cum[-1]
         width = w * total
@@ -188,10 +195,10 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         r = checker.check(chain)
         queries += r.stats.pair_queries
         if r.free:
-            candidate = P[:i + 1] + chain[1:-1] + P[j + 1:]
-            new_length = path_length(candidate)
+            new_seg = np.concatenate([seg_len[:i], _lengths(chain), seg_len[j + 1:]])
+            new_length = float(new_seg.sum())
             if new_length < length:
-                P, length = candidate, new_length
+                P, seg_len, length = P[:i + 1] + chain[1:-1] + P[j + 1:], new_seg, new_length
                 shortcuts += 1
                 w = min(1.0, w * grow)
             history.append(length)

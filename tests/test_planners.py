@@ -569,6 +569,22 @@ def test_random_walk_bad_input():
     assert planners.random_walk(world, np.zeros(3), lambda q: True).segments == 0
 
 
+def test_random_walk_defaults_and_progress():
+    world = ring_world()
+    in_goal = ring_in_goal(world)
+    seen = []
+    r = planners.random_walk(world, np.zeros(3), in_goal, rng=4, progress=seen.append, progress_interval=1e-6)
+    from planners.random_walk import DEFAULT_MAX_STEPS, DEFAULT_STEP
+
+    assert r.reached and r.segments < DEFAULT_MAX_STEPS
+    assert seen and all(set(x) == {"segments", "free", "colliding", "seconds"} for x in seen)
+    assert [x["segments"] for x in seen] == sorted(x["segments"] for x in seen)
+    # the default step (1 rad) moves one coordinate by up to 1 rad
+    assert max(np.max(np.abs(b - a)) for a, b in zip(r.path[:-1], r.path[1:])) <= DEFAULT_STEP
+    with pytest.raises(InvalidArgumentError, match="progress"):
+        planners.random_walk(world, np.zeros(3), in_goal, progress=3)
+
+
 def test_random_walk_leaves_tori_scene():
     import scenes
 
