@@ -228,15 +228,6 @@ class _Motion:
             PJ = P @ np.asarray(go.placement.rotation).T + np.asarray(go.placement.translation)
             G = [1.0 if self.kind[c] == "P" else self._reach(chain, pos, PJ, r) for pos, c in enumerate(chain)]
             self.bodies.append((P, r, chain, G, [model.joints[c].idx_v for c in chain]))
-        # For axis_distances: every moving body's container points (padded by repeating one) and
-        # chain joints (padded with its last), stacked.
-        self.moving = [g for g, b in enumerate(self.bodies) if b[2]]
-        n_p, n_c = (max([len(self.bodies[g][0]) for g in self.moving] or [1]),
-                    max([len(self.bodies[g][2]) for g in self.moving] or [1]))
-        self.P = np.array([np.vstack([b[0], np.repeat(b[0][:1], n_p - len(b[0]), 0)])
-                           for b in (self.bodies[g] for g in self.moving)]).reshape(-1, n_p, 3)
-        self.C = np.array([b[2] + [b[2][-1]] * (n_c - len(b[2])) for b in (self.bodies[g] for g in self.moving)],
-                          dtype=int).reshape(-1, n_c)
         self.A = np.array([np.zeros(3)] + [self.axis[j] for j in range(1, model.njoints)])
         self.below = []  # per pair: chain positions of each body strictly below the common ancestor
         for a, b in world.pair_indices:
@@ -261,19 +252,17 @@ class _Motion:
                 return total + rest + float(np.max(np.linalg.norm(PJ, axis=1))) + r
         return total + float(np.max(_perp(b, PJ))) + r
 
-    def axis_distances(self, placed) -> dict:
-        """``e``: {body: per chain joint, the max distance from its axis to the body} at a
-        configuration (``placed`` = its joint and body placements), every moving body at once.
-        ``|x − o|² − ((x − o)·u)²`` is expanded into products; +1e-12 m² absorbs their rounding."""
+    def axis_distances(self, g, placed) -> np.ndarray:
+        """``e``: per chain joint of body ``g``, the max distance from its axis to the body at a
+        configuration (``placed``: its joint and body placements). ``|x − o|² − ((x − o)·u)²`` is
+        expanded into products; +1e-12 m² absorbs their rounding (coordinates below ~20 m)."""
+        P, r, chain, _, _ = self.bodies[g]
         (JR, Jt), (BR, Bt) = placed[0], placed[1]
-        m = self.moving
-        X = np.matmul(self.P, BR[m].transpose(0, 2, 1)) + Bt[m][:, None, :]     # points, world frame
-        O, U = Jt[self.C], np.matmul(JR, self.A[:, :, None])[self.C, :, 0]     # chain joints' origins, axes
-        XT = X.transpose(0, 2, 1)
-        sq = (np.sum(X * X, axis=2)[:, None, :] - 2.0 * np.matmul(O, XT) + np.sum(O * O, axis=2)[:, :, None]
-              - (np.matmul(U, XT) - np.sum(O * U, axis=2)[:, :, None]) ** 2)
-        e = np.sqrt(np.maximum(sq.max(axis=2), 0.0) + 1e-12)
-        return {g: e[i, :len(self.bodies[g][2])] + self.bodies[g][1] for i, g in enumerate(m)}
+        X = P @ BR[g].T + Bt[g]                                                 # points, world frame
+        O, U = Jt[chain], np.matmul(JR[chain], self.A[chain][:, :, None])[:, :, 0]  # joints' origins, axes
+        sq = (np.sum(X * X, axis=1)[None, :] - 2.0 * (O @ X.T) + np.sum(O * O, axis=1)[:, None]
+              - (U @ X.T - np.sum(O * U, axis=1)[:, None]) ** 2)
+        return np.sqrt(np.maximum(sq.max(axis=1), 0.0) + 1e-12) + r
 
     def bound(self, k, pair, dq, ta, tb, e=None, ell=1.0) -> float:
         """Λ of pair ``k`` on ``[ta, tb]``: global, or local with axis distances ``e`` (per body)."""
@@ -398,9 +387,8 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
                 else:
                     L = motion.bound(k, pair, dq, ta, tb)
                     if 0.0 <= rt <= 1.0 and L > 0.0:  # the local bound about q(ref_t)
-                        if rt not in seg.e:
-                            seg.e[rt] = motion.axis_distances(seg.at(rt))
-                        e = [seg.e[rt].get(g) for g in pair]
+                        e = [seg.e[rt, g] if (rt, g) in seg.e else seg.e.setdefault(
+                            (rt, g), motion.axis_distances(g, seg.at(rt))) for g in pair]
                         L = min(L, motion.bound(k, pair, dq, ta, tb, e, max(rl, abs(ta - rt), abs(tb - rt))))
                     if lam < L - _ROUND * (1.0 + L):
                         why = f"recorded λ = {lam!r} m is below the verifier's motion bound {L!r} m"

@@ -222,7 +222,7 @@ def test_motion_bound_covers_the_real_motion(world_name, request):
         seg = V._Segment(world, qa, qb, tools)
         rt = float(rng.uniform(0, 1))
         ell = max(abs(ta - rt), abs(tb - rt))
-        e_all = motion.axis_distances(seg.at(rt))
+        placed = seg.at(rt)
         for k in rng.choice(len(world.pairs), size=min(12, len(world.pairs)), replace=False):
             pair = world.pair_indices[k]
             chains = [motion.bodies[g][2] for g in pair]
@@ -237,7 +237,8 @@ def test_motion_bound_covers_the_real_motion(world_name, request):
                 length += float(np.max(np.sum(np.linalg.norm(np.diff(X, axis=0), axis=2), axis=0)))
             dq = np.abs(qb - qa)
             L_global = motion.bound(k, pair, dq, ta, tb)
-            L_local = motion.bound(k, pair, dq, ta, tb, [e_all.get(g) for g in pair], ell)
+            e = [motion.axis_distances(g, placed) if motion.bodies[g][2] else None for g in pair]
+            L_local = motion.bound(k, pair, dq, ta, tb, e, ell)
             assert length <= L_global * (1 + 1e-9) + 1e-12, (world.pairs[k], length, L_global)
             assert length <= L_local * (1 + 1e-9) + 1e-12, (world.pairs[k], length, L_local)
             checked += 1
