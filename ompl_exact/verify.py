@@ -186,20 +186,19 @@ def world_fingerprint(world, margins=(), strict_clearance=()) -> dict:
 
 
 def _world_mismatch(claimed, actual) -> str | None:
-    if not isinstance(claimed, dict) or claimed.get("digest") != actual["digest"]:
-        theirs = claimed.get("bodies") if isinstance(claimed, dict) else None
-        theirs, mine = theirs if isinstance(theirs, dict) else {}, actual["bodies"]
-        for names, what in ((set(theirs) - set(mine), "missing from this world"),
-                            (set(mine) - set(theirs), "not in the certificate's world"),
-                            ({n for n in mine if n in theirs and mine[n] != theirs[n]}, "different (geometry or placement)")):
-            if names:
-                return f"different world: bodies {sorted(names)} are {what}"
-        for key, what in (("model", "kinematic model"), ("pairs", "collision pair list"),
-                          ("settings", "pair margins / strict clearances")):
-            if claimed.get(key) != actual[key]:
-                return f"different world: the {what} differs"
-        return "different world: fingerprint differs"
-    return None
+    """Which part of the fingerprint differs (``None``: none)."""
+    claimed = claimed if isinstance(claimed, dict) else {}
+    if claimed.get("digest") == actual["digest"]:
+        return None
+    theirs, mine = claimed.get("bodies") if isinstance(claimed.get("bodies"), dict) else {}, actual["bodies"]
+    for names, what in ((set(theirs) - set(mine), "missing from this world"),
+                        (set(mine) - set(theirs), "not in the certificate's world"),
+                        ({n for n in mine if n in theirs and mine[n] != theirs[n]}, "different (geometry, placement)")):
+        if names:
+            return f"different world: bodies {sorted(names)} are {what}"
+    what = [w for k, w in (("model", "kinematic model"), ("pairs", "pair list"), ("settings", "margins / strict "
+            "clearances")) if claimed.get(k) != actual[k]]
+    return f"different world: the {what[0] if what else 'fingerprint'} differs"
 
 
 class _Motion:
