@@ -11,8 +11,10 @@ Planner configurations (``planners`` parameter; names as they appear in the logs
 
 ε is the resolution a user would need on the scene: taken from ``free-segments.json`` in the
 output directory when it is there (Table 3's needed ε, same absolute step in radians), else OMPL's
-default 0.01 (``resolution`` parameter: ``"auto"`` or a number, OMPL's fraction of the maximum
-extent of the planning space). Every planner stops at its first solution (path-length objective
+default 0.01 (``resolution`` parameter: ``"auto"``, ``"rule"`` — the paper's ε rule per scene,
+:data:`bench.planners_compare.RULE_EPS` — or a number, OMPL's fraction of the maximum extent of
+the planning space). The report's "time to a certified path" table (:mod:`bench.planners_compare`)
+marks the fastest configuration per scene. Every planner stops at its first solution (path-length objective
 with an infinite cost threshold: BITstar and PRM would otherwise use the whole time limit), as SBL
 does; ``simplify`` is off (the returned path is the planner's).
 
@@ -48,7 +50,7 @@ from pathlib import Path
 import numpy as np
 
 from ompl_exact.errors import InvalidArgumentError, UnknownNameError
-from . import paper, report
+from . import paper, planners_compare, report
 from .executors import Task, item_seed
 from .experiments import Context, Experiment, load_scene
 
@@ -296,8 +298,8 @@ class PlannersTable(Experiment):
         if not (isinstance(p["clearance"], (int, float)) and 0 <= p["clearance"] <= 1):
             raise InvalidArgumentError(f"clearance must be in [0, 1] m, got {p['clearance']!r}")
         r = p["resolution"]
-        if r != "auto" and not (isinstance(r, (int, float)) and 0 < r <= 1):
-            raise InvalidArgumentError(f"resolution must be 'auto' or in (0, 1], got {r!r}")
+        if r not in ("auto", "rule") and not (isinstance(r, (int, float)) and 0 < r <= 1):
+            raise InvalidArgumentError(f"resolution must be 'auto', 'rule' or in (0, 1], got {r!r}")
 
     def _resolutions(self, ctx: Context) -> dict:
         """Per scene: ε as fraction of the world's joint-limit extent (SBL's DiscretePathChecker),
@@ -315,7 +317,11 @@ class PlannersTable(Experiment):
             s = load_scene(scene)
             world_extent = float(np.linalg.norm(s.world.upper - s.world.lower))
             space_extent = float(np.linalg.norm(np.asarray(s.upper) - np.asarray(s.lower)))
-            if ctx.params["resolution"] != "auto":
+            if ctx.params["resolution"] == "rule" and scene in planners_compare.RULE_EPS:
+                frac, origin = planners_compare.RULE_EPS[scene], "paper's ε rule (eps-rule.md)"
+            elif ctx.params["resolution"] == "rule":
+                frac, origin = 0.01, "OMPL default (no rule ε for this scene)"
+            elif ctx.params["resolution"] != "auto":
                 frac, origin = float(ctx.params["resolution"]), "parameter"
             elif scene in from_table3:
                 frac, origin = float(from_table3[scene]), "Table 3 (free-segments.json)"
@@ -355,6 +361,7 @@ class PlannersTable(Experiment):
                 }
             res = doc["params"]["resolutions"][scene]
             out[scene] = {"paper": load_scene(scene).paper, "resolution": res, "configs": rows,
+                          "to_certified": planners_compare.summarize(doc)[scene],
                           "sbl_over_asbl": report.ratio((rows.get("SBL") or {}).get("mean_s"),
                                                         (rows.get("ASBL") or {}).get("mean_s"))}
         return out
@@ -399,6 +406,8 @@ class PlannersTable(Experiment):
         lines += [report.md_table(["scene (paper)", "ε [rad]", "SBL s", "SBL solved", "SBL free paths", "A-SBL s",
                                    "A-SBL solved", "A-SBL free paths", "SBL/A-SBL", "paper ε", "paper SBL s",
                                    "paper A-SBL s", "paper SBL/A-SBL", "ε from"], rows), ""]
+        if all("to_certified" in r for r in s.values()):
+            lines += planners_compare.markdown(doc, {sc: r["to_certified"] for sc, r in s.items()})
         heads = ["scene", "planner", "solved", "mean s", "mean s (solved)", "certified (δ)", "no contact (exact)"]
         rows = []
         for scene, r in s.items():
@@ -457,6 +466,8 @@ class PlannersTable(Experiment):
         s = doc["summary"]
         out = ["Table 4 (planners): SBL/A-SBL time ratio: " + ", ".join(
             f"{sc} {report.fmt(r['sbl_over_asbl'], 2)}×" for sc, r in s.items())]
+        if all("to_certified" in r for r in s.values()):
+            out.append(planners_compare.headline({sc: r["to_certified"] for sc, r in s.items()}))
         tot = {}
         for r in s.values():
             for cfg, c in r["configs"].items():
