@@ -201,27 +201,36 @@ def _counting_validator(si, world, clearance, progress: _Progress):
     return CountingValidator(si, world, clearance, cache_size=1 << 16)
 
 
-def _frames(path: list[np.ndarray], max_frames: int = 300) -> list[np.ndarray]:
-    """Configurations along the path for the viewer, evenly spaced in c-space arc length."""
+def _frames(path: list[np.ndarray], max_frames: int = 300, witness=None):
+    """Configurations along the path for the viewer, evenly spaced in c-space arc length, with
+    the segment each lies on; with a witness ``(segment, t, q)`` its configuration is one of
+    them. Returns ``(frames, segments, witness_frame)``."""
     P = np.asarray(path, dtype=float)
-    if len(P) == 1:
-        return [P[0]]
-    seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
+    seg = np.linalg.norm(np.diff(P, axis=0), axis=1) if len(P) > 1 else np.zeros(0)
     cum = np.concatenate([[0.0], np.cumsum(seg)])
-    if cum[-1] == 0:
-        return [P[0]]
-    out = []
-    for s in np.linspace(0.0, cum[-1], max(max_frames, len(P))):
-        i = min(int(np.searchsorted(cum, s, side="right")) - 1, len(P) - 2)
-        u = 0.0 if seg[i] == 0 else (s - cum[i]) / seg[i]
+    if len(P) == 1 or cum[-1] == 0:
+        return [P[0]], [0], (0 if witness is not None else None)
+    out, where = [], []
+    for s_ in np.linspace(0.0, cum[-1], max(max_frames, len(P))):
+        i = min(int(np.searchsorted(cum, s_, side="right")) - 1, len(P) - 2)
+        u = 0.0 if seg[i] == 0 else (s_ - cum[i]) / seg[i]
         out.append(P[i] + min(max(u, 0.0), 1.0) * (P[i + 1] - P[i]))
-    return out
+        where.append(i)
+    k = None
+    if witness is not None:
+        i, t, q = witness
+        k = int(np.searchsorted(np.linspace(0.0, cum[-1], len(out)), cum[i] + t * seg[i]))
+        out.insert(k, np.asarray(q, dtype=float))
+        where.insert(k, i)
+    return out, where, k
 
 
 def write_view(path: str, world, configurations: list[np.ndarray], title: str, info: str,
                certificate=None) -> Path:
-    """Write the HTML viewer for ``configurations`` of ``world`` (see :mod:`ompl_exact.viewer`);
-    with a :class:`~ompl_exact.PathCertificate` of that path, its witness or clearance bounds."""
+    """Write the HTML viewer for ``configurations`` of ``world`` (see :mod:`ompl_exact.viewer`),
+    the camera framed on the robots over the path. With a :class:`~ompl_exact.PathCertificate` of
+    that path: a collision opens paused at the witness with its two bodies in red; a certified
+    path shows its clearance lower bound [mm] per segment under the scrub bar."""
     from ompl_exact.viewer import ViewerBody, tessellate, write_html
 
     geoms = world.collision_model.geometryObjects
@@ -230,12 +239,21 @@ def write_view(path: str, world, configurations: list[np.ndarray], title: str, i
         V, F = tessellate(go.geometry)
         color = (0.62, 0.64, 0.68) if body.owner is None else (0.93, 0.55, 0.18)
         bodies.append(ViewerBody(body.name, V, F, color))
-    frames = _frames(configurations)
+    w = None if certificate is None or certificate.free else certificate.witness
+    frames, where, start = _frames(configurations, witness=None if w is None else (w.segment, w.t, w.q))
     P = np.empty((len(frames), len(bodies), 4, 4))
     for t, q in enumerate(frames):
         for k, M in enumerate(world.placements(q)):
             P[t, k] = M.homogeneous
-    return write_html(path, bodies, P, title=title, info=info)
+    names = [b.name for b in world.bodies]
+    robots = [k for k, b in enumerate(world.bodies) if b.owner is not None]
+    extra = {}
+    if w is not None:
+        extra = {"start_frame": start, "highlight": [names.index(n) for n in w.pair]}
+    elif certificate is not None and certificate.segment_clearance:
+        extra = {"plot": [1e3 * certificate.segment_clearance[i] for i in where],
+                 "plot_label": "clearance lower bound per segment [mm]"}
+    return write_html(path, bodies, P, title=title, info=info, focus=robots or None, **extra)
 
 
 # ---------------------------------------------------------------------------- the command
@@ -432,6 +450,7 @@ def _finish(args, result, scene, world, status_name, message, raw, planner, ss, 
                 fh.write("\n")
         except OSError as exc:
             raise InvalidArgumentError(f"--out {args.out!r}: cannot write: {exc.strerror or exc}") from exc
+    cert = None
     if getattr(args, "certificate", None) is not None:
         if final is None:
             progress.line("no path returned: no certificate written")
@@ -449,7 +468,8 @@ def _finish(args, result, scene, world, status_name, message, raw, planner, ss, 
         configurations = final if final is not None else [np.array(result["settings"]["start"])]
         info = _summary_lines(result)
         try:
-            write_view(args.html, world, configurations, f"{scene.name}: {args.planner}", "\n".join(info))
+            write_view(args.html, world, configurations, f"{scene.name}: {args.planner}", "\n".join(info),
+                       certificate=cert)
         except OSError as exc:
             raise InvalidArgumentError(f"--html {args.html!r}: cannot write: {exc.strerror or exc}") from exc
     return code

@@ -23,12 +23,14 @@ HTML_TEMPLATE = """<!DOCTYPE html>
   #overlay h1 { font-size: 14px; margin: 0 0 4px 0; }
   #info { margin: 0; font: 12px/1.3 ui-monospace, monospace; white-space: pre-wrap; }
   #help { color: #666; font-size: 11px; margin-top: 4px; }
-  #bar { position: absolute; left: 8px; right: 8px; bottom: 8px; display: flex; gap: 10px;
+  #bar { position: absolute; left: 8px; right: 8px; bottom: 8px; display: flex; flex-wrap: wrap; gap: 4px 10px;
     align-items: center; background: rgba(255,255,255,0.85); border-radius: 6px; padding: 6px 10px; }
   #slider { flex: 1; }
   #play { width: 5.5em; }
   #counter { font-variant-numeric: tabular-nums; min-width: 9em; text-align: right; }
   #error { color: #a00; white-space: pre-wrap; }
+  #plot { flex-basis: 100%; height: 56px; font-size: 11px; color: #555; }
+  #plot svg { width: 100%; height: 44px; display: block; }
 </style>
 </head>
 <body>
@@ -44,6 +46,9 @@ HTML_TEMPLATE = """<!DOCTYPE html>
   <button id="play" type="button">Pause</button>
   <input id="slider" type="range" min="0" max="0" step="1" value="0" aria-label="frame">
   <span id="counter"></span>
+  <div id="plot" hidden><svg viewBox="0 0 1000 100" preserveAspectRatio="none"><polyline id="curve"
+    fill="none" stroke="#1b6ac9" stroke-width="2" vector-effect="non-scaling-stroke"/><line id="cursor" y1="0"
+    y2="100" stroke="#d22" stroke-width="2" vector-effect="non-scaling-stroke"/></svg><span id="plot-label"></span></div>
 </div>
 <script type="application/json" id="ompl-data">@@DATA@@</script>
 <script>@@THREE@@</script>
@@ -157,6 +162,8 @@ for (const body of data.bodies) {
     flatShading: true, side: THREE.DoubleSide,
     transparent: body.opacity < 1, opacity: body.opacity, depthWrite: body.opacity >= 1,
   });
+  if (body.highlight) { mat.color.setRGB(0.9, 0.08, 0.08, THREE.SRGBColorSpace); mat.emissive.setRGB(0.35, 0, 0);
+                        mat.transparent = false; mat.opacity = 1; mat.depthWrite = true; }
   const mesh = new THREE.Mesh(geometries[body.mesh], mat);
   mesh.name = body.name;
   mesh.matrixAutoUpdate = false;  // placements are given as matrices
@@ -175,6 +182,18 @@ let clock = 0;       // fractional frame position while playing
 let playing = T > 1;
 let shownFrame = -1;
 
+// Optional per-frame curve under the scrub bar (e.g. the clearance bound), cursor at the frame.
+const plotBox = document.getElementById('plot'), cursor = document.getElementById('cursor');
+const plotX = (i) => (T > 1 ? 1000 * i / (T - 1) : 500);
+if (data.plot) {
+  const v = data.plot.values, lo = Math.min(...v), hi = Math.max(...v), span = hi > lo ? hi - lo : 1;
+  document.getElementById('curve').setAttribute('points',
+    v.map((y, i) => plotX(i).toFixed(1) + ',' + (95 - 90 * (y - lo) / span).toFixed(1)).join(' '));
+  document.getElementById('plot-label').textContent = data.plot.label + ' (min ' + lo.toPrecision(3) +
+    ', max ' + hi.toPrecision(3) + ')';
+  plotBox.hidden = false;
+}
+
 function showFrame(f) {
   frame = Math.min(Math.max(f, 0), T - 1);
   if (frame === shownFrame) return;
@@ -183,6 +202,7 @@ function showFrame(f) {
   for (let j = 0; j < dynamicMeshes.length; j++) setMatrix(dynamicMeshes[j], dynamicP, base + 12 * j);
   slider.value = String(frame);
   counter.textContent = 'frame ' + (frame + 1) + ' / ' + T;
+  if (data.plot) { cursor.setAttribute('x1', plotX(frame)); cursor.setAttribute('x2', plotX(frame)); }
 }
 function setPlaying(p) {
   playing = p && T > 1;
@@ -206,7 +226,10 @@ playButton.addEventListener('keyup', (e) => { if (e.code === 'Space') e.preventD
 
 // #frame=K (1-based, as displayed) opens paused at frame K.
 const m = /(?:^#|&)frame=(\d+)/.exec(window.location.hash);
-if (m) { showFrame(parseInt(m[1], 10) - 1); setPlaying(false); } else { showFrame(0); setPlaying(playing); }
+// Otherwise a start frame given by the page (a collision witness) opens paused.
+if (m) { showFrame(parseInt(m[1], 10) - 1); setPlaying(false); }
+else if (data.startFrame !== null && data.startFrame !== undefined) { showFrame(data.startFrame); setPlaying(false); }
+else { showFrame(0); setPlaying(playing); }
 
 function resize() {
   const w = window.innerWidth, h = window.innerHeight;

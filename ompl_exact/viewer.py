@@ -206,15 +206,16 @@ def _validate_placements(placements, n_bodies: int) -> np.ndarray:
     return p
 
 
-def _scene_bounds(bodies: Sequence[ViewerBody], p: np.ndarray) -> list[float] | None:
-    """World AABB over all frames, [xmin, ymin, zmin, xmax, ymax, zmax] in metres.
+def _scene_bounds(bodies: Sequence[ViewerBody], p: np.ndarray, only=None) -> list[float] | None:
+    """World AABB over all frames, [xmin, ymin, zmin, xmax, ymax, zmax] in metres (of the
+    bodies whose indices are in ``only``, default all).
 
     Uses the 8 corners of each body's local AABB (cheap: T x n x 8 points) instead of
     all vertices; the result contains the true bounds, which is all camera framing needs.
     """
     lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
     for k, body in enumerate(bodies):
-        if len(body.vertices) == 0:
+        if len(body.vertices) == 0 or (only is not None and k not in only):
             continue
         vmin, vmax = body.vertices.min(axis=0), body.vertices.max(axis=0)
         corners = np.array([[(vmin, vmax)[(c >> a) & 1][a] for a in range(3)] for c in range(8)])
@@ -234,6 +235,11 @@ def write_html(
     title: str = "ompl-exact path",
     fps: float = 30.0,
     info: str = "",
+    focus: Sequence[int] | None = None,
+    start_frame: int | None = None,
+    highlight: Sequence[int] = (),
+    plot: Sequence[float] | None = None,
+    plot_label: str = "",
 ) -> pathlib.Path:
     """Write a self-contained HTML file animating ``bodies`` along ``placements``.
 
@@ -248,6 +254,13 @@ def write_html(
         fps: playback rate in frames per second, > 0.
         info: free text (e.g. a planner summary) shown in a small overlay, HTML-escaped,
             line breaks kept.
+        focus: indices of the bodies the camera opens framed on, over all frames (default:
+            every body), e.g. the robots rather than the whole cell.
+        start_frame: open paused at this frame (0-based; a ``#frame=K`` URL still wins), e.g.
+            a collision witness.
+        highlight: indices of bodies drawn in red, e.g. the witness's two bodies.
+        plot: one finite number per frame, drawn as a small curve under the scrub bar with a
+            cursor at the current frame (e.g. a clearance bound in mm); ``plot_label`` names it.
 
     Returns:
         The path written, as ``pathlib.Path``.
@@ -273,8 +286,18 @@ def write_html(
         raise InvalidArgumentError(f"title must be a str, got {type(title).__name__}")
     if not isinstance(info, str):
         raise InvalidArgumentError(f"info must be a str, got {type(info).__name__}")
-
     n_frames = p.shape[0]
+    for name, idx in (("focus", focus if focus is not None else ()), ("highlight", highlight)):
+        if not all(isinstance(i, (int, np.integer)) and 0 <= i < len(bodies) for i in idx):
+            raise InvalidArgumentError(f"{name} must be body indices in [0, {len(bodies)}), got {list(idx)!r}")
+    if start_frame is not None and not (isinstance(start_frame, (int, np.integer)) and 0 <= start_frame < n_frames):
+        raise InvalidArgumentError(f"start_frame must be a frame index in [0, {n_frames}), got {start_frame!r}")
+    if plot is not None:
+        plot = np.asarray(plot, dtype=float)
+        if plot.shape != (n_frames,) or not np.all(np.isfinite(plot)):
+            raise InvalidArgumentError(f"plot must be {n_frames} finite numbers (one per frame), got shape "
+                                       f"{plot.shape}")
+
     # 3x4 affine rows per body and frame (the last row is always 0 0 0 1).
     affine = p[:, :, :3, :].reshape(n_frames, len(bodies), 12)
     is_static = np.all(affine == affine[:1], axis=(0, 2))
@@ -307,6 +330,7 @@ def write_html(
                 "opacity": b.opacity,
                 "static": bool(is_static[k]),
                 "slot": slot,
+                "highlight": k in set(int(i) for i in highlight),
             }
         )
 
@@ -314,7 +338,9 @@ def write_html(
         "title": title,
         "fps": fps_f,
         "nFrames": n_frames,
-        "bounds": _scene_bounds(bodies, p),
+        "bounds": (focus is not None and _scene_bounds(bodies, p, {int(i) for i in focus})) or _scene_bounds(bodies, p),
+        "startFrame": None if start_frame is None else int(start_frame),
+        "plot": None if plot is None else {"values": [float(x) for x in plot], "label": str(plot_label)},
         "meshes": meshes,
         "bodies": body_data,
         "nDynamic": int(len(dynamic_idx)),

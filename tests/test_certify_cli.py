@@ -176,3 +176,35 @@ def test_bad_input_exit_2(planned, tmp_path, capsys):
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert match in err, (argv, err)
+
+
+def _page_data(html_path):
+    import re
+
+    m = re.search(r'<script type="application/json" id="ompl-data">(.*?)</script>', html_path.read_text(), re.S)
+    return json.loads(m.group(1))
+
+
+def test_html_views(planned, cage, tmp_path):
+    """Colliding: opens at the witness (its configuration is that frame) with the pair in red;
+    certified: the per-segment clearance bound under the scrub bar; framed on the robot."""
+    import ompl_exact as oe
+
+    out, _, path = planned
+    straight = _write(tmp_path / "straight.txt", np.array([cage.start, cage.goal]), "ompl")
+    html = tmp_path / "collision.html"
+    assert main(["certify", "--scene", "cage", str(straight), "--html", str(html), "--quiet"]) == 1
+    data = _page_data(html)
+    witness = oe.certify(cage.world, [cage.start, cage.goal]).witness
+    names = [b["name"] for b in data["bodies"]]
+    assert {names[k] for k, b in enumerate(data["bodies"]) if b["highlight"]} == set(witness.pair)
+    assert 0 < data["startFrame"] < data["nFrames"] and data["plot"] is None
+    html = tmp_path / "free.html"
+    assert main(["certify", "--scene", "cage", str(out), "--html", str(html), "--quiet"]) == 0
+    data = _page_data(html)
+    cert = oe.certify(cage.world, path)
+    assert len(data["plot"]["values"]) == data["nFrames"] and data["startFrame"] is None
+    assert np.isclose(min(data["plot"]["values"]), 1e3 * cert.clearance_bound)
+    assert not any(b["highlight"] for b in data["bodies"])
+    cage_box = np.array(data["bounds"])  # the robot's sweep, not the 6 m floor that framed it before
+    assert (cage_box[3:] - cage_box[:3]).max() < 3.0

@@ -554,3 +554,63 @@ def test_read_png_matches_pillow(tmp_path):
         Image.fromarray(rgb).convert(mode).save(path, optimize=True)
         expected = np.asarray(Image.open(path).convert("RGB"))
         np.testing.assert_array_equal(_read_png(path), expected)
+
+
+def test_write_html_witness_and_plot_options(tmp_path):
+    bodies, P = _scene(10)
+    html = write_html(tmp_path / "w.html", bodies, P, focus=[0], start_frame=4, highlight=[1],
+                      plot=np.arange(10.0), plot_label="clearance [mm]")
+    data = _read_data(html.read_text(encoding="utf-8"))
+    assert data["startFrame"] == 4 and [b["highlight"] for b in data["bodies"]] == [False, True]
+    assert data["plot"] == {"values": list(np.arange(10.0)), "label": "clearance [mm]"}
+    # Framed on the moving box only: x from -1.15 to 1.15 m, the torus (|y| up to 0.75 m) left out.
+    lo, hi = np.array(data["bounds"][:3]), np.array(data["bounds"][3:])
+    assert np.allclose([lo[0], hi[0]], [-1.15, 1.15], atol=1e-6) and hi[1] < 0.2
+    for kwargs, match in [({"focus": [2]}, "focus"), ({"highlight": [-1]}, "highlight"),
+                          ({"start_frame": 10}, "start_frame"), ({"plot": [1.0] * 9}, "plot"),
+                          ({"plot": [np.nan] * 10}, "plot")]:
+        with pytest.raises(InvalidArgumentError, match=match):
+            write_html(tmp_path / "bad.html", bodies, P, **kwargs)
+
+
+def test_browser_witness_view_and_clearance_plot(tmp_path):
+    """A colliding path's page opens paused at the witness frame with the pair in red; a
+    certified path's page draws its clearance curve under the scrub bar, cursor at the frame."""
+    chromium = _find_chromium()
+    if chromium is None:
+        if os.environ.get("OMPL_EXACT_REQUIRE_BROWSER") == "1":
+            pytest.fail(f"OMPL_EXACT_REQUIRE_BROWSER=1 but no Chromium found (tried {_CHROMIUM_NAMES})")
+        pytest.skip("Chromium not installed (apt-get install chromium)")
+    T = 40
+    bodies, P = _scene(T)
+    plain = write_html(tmp_path / "plain.html", bodies, P)
+    witness = write_html(tmp_path / "witness.html", bodies, P, start_frame=25, highlight=[0, 1])
+    img_plain = _screenshot(chromium, plain, tmp_path / "p.png", tempfile.mkdtemp(dir=tmp_path), "frame=26")
+    img = _chromium_shot(chromium, witness, tmp_path / "w.png", tempfile.mkdtemp(dir=tmp_path))
+    assert _mask_blue(img_plain).sum() > 5000
+    assert _mask_blue(img).sum() < 500, "the torus is highlighted: no longer blue (the z axis helper still is)"
+    assert _mask_red(img).sum() > _mask_red(img_plain).sum() + 5000, "box and torus both red"
+    # The same frame as the plain page at #frame=26: the box is where it is there.
+    box = _mask_red(img_plain)
+    assert (_mask_red(img) & box).sum() > 0.7 * box.sum()
+    dom = _chromium(chromium, tempfile.mkdtemp(dir=tmp_path), "--dump-dom", witness.as_uri())
+    assert "frame 26 / 40" in dom and ">Play<" in dom  # paused at the witness
+    assert re.search(r'<div id="plot" hidden="">', dom)  # no plot asked for
+
+    values = np.linspace(1.0, 3.0, T)
+    plotted = write_html(tmp_path / "plot.html", bodies, P, plot=values, plot_label="clearance lower bound [mm]")
+    dom = _chromium(chromium, tempfile.mkdtemp(dir=tmp_path), "--dump-dom", f"{plotted.as_uri()}#frame=11")
+    assert re.search(r'<div id="plot">', dom), "the plot is shown"
+    points = re.search(r'<polyline id="curve"[^>]*points="([^"]+)"', dom).group(1).split()
+    assert len(points) == T
+    xy = np.array([[float(c) for c in p.split(",")] for p in points])
+    assert np.allclose(xy[:, 0], np.linspace(0, 1000, T), atol=0.1) and xy[0, 1] > xy[-1, 1]  # rising curve
+    cursor = re.search(r'<line id="cursor"[^>]*x1="([^"]+)"', dom).group(1)
+    assert abs(float(cursor) - 1000 * 10 / (T - 1)) < 0.1  # at frame 11
+    assert "clearance lower bound [mm] (min 1.00, max 3.00)" in dom
+
+
+def _chromium_shot(chromium, html, out_png, user_data_dir):
+    _chromium(chromium, user_data_dir, f"--screenshot={out_png}", html.as_uri())
+    assert os.path.exists(out_png), "chromium wrote no screenshot"
+    return _read_png(out_png)
