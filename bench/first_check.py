@@ -9,8 +9,10 @@ happens at first use: the compiled core is built at ``pip install``.
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import dataclass
 
@@ -29,7 +31,7 @@ t2 = time.perf_counter()
 r = checker.check(world.neutral(), world.neutral() + 0.3)
 t3 = time.perf_counter()
 print(json.dumps({"import": t1 - t0, "world": t2 - t1, "check": t3 - t2, "total": t3 - t0,
-                  "backend": checker.backend, "free": bool(r.free)}))
+                  "backend": checker.backend, "free": bool(r.free), "module": oe.__file__}))
 """
 
 
@@ -38,6 +40,7 @@ class FirstCheck:
     """Seconds [s] of each phase in the child, and the child's whole wall time."""
 
     python: str
+    module: str          # the ompl_exact package the child imported
     import_s: float
     world_s: float
     check_s: float
@@ -47,10 +50,15 @@ class FirstCheck:
 
 
 def measure(python: str = sys.executable) -> FirstCheck:
-    t0 = time.perf_counter()
-    out = subprocess.run([python, "-c", CHILD_SOURCE], capture_output=True, text=True, check=False)
+    """One fresh process of ``python``, started in an empty directory without ``PYTHONPATH`` (so it
+    imports the *installed* package, not a source tree)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    with tempfile.TemporaryDirectory() as cwd:
+        t0 = time.perf_counter()
+        out = subprocess.run([python, "-c", CHILD_SOURCE], capture_output=True, text=True, check=False, cwd=cwd,
+                             env=env)
     wall = time.perf_counter() - t0
     if out.returncode != 0:
         raise RuntimeError(f"{python} failed:\n{out.stderr}")
     d = json.loads(out.stdout.strip().splitlines()[-1])
-    return FirstCheck(python, d["import"], d["world"], d["check"], d["total"], wall, d["backend"])
+    return FirstCheck(python, d["module"], d["import"], d["world"], d["check"], d["total"], wall, d["backend"])

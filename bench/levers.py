@@ -2,7 +2,8 @@
 
 A *lever* is a setting of the core (``ompl_exact/_core/core.hpp``, ``Config``) that changes how
 much work a proof takes, never what is proven: capsule bounds before coal, BVH fronts for large
-static meshes, λ re-derived per sub-segment, the probe depth. (Tried and removed because they did
+static meshes, λ re-derived per sub-segment, the broad phases (bodies' boxes swept and pruned, for
+segments grown by each body's λ; worlds of 64+ pairs), the probe depth. (Tried and removed because they did
 not pay, figures in results/levers.md: reusing the probes' bounds in the bisection, probes that
 refine each pair to what its bisection may need, BVH fronts in two levels, a descent of the static
 BVH by spheres before coal.) For every segment the variants run interleaved (so a burst of load on the shared machine
@@ -30,6 +31,7 @@ VARIANTS: dict[str, tuple[dict, int]] = {
     "no capsule bounds": ({"use_capsules": False}, DEFAULT_PROBE_DEPTH),
     "no BVH fronts": ({"use_fronts": False}, DEFAULT_PROBE_DEPTH),
     "no λ per sub-segment": ({"segment_lambda": False}, DEFAULT_PROBE_DEPTH),
+    "no broad phases": ({"use_sweep": False}, DEFAULT_PROBE_DEPTH),  # acts from 64 pairs on
     "probe depth 0": ({}, 0),
     "probe depth 2": ({}, 2),
     "probe depth 4": ({}, 4),

@@ -19,7 +19,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.runs <= 0:
         p.error("--runs must be positive")
     runs = [first_check.measure(args.python) for _ in range(args.runs)]
-    print(f"{args.python}: backend {runs[0].backend}, {args.runs} fresh processes (median [s], first run [s])")
+    print(f"{args.python}: {runs[0].module} (backend {runs[0].backend}), {args.runs} fresh processes "
+          "(median [s], first run [s])")
     for name in ("import_s", "world_s", "check_s", "total_s", "process_s"):
         values = [getattr(r, name) for r in runs]
         print(f"  {name[:-2]:8s} {statistics.median(values):.3f}   first {values[0]:.3f}")
