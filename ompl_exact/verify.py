@@ -341,11 +341,14 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
         return VerifyResult(ok, bool(c.free), reason, segment, pair, interval, clearance_bound=clearance,
                             seconds=time.perf_counter() - t0, distance_queries=tools[-1][0], **counts)
 
-    why = _world_mismatch(c.fingerprint, world_fingerprint(world, c.margins, c.strict_clearance))
+    names, model, n_pairs = world.pairs, world.model, len(world.pairs)
+    try:
+        why = _world_mismatch(c.fingerprint, world_fingerprint(world, c.margins, c.strict_clearance))
+        Q, s2 = np.asarray(c.path, float), 2.0 * np.asarray(c.strict_clearance, float)
+    except (TypeError, ValueError) as exc:
+        return result(False, f"the certificate is malformed ({exc})")
     if why:
         return result(False, why)
-    names, model, n_pairs = world.pairs, world.model, len(world.pairs)
-    Q = np.asarray(c.path, float)
     lo, hi = np.asarray(model.lowerPositionLimit) - LIMIT_SLACK, np.asarray(model.upperPositionLimit) + LIMIT_SLACK
     if Q.ndim != 2 or Q.shape[1] != model.nq or len(Q) < 2:
         return result(False, f"path must be (n >= 2, {model.nq}) configurations, got shape {Q.shape}")
@@ -354,13 +357,13 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
         i, j = bad[0]
         return result(False, f"path[{i}][{j}] = {Q[i, j]!r} is outside its limits [{lo[j]!r}, {hi[j]!r}]", int(i))
     w = c.witness
-    n_proven = len(Q) - 1 if c.free else getattr(w, "segment", -1)
-    if not isinstance(n_proven, int) or not 0 <= n_proven < len(Q) or (c.free and w is not None):
-        return result(False, f"the witness segment {getattr(w, 'segment', w)!r} is not a segment of the path"
-                             if not c.free else "a free certificate has no witness")
+    n_proven = len(Q) - 1 if c.free else getattr(w, "segment", None)
+    if c.free and w is not None:
+        return result(False, "a free certificate has no witness")
+    if not c.free and not (isinstance(n_proven, int) and 0 <= n_proven < len(Q) - 1):
+        return result(False, f"the witness segment {n_proven!r} is not a segment of the path")
     if len(c.entries) != n_proven:
         return result(False, f"{len(c.entries)} segments of entries; the certificate's claim needs {n_proven}")
-    s2 = 2.0 * np.asarray(c.strict_clearance, float)
     if s2.shape != (n_pairs,) or not (s2 >= 0).all():
         return result(False, f"strict_clearance must be {n_pairs} numbers >= 0")
     motion, clearance = _MOTION.get(world, (None, None)), math.inf
@@ -369,7 +372,10 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
     motion = motion[1]
     for i, rows in enumerate(c.entries):
         seg, dq = _Segment(world, Q[i], Q[i + 1], tools), np.abs(Q[i + 1] - Q[i])
-        rows = np.asarray(rows, float).reshape(-1, 8) if np.size(rows) else np.zeros((0, 8))
+        try:
+            rows = np.asarray(rows, float).reshape(-1, 8)
+        except (TypeError, ValueError):
+            return result(False, "entries must be rows of 8 numbers", i)
         if not np.isfinite(rows).all() or not np.isin(rows[:, 0], np.arange(n_pairs)).all():
             return result(False, f"entries must be finite and name pairs 0..{n_pairs - 1}", i)
         rows = rows[np.lexsort((rows[:, 1], rows[:, 0]))]
@@ -412,7 +418,8 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
         except (ValueError, TypeError, AttributeError) as exc:
             return result(False, f"the witness is malformed ({exc})", n_proven)
         seg = _Segment(world, Q[n_proven], Q[n_proven + 1], tools)
-        if not (math.isfinite(bound) and bound >= 0.0) or q.shape != (model.nq,) or not 0.0 <= t <= 1.0 or not np.allclose(q, seg.qa + t * seg.dq, rtol=0, atol=1e-9):
+        on_segment = q.shape == (model.nq,) and 0.0 <= t <= 1.0 and np.allclose(q, seg.qa + t * seg.dq, 0, 1e-9)
+        if not (on_segment and math.isfinite(bound) and bound >= 0.0):
             return result(False, "the witness is not the point t of its segment with a distance bound >= 0",
                           n_proven, names[k])
         if not seg.query(k, seg.at(t, q), bound + _ROUND, 0.0)[0]:

@@ -243,3 +243,25 @@ def test_motion_bound_covers_the_real_motion(world_name, request):
             assert length <= L_local * (1 + 1e-9) + 1e-12, (world.pairs[k], length, L_local)
             checked += 1
     assert checked >= 30
+
+
+def test_malformed_certificate_objects_fail_without_crashing(genuine):
+    """Objects no JSON reader would make (built in code): still a failed verification."""
+    world, c = next((w, c) for w, c in genuine if not c.free)
+    n_seg = len(c.path) - 1
+    bad = [_with(c, witness=dataclasses.replace(c.witness, segment=n_seg)),
+           _with(c, witness=dataclasses.replace(c.witness, segment="0")),
+           _with(c, witness=dataclasses.replace(c.witness, pair=("nobody", "else"))),
+           _with(c, witness=dataclasses.replace(c.witness, q=c.witness.q[:2])),
+           _with(c, witness=dataclasses.replace(c.witness, distance_bound=float("nan"))),
+           _with(c, witness=None),
+           _with(c, path=[[0.0, 1.0], [0.0]]),
+           _with(c, strict_clearance="x"),
+           _with(c, margins=[None])]
+    world_f, f = next((w, c) for w, c in genuine if c.free)
+    bad_free = [_with(f, entries=[np.zeros((3, 7))] + f.entries[1:]),
+                _with(f, entries=[[["a"] * 8]] + f.entries[1:]),
+                _with(f, witness=c.witness)]
+    for w, cert in [(world, b) for b in bad] + [(world_f, b) for b in bad_free]:
+        v = oe.verify(w, cert)
+        assert not v.ok and v.reason
