@@ -23,6 +23,7 @@ import socket
 import struct
 import sys
 import tempfile
+import time
 import zlib
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
@@ -32,7 +33,7 @@ import numpy as np
 from ompl_exact.errors import InvalidArgumentError
 
 __all__ = ["md_table", "fmt", "ratio", "mean_std", "write_json", "read_json", "write_csv", "figure",
-           "save_png", "png_info", "environment", "check_output_dir", "SCHEMA", "emit", "script_main"]
+           "save_png", "png_info", "environment", "check_output_dir", "SCHEMA", "emit", "script_main", "progress"]
 
 #: Schema tag of the experiment JSON files.
 SCHEMA = "ompl-exact/bench/1"
@@ -226,6 +227,15 @@ def check_output_dir(out: Path | str) -> Path:
     except OSError as exc:
         raise InvalidArgumentError(f"--out {str(out)!r} is not writable ({exc.strerror or exc})") from None
     return out
+
+
+def progress(label: str, i: int, n: int, t0: float) -> None:
+    """Progress of a long loop on stderr, about every 5 %: ``label: i/n (elapsed s)``."""
+    if i == n or i % max(1, n // 20) == 0:
+        sys.stderr.write(f"\r  {label}: {i}/{n} ({time.perf_counter() - t0:.0f} s)")
+        if i == n:
+            sys.stderr.write("\n")
+        sys.stderr.flush()
 
 
 def emit(text: str, out: Path | None) -> None:

@@ -18,7 +18,6 @@ misses nothing on the set.
 
 from __future__ import annotations
 
-import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -29,6 +28,8 @@ from ompl_exact.checker import SegmentChecker
 from ompl_exact.distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
 from ompl_exact.errors import InvalidArgumentError
 from ompl_exact.validator import array_to_state, make_setup
+
+from .report import progress as show_progress
 
 __all__ = ["SegmentSet", "random_segments", "MAX_DRAWS_PER_SEGMENT", "ground_truth", "time_exact", "time_discrete",
            "SegmentBenchmark", "run", "format_report", "STATIC_CHECKS"]
@@ -83,14 +84,6 @@ def random_segments(world, n: int, rng: np.random.Generator, *, endpoint_clearan
                       f"endpoints ≥ {endpoint_clearance * 1e3:g} mm from collision")
 
 
-def _progress(label: str, i: int, n: int, t0: float) -> None:
-    if i == n or i % max(1, n // 20) == 0:
-        sys.stderr.write(f"\r  {label}: {i}/{n} ({time.perf_counter() - t0:.0f} s)")
-        if i == n:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-
 def ground_truth(world, segments: SegmentSet, progress: bool = True) -> np.ndarray:
     """True where the segment collides (verified witness: exact distance ≤ 10 µm + GJK tol)."""
     judge = SegmentChecker(world, 0.0)
@@ -104,7 +97,7 @@ def ground_truth(world, segments: SegmentSet, progress: bool = True) -> np.ndarr
                 raise AssertionError(f"segment {i}: witness at distance {d} m is not a collision")
             out[i] = True
         if progress:
-            _progress("ground truth", i + 1, len(segments), t0)
+            show_progress("ground truth", i + 1, len(segments), t0)
     return out
 
 
@@ -121,7 +114,7 @@ def time_exact(world, segments: SegmentSet, clearance: float, break_distance: fl
         free.append(r.free)
         queries.append(r.stats.pair_queries)
         if progress:
-            _progress(f"exact δ={clearance:g}", i + 1, len(segments), t0)
+            show_progress(f"exact δ={clearance:g}", i + 1, len(segments), t0)
     return {"times": np.array(times), "free": np.array(free), "queries": np.array(queries),
             "backend": chk.backend}
 
@@ -149,7 +142,7 @@ def time_discrete(world, segments: SegmentSet, resolution: float, clearance: flo
         times.append(time.perf_counter() - t)
         free.append(bool(ok))
         if progress:
-            _progress(f"discrete ε={resolution:g}", i + 1, len(segments), t0)
+            show_progress(f"discrete ε={resolution:g}", i + 1, len(segments), t0)
     # (No si.freeState: the bindings free allocated states with their Python objects.)
     return {"times": np.array(times), "free": np.array(free)}
 

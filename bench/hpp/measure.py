@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import sys
 import tempfile
 import time
 from collections.abc import Iterable, Sequence
@@ -14,6 +13,7 @@ import numpy as np
 
 from ompl_exact.errors import InvalidArgumentError
 
+from ..report import progress as show_progress
 from ..segments import SegmentSet
 from .common import DEFAULT_CLEARANCES, DEFAULT_VALIDATORS, JUDGE_SPACING, WARMUP_SEGMENTS
 from .job import check_hpp_world, check_validators, describe_world, run_hpp
@@ -105,14 +105,6 @@ def joint_pair_groups(world) -> int:
     return len({frozenset((joint[a], joint[b])) for a, b in world.pairs})
 
 
-def _progress(label: str, i: int, n: int, t0: float) -> None:
-    if i == n or i % max(1, n // 20) == 0:
-        sys.stderr.write(f"\r  {label}: {i}/{n} ({time.perf_counter() - t0:.0f} s)")
-        if i == n:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-
-
 def our_label(clearance: float) -> str:
     return f"ours δ={clearance:g}"
 
@@ -142,7 +134,7 @@ def time_ours(world, segments: SegmentSet, clearance: float, repeat: int = 1, wa
         if not r.free:
             witness[i] = r.t
         if progress:
-            _progress(our_label(clearance), i + 1, n, t0)
+            show_progress(our_label(clearance), i + 1, n, t0)
     return CheckerRun(our_label(clearance), free, times, witness, True, queries)
 
 
@@ -167,7 +159,7 @@ def judge_disagreements(world, segments: SegmentSet, runs: Sequence[CheckerRun],
         out.append(Disagreement(int(i), {r.label: bool(r.free[i]) for r in runs}, bool(j.collides),
                                 float(j.min_distance), wd))
         if progress:
-            _progress("judge", k + 1, len(indices), t0)
+            show_progress("judge", k + 1, len(indices), t0)
     return out
 
 
