@@ -149,7 +149,8 @@ def run(args: argparse.Namespace, out=None) -> int:
         try:
             Path(args.certificate).write_text(cert.to_json() + "\n", encoding="utf-8")
         except OSError as exc:
-            raise InvalidArgumentError(f"--certificate {args.certificate!r}: cannot write: {exc.strerror or exc}") from None
+            raise InvalidArgumentError(f"--certificate {args.certificate!r}: cannot write: "
+                                       f"{exc.strerror or exc}") from None
     if args.html is not None:
         from .plan import write_view
 

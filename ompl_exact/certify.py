@@ -147,6 +147,8 @@ class PathCertificate:
             return (p[0], p[1])
 
         def entries(v):
+            if not isinstance(v, list):
+                raise ValueError(f"expected a list per segment, got {v!r}")
             out = [floats(e, 2) if len(e) else np.zeros((0, 8)) for e in v]
             bad = [i for i, e in enumerate(out) if e.shape[1] != 8]
             if bad:
@@ -158,9 +160,15 @@ class PathCertificate:
                 raise ValueError(f"expected true or false, got {v!r}")
             return v
 
+        def mapping(v):
+            if not isinstance(v, dict):
+                raise ValueError(f"expected an object, got {v!r}")
+            return v
+
         w = doc.get("witness")
         witness = None
         if w is not None:
+            mapping(w) if isinstance(w, dict) else get("witness", mapping)
             witness = Witness(get("segment", int, w), get("t", float, w), get("q", lambda v: floats(v, 1), w),
                               get("pair", pair, w), get("distance_bound", float, w),
                               None if w.get("t_free") is None else get("t_free", float, w))
@@ -169,10 +177,11 @@ class PathCertificate:
                    margins=get("margins", lambda v: tuple(floats(v, 1).tolist())),
                    strict_clearance=get("strict_clearance", lambda v: tuple(floats(v, 1).tolist())),
                    clearance=get("clearance", float), strict=get("strict", boolean),
-                   fingerprint=get("fingerprint", lambda v: v if isinstance(v, dict) else {}[0]),
+                   fingerprint=get("fingerprint", mapping),
                    entries=get("entries", entries),
                    segment_clearance=get("segment_clearance", lambda v: tuple(floats(v, 1).tolist())),
-                   witness=witness, seconds=float(doc.get("seconds", 0.0)), backend=str(doc.get("backend", "")))
+                   witness=witness, seconds=get("seconds", float) if "seconds" in doc else 0.0,
+                   backend=str(doc.get("backend", "")))
 
 
 _MISSING = object()

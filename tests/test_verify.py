@@ -265,3 +265,24 @@ def test_malformed_certificate_objects_fail_without_crashing(genuine):
     for w, cert in [(world, b) for b in bad] + [(world_f, b) for b in bad_free]:
         v = oe.verify(w, cert)
         assert not v.ok and v.reason
+
+
+def test_json_with_junk_values_never_crashes_nor_verifies(genuine):
+    """Fuzz the JSON form: any field replaced by junk gives a typed error, or a certificate that
+    fails verification — unless the field is one verify does not use."""
+    import json
+
+    unused = {"seconds", "backend", "segment_clearance", "clearance", "strict", "pairs"}
+    junk = [None, "x", [], {}, -1, 1e308, [[1, 2]], True, [None]]
+    rng = np.random.default_rng(8)
+    for world, c in genuine[::3]:
+        doc = json.loads(c.to_json())
+        for key in doc:
+            for value in rng.choice(len(junk), 3, replace=False):
+                bad = dict(doc, **{key: junk[value]})
+                try:
+                    cert = oe.PathCertificate.from_json(json.dumps(bad))
+                except oe.CertificateFormatError:
+                    continue
+                v = oe.verify(world, cert)
+                assert key in unused or not v.ok or bad[key] == doc[key], (key, junk[value])
