@@ -119,33 +119,27 @@ class VerifyResult:
         return self.ok
 
 
-def _container(g, numbers: bool = False):
+def _container(g):
     """``(P, r)``: the geometry lies in ``conv(P) ⊕ ball(r)`` (its frame; coal inflates primitives
-    by their swept-sphere radius). With ``numbers``: the numbers defining it (the fingerprint's)."""
+    by their swept-sphere radius)."""
     swept = float(g.getSweptSphereRadius()) if hasattr(g, "getSweptSphereRadius") else 0.0
     box = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
     if isinstance(g, coal.BVHModelBase):
-        V = np.array(g.vertices(), dtype=float).reshape(-1, 3)
-        if not numbers:
-            return V, 0.0
-        return np.concatenate([V.ravel(), [g.tri_indices(i)[c] for i in range(g.num_tris) for c in range(3)]])
+        return np.array(g.vertices(), dtype=float).reshape(-1, 3), 0.0
     if isinstance(g, coal.Box):
-        P, r, raw = box * np.asarray(g.halfSide, float), swept, g.halfSide
-    elif isinstance(g, coal.Sphere):
-        P, r, raw = np.zeros((1, 3)), float(g.radius) + swept, [g.radius]
-    elif isinstance(g, (coal.Capsule, coal.Cylinder, coal.Cone)):  # ⊆ axis segment ⊕ radius
-        hl = float(g.halfLength)
-        P, r, raw = np.array([[0, 0, -hl], [0, 0, hl]], float), float(g.radius) + swept, [g.radius, hl]
-    elif isinstance(g, coal.Ellipsoid):  # ⊆ its box
-        P, r, raw = box * np.asarray(g.radii, float), swept, g.radii
-    elif isinstance(g, coal.TriangleP):
-        P, r, raw = np.array([g.a, g.b, g.c], float), swept, []
-    elif isinstance(g, coal.ConvexBase):
-        P, r, raw = np.array([np.asarray(p) for p in g.points()], float).reshape(-1, 3), swept, []
-    else:
-        raise InvalidTypeError(f"verify: no container for a {type(g).__name__}; supported: meshes, Box, Sphere, "
-                               "Capsule, Cylinder, Cone, Ellipsoid, TriangleP, ConvexBase")
-    return np.concatenate([np.asarray(raw, float).ravel(), P.ravel(), [swept]]) if numbers else (P, r)
+        return box * np.asarray(g.halfSide, float), swept
+    if isinstance(g, coal.Sphere):
+        return np.zeros((1, 3)), float(g.radius) + swept
+    if isinstance(g, (coal.Capsule, coal.Cylinder, coal.Cone)):  # ⊆ axis segment ⊕ radius
+        return np.array([[0, 0, -g.halfLength], [0, 0, g.halfLength]], float), float(g.radius) + swept
+    if isinstance(g, coal.Ellipsoid):  # ⊆ its box
+        return box * np.asarray(g.radii, float), swept
+    if isinstance(g, coal.TriangleP):
+        return np.array([g.a, g.b, g.c], float), swept
+    if isinstance(g, coal.ConvexBase):
+        return np.array([np.asarray(p) for p in g.points()], float).reshape(-1, 3), swept
+    raise InvalidTypeError(f"verify: no container for a {type(g).__name__}; supported: meshes, Box, Sphere, "
+                           "Capsule, Cylinder, Cone, Ellipsoid, TriangleP, ConvexBase")
 
 
 def _perp(a, v):
@@ -166,8 +160,9 @@ _MOTION: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()  # world -> (
 
 def world_fingerprint(world, margins=(), strict_clearance=()) -> dict:
     """Digests of what a certificate is about: ``model`` (joints, tree, placements, limits),
-    ``bodies`` ({name: digest of joint, placement, geometry}), ``pairs``, ``settings`` (per-pair
-    margins and strict clearances [m]) and ``digest`` of them all."""
+    ``bodies`` ({name: digest of joint, placement, geometry type, container, triangle count}),
+    ``pairs``, ``settings`` (per-pair margins and strict clearances [m]), ``digest`` of them all.
+    It names a mismatch; it proves nothing (the replay against the given world does)."""
     cached = _CACHE.get(world)
     if cached is None or cached[0] != world.revision:
         model, gm = world.model, world.collision_model
@@ -175,7 +170,8 @@ def world_fingerprint(world, margins=(), strict_clearance=()) -> dict:
                    np.asarray(model.jointPlacements[j].homogeneous), model.lowerPositionLimit[model.joints[j].idx_q],
                    model.upperPositionLimit[model.joints[j].idx_q]) for j in range(1, model.njoints)]
         bodies = {go.name: _sha(int(go.parentJoint), np.asarray(go.placement.homogeneous), type(go.geometry).__name__,
-                                _container(go.geometry, True)) for go in gm.geometryObjects}
+                                getattr(go.geometry, "num_tris", 0), *_container(go.geometry))
+                  for go in gm.geometryObjects}
         cached = (world.revision, {"model": _sha(*[_sha(*j) for j in joints]), "bodies": bodies,
                                    "pairs": _sha(tuple(world.pairs))})
         _CACHE[world] = cached
