@@ -15,7 +15,11 @@ Per scene (``tori`` = Fig. 1, ``lattice`` = Fig. 8, ``lattice-9`` = the 180-DOF 
    * ``"scene"`` — the scene's goal region (every link below the base plate, through its holes:
      our scenes hang each chain from a joint 0.35 m below the plate). On ``lattice-9`` this
      makes each of the nine chains thread back down a 12 cm plate hole, a passage the paper's
-     example does not have (the walk leaves the grids but not the plate; see RESULTS.md);
+     example does not have (the walk leaves the grids but not the plate; see RESULTS.md).
+
+   ``freeze`` (default true): the walk moves only the DOFs of chains not yet in the goal
+   (:class:`planners.BodiesBelow`, :func:`planners.random_walk`'s ``active``): with nine chains a
+   plain walk keeps moving the chains already out and they wander back in;
 2. :func:`planners.smooth` on the walk's path (even when the goal was not reached, flagged) with
    another fresh checker, for exactly the paper's number of steps (10,000 / 2,000 / 20,000; no
    early stop), σ = length after / length before (c-space, Euclidean);
@@ -44,28 +48,32 @@ GOALS = ("obstacles", "scene")
 SMOOTH_STEPS = {"tori": 10_000, "lattice": 2_000, "lattice-9": 20_000}
 
 
-def out_of_obstacles(scene, plate: str = "plate"):
-    """The paper's Table 5 goal as a predicate ``q -> bool``, and its height [m].
+def out_of_obstacles(scene, plate: str = "plate", below_z: float | None = None):
+    """The paper's Table 5 goal for a linkage scene as a :class:`planners.BodiesBelow`.
 
-    Every body of the scene's goal region (every link) lies strictly below ``z_low``, the lowest
-    point of the static bodies other than ``plate`` (their hull points minus radius, world frame:
-    an exact lower bound of their geometry); the test is the scene's own exact height test
-    (:class:`scenes.GoalRegionSpec`). Needs a scene with a goal region (the linkage scenes).
+    Every link of every chain lies strictly below ``below_z`` (default: the lowest point of the
+    static bodies other than ``plate`` — their hull points minus radius, world frame, an exact
+    lower bound of their geometry); one group per chain (body-name prefix before the last "/"),
+    so ``goal.active`` freezes the chains that are out. Needs a scene with a goal region.
     """
-    import scenes  # noqa: PLC0415
+    import planners  # noqa: PLC0415
 
     world, region = scene.world, scene.goal_region
     if region is None:
         raise InvalidArgumentError(f"scene {scene.name!r} has no goal region (only linkage scenes do)")
-    lows = []
-    for b in world.bodies:
-        if b.is_static and b.name != plate:
-            P, r = world.hull(b.index)
-            lows.append(float(np.min(np.asarray(P)[:, 2])) - float(r))
-    if not lows:
-        raise InvalidArgumentError(f"scene {scene.name!r} has no obstacle besides {plate!r}")
-    spec = scenes.GoalRegionSpec(min(lows), region.bodies, region.seed, region.spread)
-    return (lambda q: spec.contains(world, q)), spec.below_z
+    if below_z is None:
+        lows = []
+        for b in world.bodies:
+            if b.is_static and b.name != plate:
+                P, r = world.hull(b.index)
+                lows.append(float(np.min(np.asarray(P)[:, 2])) - float(r))
+        if not lows:
+            raise InvalidArgumentError(f"scene {scene.name!r} has no obstacle besides {plate!r}")
+        below_z = min(lows)
+    groups: dict[str, list[str]] = {}
+    for name in region.bodies:
+        groups.setdefault(name.rsplit("/", 1)[0] if "/" in name else "", []).append(name)
+    return planners.BodiesBelow(world, groups, below_z)
 
 
 def run_trial(task: Task) -> list[dict]:
@@ -77,8 +85,13 @@ def run_trial(task: Task) -> list[dict]:
     world = scene.world
     clearance = float(p["clearance"])
     steps = int(p["smooth_steps"] if p["smooth_steps"] is not None else SMOOTH_STEPS.get(task.scene, 2000))
-    in_goal = out_of_obstacles(scene)[0] if p["goal"] == "obstacles" else scene.in_goal
+    if p["goal"] == "obstacles":
+        in_goal = out_of_obstacles(scene)
+    else:   # the scene's region (below the plate), per chain so that "freeze" can apply
+        in_goal = out_of_obstacles(scene, below_z=scene.goal_region.below_z)
     walk_args = {k: v for k, v in (("max_steps", p["max_segments"]), ("step", p["step"])) if v is not None}
+    if p["freeze"]:
+        walk_args["active"] = in_goal.active
     out = []
     for i in range(*task.items):
         walk = planners.random_walk(world, scene.start, in_goal, PathChecker(world, clearance),
@@ -122,6 +135,8 @@ class Smoothing(Experiment):
         st = p["step"]
         if st is not None and not (isinstance(st, (int, float)) and math.isfinite(st) and st > 0):
             raise InvalidArgumentError(f"step must be > 0 rad or null, got {st!r}")
+        if not isinstance(p["freeze"], bool):
+            raise InvalidArgumentError(f"freeze must be true or false, got {p['freeze']!r}")
         if p["goal"] not in GOALS:
             raise InvalidArgumentError(f"goal must be one of {', '.join(GOALS)}, got {p['goal']!r}")
         s = p["smooth_steps"]
@@ -172,7 +187,9 @@ class Smoothing(Experiment):
                 "scene": "every link below the base plate (the scene's goal region)"}[p.get("goal", "scene")]
         lines = [f"# {self.title}", "",
                  f"{doc['n']} run(s) per scene, seed {doc['seed']}; random walk: one DOF per step by ≤ {step:g} rad, "
-                 f"at most {most:,} segments, goal: {goal}; smoothing: the paper's number of steps unless set "
+                 f"at most {most:,} segments, goal: {goal}"
+                 + ("; the walk moves only the chains not yet in the goal (`freeze`)" if p.get("freeze") else "")
+                 + "; smoothing: the paper's number of steps unless set "
                  f"(`smooth_steps`={p['smooth_steps']}); exact checker δ = {p['clearance']:g} m throughout. "
                  "σ = path length after smoothing / before.", "",
                  report.md_table(["scene (paper)", "goal reached", "walk # segs", "walk s", "smooth # steps",
@@ -223,7 +240,7 @@ EXPERIMENTS = {
         title="Table 5 — random walk and smoothing on the linkage scenes",
         n_meaning="random walks (each followed by smoothing) per scene",
         default_n=1, tiny_n=1, chunk=1,
-        defaults={"goal": "obstacles", "step": None, "max_segments": None, "smooth_steps": None,
+        defaults={"goal": "obstacles", "freeze": True, "step": None, "max_segments": None, "smooth_steps": None,
                   "clearance": 1e-3, "time_limit": None, "audit": True},
         tiny_params={"max_segments": 200, "smooth_steps": 20},
     ),

@@ -4,7 +4,8 @@
 * :class:`SBL` — the same planner with fixed-resolution discrete checking (the baseline).
 * :class:`ASBLConfig` — their parameters (frozen, validated).
 * :func:`smooth` — randomized shortcut smoothing with a dynamic window, exact-certified.
-* :func:`random_walk` — one-DOF-per-step random walk for the linkage scenes.
+* :func:`random_walk` — one-DOF-per-step random walk for the linkage scenes;
+  :class:`BodiesBelow` — its goal "bodies below a plane" with the DOFs still needed.
 * :func:`audit` — independent re-check of a path with a fresh exact checker.
 
 Both planners are ``ompl.base.Planner`` subclasses usable with ``og.SimpleSetup`` and
@@ -14,7 +15,7 @@ The ``ompl-exact plan`` command is in :mod:`bench.plan`.
 
 from .audit import AuditResult, audit, audit_settings
 from .config import ASBLConfig
-from .random_walk import RandomWalkResult, random_walk
+from .random_walk import BodiesBelow, RandomWalkResult, random_walk
 from .sbl import ASBL, SBL, SBLCore, SBLStats
 from .smoothing import SmoothResult, path_length, smooth
 
@@ -28,6 +29,7 @@ __all__ = [
     "SmoothResult",
     "path_length",
     "random_walk",
+    "BodiesBelow",
     "RandomWalkResult",
     "audit",
     "audit_settings",

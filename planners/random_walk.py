@@ -7,6 +7,15 @@ when ``in_goal(q)`` holds (e.g. the linkage has left the obstacles) or after ``m
 segments. It works in the paper's linkage scenes because the expected radius of gyration of a
 random chain grows like √n, so a random walk drifts out of the channels.
 
+Several chains (``lattice-9``: nine 20-link chains, 180 DOF): the goal "every chain out" is a
+conjunction, and a plain walk keeps moving the chains already out, which wander back in — the
+chance that all nine are out *at once* falls geometrically with their number (measured on
+``lattice-9``, goal below the lowest grid: 1-7 of the 9 chains out at any time over 77k+
+segments). ``active`` restricts the DOF choice to the DOFs still needed — with
+:class:`BodiesBelow`, the chains not yet below the plane: each chain then leaves once and stays
+out (every step still changes a single DOF, as the paper's walk): 44.8k / 44.8k segments on
+``lattice-9`` (2 seeds; paper 27,596). The paper does not say how it chose the DOF.
+
 The default step, 1 rad, was measured on the linkage scenes (goal = every link below the base
 plate, 3 seeds each, ``step`` = 0.3 / 0.6 / 1.0 rad): ``lattice`` 10.1k / 12.9k / 5.7k segments
 to the goal (paper Table 5: 6,795); the distal joints of a 20-link chain accept 90-99 % of
@@ -21,7 +30,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,7 +38,7 @@ import numpy as np
 from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
 from ompl_exact.path import PathChecker
 
-__all__ = ["RandomWalkResult", "random_walk", "DEFAULT_STEP", "DEFAULT_MAX_STEPS"]
+__all__ = ["RandomWalkResult", "random_walk", "BodiesBelow", "DEFAULT_STEP", "DEFAULT_MAX_STEPS"]
 
 
 @dataclass(frozen=True)
@@ -63,8 +72,8 @@ DEFAULT_MAX_STEPS = 1_000_000
 def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: PathChecker | None = None,
                 rng: np.random.Generator | int | None = None, max_steps: int = DEFAULT_MAX_STEPS, *,
                 step: float = DEFAULT_STEP, time_limit: float | None = None,
-                progress: Callable[[dict], None] | None = None, progress_interval: float = 10.0
-                ) -> RandomWalkResult:
+                progress: Callable[[dict], None] | None = None, progress_interval: float = 10.0,
+                active: Callable[[np.ndarray], Sequence[int]] | None = None) -> RandomWalkResult:
     """Random walk changing one DOF per step until ``in_goal`` (see module docstring).
 
     Args:
@@ -78,6 +87,9 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
         time_limit: seconds, > 0, or None.
         progress: optional callable receiving ``{"segments", "free", "colliding", "seconds"}``
             every ``progress_interval`` seconds [s, > 0] (long walks: 10^5 segments take minutes).
+        active: optional ``q -> DOF indices`` the walk may change at ``q`` (None = all, the plain
+            walk); called at the start and after every accepted step. The walk stops when it
+            returns no index. E.g. :meth:`BodiesBelow.active` (module docstring).
 
     Raises:
         InvalidConfigurationError: ``start`` is malformed, out of limits, or not free.
@@ -113,15 +125,16 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
     free = colliding = queries = 0
     reached = bool(in_goal(q))
     n = len(q)
+    dofs = None if active is None else _dofs(active(q), n)
     next_report = t0 + progress_interval
-    while not reached and free + colliding < max_steps:
+    while not reached and free + colliding < max_steps and (dofs is None or len(dofs) > 0):
         now = time.perf_counter()
         if time_limit is not None and now - t0 > time_limit:
             break
         if progress is not None and now >= next_report:
             progress({"segments": free + colliding, "free": free, "colliding": colliding, "seconds": now - t0})
             next_report = now + progress_interval
-        k = int(rng.integers(n))
+        k = int(rng.integers(n)) if dofs is None else int(dofs[rng.integers(len(dofs))])
         nxt = q.copy()
         nxt[k] = min(max(q[k] + rng.uniform(-step, step), lo[k]), hi[k])
         if nxt[k] == q[k]:
@@ -133,6 +146,109 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
             q = nxt
             path.append(q)
             reached = bool(in_goal(q))
+            if active is not None and not reached:
+                dofs = _dofs(active(q), n)
         else:
             colliding += 1
     return RandomWalkResult(path, reached, free + colliding, free, colliding, time.perf_counter() - t0, queries)
+
+
+def _dofs(indices, n: int) -> np.ndarray:
+    d = np.unique(np.asarray(indices, dtype=np.int64).reshape(-1))
+    if d.size and (d[0] < 0 or d[-1] >= n):
+        raise InvalidArgumentError(f"active() returned DOF indices outside [0, {n})")
+    return d
+
+
+class BodiesBelow:
+    """Goal "every body of every group lies strictly below the plane z = ``z``" for a walk, with
+    the DOFs still needed (:meth:`active`).
+
+    The height test is exact for the checker's geometry, like :class:`scenes.GoalRegionSpec`:
+    each body is inside the convex hull of its hull points dilated by a radius
+    (:func:`ompl_exact.geometry.hull_points`), placed by forward kinematics
+    (:meth:`CollisionWorld.placements`). Heights are cached per group and recomputed only for the
+    groups whose DOFs changed since the previous call (a walk step changes one DOF: one group).
+
+    Args:
+        world: the :class:`~ompl_exact.CollisionWorld`.
+        groups: ``{name: [body names]}`` (e.g. one group per chain).
+        z: plane height [m].
+
+    A DOF moves a group when its joint is the parent joint of one of the group's bodies or an
+    ancestor of it. :meth:`active` returns the DOFs that move no group already below (so those
+    stay below) and move at least one group not yet below.
+    """
+
+    def __init__(self, world, groups: dict, z: float):
+        from ompl_exact.geometry import hull_points  # noqa: PLC0415
+
+        if not groups:
+            raise InvalidArgumentError("BodiesBelow needs at least one group of bodies")
+        if not (isinstance(z, (int, float)) and math.isfinite(z)):
+            raise InvalidArgumentError(f"z must be a finite height [m], got {z!r}")
+        self.world, self.z = world, float(z)
+        self.names = list(groups)
+        model = world.model
+        by_name = {b.name: b for b in world.bodies}
+        geoms = world.collision_model.geometryObjects
+        self._index, self._points, self._radius, self._owner = [], [], [], []
+        moves = np.zeros((len(self.names), world.nq), dtype=bool)
+        for g, name in enumerate(self.names):
+            idx, pts, rad, own = [], [], [], []
+            for k, body in enumerate(groups[name]):
+                if body not in by_name:
+                    raise InvalidArgumentError(f"BodiesBelow: unknown body {body!r}")
+                b = by_name[body]
+                P, r = hull_points(geoms[b.index].geometry)
+                P = np.asarray(P, dtype=float).reshape(-1, 3)
+                idx.append(b.index)
+                pts.append(P)
+                rad.append(np.full(len(P), float(r)))
+                own.append(np.full(len(P), k))
+                j = b.joint
+                while j > 0:
+                    nq = model.nqs[j]
+                    moves[g, model.idx_qs[j]:model.idx_qs[j] + nq] = True
+                    j = model.parents[j]
+            self._index.append(idx)
+            self._points.append(np.concatenate(pts))
+            self._radius.append(np.concatenate(rad))
+            self._owner.append(np.concatenate(own))
+        self.moves = moves                      # (groups, nq): DOF moves group
+        self._q: np.ndarray | None = None
+        self.heights = np.full(len(self.names), math.inf)
+
+    def _update(self, q: np.ndarray) -> None:
+        q = np.asarray(q, dtype=float)
+        if self._q is None:
+            todo = range(len(self.names))
+        else:
+            changed = np.flatnonzero(q != self._q)
+            if changed.size == 0:
+                return
+            todo = np.flatnonzero(self.moves[:, changed].any(axis=1))
+        for g in todo:
+            M = self.world.placements(q, self._index[g])
+            rz = np.array([m.rotation[2] for m in M])
+            tz = np.array([m.translation[2] for m in M])
+            own = self._owner[g]
+            z = np.einsum("ij,ij->i", self._points[g], rz[own]) + tz[own] + self._radius[g]
+            self.heights[g] = float(z.max())
+        self._q = q.copy()
+
+    def below(self, q: np.ndarray) -> np.ndarray:
+        """Per group: True when all its bodies are below the plane at ``q``."""
+        self._update(q)
+        return self.heights < self.z
+
+    def __call__(self, q: np.ndarray) -> bool:
+        """The goal: every group below the plane."""
+        return bool(np.all(self.below(q)))
+
+    def active(self, q: np.ndarray) -> np.ndarray:
+        """DOF indices that move some group not yet below and no group already below."""
+        done = self.below(q)
+        needed = self.moves[~done].any(axis=0)
+        frozen = self.moves[done].any(axis=0)
+        return np.flatnonzero(needed & ~frozen)

@@ -597,6 +597,52 @@ def test_random_walk_leaves_tori_scene():
     assert planners.audit(scene.world, r.path).valid
 
 
+def test_bodies_below_caches_heights_and_freezes_chains_that_are_out():
+    """The Table 5 walk on tori with the paper's goal (every link below the lowest torus) and
+    ``active``: chains that are out never move again; the path is certified and an independent
+    dense check (tests/oracle.py) finds no collision on a sample of its segments."""
+    import scenes
+    from bench.smoothing import out_of_obstacles
+    from oracle import Oracle, chain_exclusions
+
+    scene = scenes.load("tori")
+    world = scene.world
+    goal = out_of_obstacles(scene)
+    assert goal.names == ["a", "b"] and 0.15 < goal.z < 0.152        # lowest torus point [m]
+    assert not goal(scene.start) and goal(scene.goal_region.seed)
+    assert len(goal.active(scene.start)) == 40 and len(goal.active(scene.goal_region.seed)) == 0
+    # cached heights (one DOF changed) agree with a fresh evaluation, and with the scene's region test
+    rng = np.random.default_rng(0)
+    fresh = lambda: out_of_obstacles(scene, below_z=scene.goal_region.below_z)  # noqa: E731
+    cached = fresh()
+    for _ in range(30):
+        q = np.clip(scene.goal_region.seed + rng.uniform(-0.4, 0.4, world.nq), scene.lower, scene.upper)
+        q2 = q.copy()
+        q2[int(rng.integers(world.nq))] += 0.3
+        q2 = np.clip(q2, scene.lower, scene.upper)
+        for x in (q, q2):
+            assert np.array_equal(cached.below(x), fresh().below(x))
+            assert cached(x) == scene.in_goal(x)
+    r = planners.random_walk(world, scene.start, goal, rng=0, active=goal.active)
+    assert r.reached and goal(r.path[-1])
+    out_since = {}
+    probe = out_of_obstacles(scene)
+    for k, (a, b) in enumerate(zip(r.path[:-1], r.path[1:])):
+        moved = np.flatnonzero(a != b)
+        assert len(moved) == 1
+        for g, done in enumerate(probe.below(a)):
+            if done:
+                out_since.setdefault(g, k)
+                assert not probe.moves[g, moved[0]], "a chain that was out moved again"
+    assert planners.audit(world, r.path).valid
+    oracle = Oracle(world, chain_exclusions([f"a/link{i}" for i in range(1, 21)])
+                    | chain_exclusions([f"b/link{i}" for i in range(1, 21)]))
+    for i in np.linspace(0, len(r.path) - 2, 15).astype(int):
+        assert not oracle.check(r.path[i], r.path[i + 1]).collides, f"oracle: segment {i} collides"
+    with pytest.raises(InvalidArgumentError, match="outside"):
+        planners.random_walk(world, scene.start, goal, active=lambda q: [world.nq])
+
+
 def test_audit_checker_cache_does_not_keep_worlds_alive():
     # The audit reuses a cache-less checker per world; that cache must not pin the world.
     import gc
