@@ -204,25 +204,33 @@ def _counting_validator(si, world, clearance, progress: _Progress):
 def _frames(path: list[np.ndarray], max_frames: int = 300, witness=None):
     """Configurations along the path for the viewer, evenly spaced in c-space arc length, with
     the segment each lies on; with a witness ``(segment, t, q)`` its configuration is one of
-    them. Returns ``(frames, segments, witness_frame)``."""
+    them. Returns ``(frames, (segment, t) of each, witness_frame)``."""
     P = np.asarray(path, dtype=float)
     seg = np.linalg.norm(np.diff(P, axis=0), axis=1) if len(P) > 1 else np.zeros(0)
     cum = np.concatenate([[0.0], np.cumsum(seg)])
     if len(P) == 1 or cum[-1] == 0:
-        return [P[0]], [0], (0 if witness is not None else None)
+        return [P[0]], [(0, 0.0)], (0 if witness is not None else None)
     out, where = [], []
     for s_ in np.linspace(0.0, cum[-1], max(max_frames, len(P))):
         i = min(int(np.searchsorted(cum, s_, side="right")) - 1, len(P) - 2)
         u = 0.0 if seg[i] == 0 else (s_ - cum[i]) / seg[i]
-        out.append(P[i] + min(max(u, 0.0), 1.0) * (P[i + 1] - P[i]))
-        where.append(i)
+        u = min(max(u, 0.0), 1.0)
+        out.append(P[i] + u * (P[i + 1] - P[i]))
+        where.append((i, u))
     k = None
     if witness is not None:
         i, t, q = witness
         k = int(np.searchsorted(np.linspace(0.0, cum[-1], len(out)), cum[i] + t * seg[i]))
         out.insert(k, np.asarray(q, dtype=float))
-        where.insert(k, i)
+        where.insert(k, (i, t))
     return out, where, k
+
+
+def _clearance_at(entries: np.ndarray, u: float) -> float:
+    """Lower bound [m] on every pair's distance at segment parameter ``u`` from certificate
+    entries (rows ``pair, t_a, t_b, λ, ref_t, ref_len, η_a, η_b``)."""
+    e = entries[(entries[:, 1] <= u) & (u <= entries[:, 2])]
+    return float(np.min(0.5 * (e[:, 6] + e[:, 7] - e[:, 3]))) if len(e) else 0.0
 
 
 def write_view(path: str, world, configurations: list[np.ndarray], title: str, info: str,
@@ -230,7 +238,8 @@ def write_view(path: str, world, configurations: list[np.ndarray], title: str, i
     """Write the HTML viewer for ``configurations`` of ``world`` (see :mod:`ompl_exact.viewer`),
     the camera framed on the robots over the path. With a :class:`~ompl_exact.PathCertificate` of
     that path: a collision opens paused at the witness with its two bodies in red; a certified
-    path shows its clearance lower bound [mm] per segment under the scrub bar."""
+    path shows its clearance lower bound [mm] along the path under the scrub bar: at each frame
+    the smallest, over the pairs, of ``(η_a + η_b − λ)/2`` of the certificate entry covering it."""
     from ompl_exact.viewer import ViewerBody, tessellate, write_html
 
     geoms = world.collision_model.geometryObjects
@@ -250,9 +259,9 @@ def write_view(path: str, world, configurations: list[np.ndarray], title: str, i
     extra = {}
     if w is not None:
         extra = {"start_frame": start, "highlight": [names.index(n) for n in w.pair]}
-    elif certificate is not None and certificate.segment_clearance:
-        extra = {"plot": [1e3 * certificate.segment_clearance[i] for i in where],
-                 "plot_label": "clearance lower bound per segment [mm]"}
+    elif certificate is not None and certificate.entries:
+        extra = {"plot": [1e3 * _clearance_at(certificate.entries[i], u) for i, u in where],
+                 "plot_label": "clearance lower bound [mm]"}
     return write_html(path, bodies, P, title=title, info=info, focus=robots or None, **extra)
 
 

@@ -204,7 +204,8 @@ def test_html_views(planned, cage, tmp_path):
     data = _page_data(html)
     cert = oe.certify(cage.world, path)
     assert len(data["plot"]["values"]) == data["nFrames"] and data["startFrame"] is None
-    assert np.isclose(min(data["plot"]["values"]), 1e3 * cert.clearance_bound)
+    assert min(data["plot"]["values"]) >= 1e3 * cert.clearance_bound - 1e-9  # the path's bound is the minimum
+    assert len(set(np.round(data["plot"]["values"], 9))) > len(cert.segment_clearance)  # finer than per segment
     assert not any(b["highlight"] for b in data["bodies"])
     cage_box = np.array(data["bounds"])  # the robot's sweep, not the 6 m floor that framed it before
     assert (cage_box[3:] - cage_box[:3]).max() < 3.0
