@@ -57,8 +57,9 @@ The world fingerprint only names a mismatch early: the proof is the replay again
 3. Coverage: per segment and pair, entries sorted by ``t_a`` start at 0, leave no gap, end at 1.
 
 Assumptions: Pinocchio's kinematics and coal's bounds are as stated; coal's GJK converges within
-``_GJK_ITERATIONS`` (its Python bindings do not report it); rounding (~1e-15 m) is absorbed by the
-1e-12 m above and by the 1e-12 m to spare with which the checker takes (★).
+``_GJK_ITERATIONS`` (its Python bindings do not report it); axes within 1e-12 of parallel are
+parallel (rounding of exactly parallel URDF axes); rounding (~1e-15 m) is absorbed by the 1e-12 m
+above and by the 1e-12 m to spare with which the checker takes (★).
 """
 
 from __future__ import annotations
