@@ -13,7 +13,8 @@ whose output is linear (a subtree transfer, a path) are linear:
   ``r`` on their distance to the pivot, so ``|q − x| ≥ |q − pivot| − r`` lower-bounds every
   member ``x`` and whole buckets are skipped. Pivots are re-chosen (√N of them, evenly spaced in
   insertion order) whenever the index doubled since the last choice: amortised O(√N · n) per
-  insertion, and a query costs √N pivot distances plus the buckets it cannot skip.
+  insertion, and a query costs √N pivot distances plus the buckets it cannot skip. Below
+  :data:`BRUTE_LIMIT` coordinates (N × dimension) a query is one vectorised scan instead.
 
 A removed node's slot is filled by the last node (swap-remove) everywhere, so removals are O(1)
 apart from the parent's child list (its degree).
@@ -31,7 +32,8 @@ __all__ = ["Node", "Tree", "NearestIndex", "subtree", "ancestors", "check_trees"
 class Node:
     """A milestone. ``safe`` is the flag of the edge to ``parent`` (True = certified)."""
 
-    __slots__ = ("q", "parent", "children", "safe", "tree", "slot", "cell", "cell_pos", "bucket", "bucket_pos")
+    __slots__ = ("q", "parent", "children", "safe", "tree", "slot", "cell", "cell_pos", "bucket", "bucket_pos",
+                 "nn_pos")
 
     def __init__(self, q: np.ndarray, parent: "Node | None", tree: int):
         self.q = q
@@ -44,57 +46,78 @@ class Node:
         self.cell_pos = -1
         self.bucket = -1
         self.bucket_pos = -1
+        self.nn_pos = -1
 
 
 class _Bucket:
     __slots__ = ("X", "nodes")
 
-    def __init__(self, dim: int):
-        self.X = np.empty((8, dim))
+    def __init__(self, dim: int, capacity: int = 8):
+        self.X = np.empty((max(8, capacity), dim))
         self.nodes: list[Node] = []
 
 
-#: Pivots are chosen again when the index reaches this size, then at every doubling.
-_FIRST_REBUILD = 64
+#: Below this many coordinates (milestones × dimension) the nearest query is one vectorised scan
+#: of a contiguous array (measured faster than the pivot index there: no per-bucket Python work,
+#: and insertion is a row copy); above it the pivot index is built.
+BRUTE_LIMIT = 1 << 18
 
 
 class NearestIndex:
     """Exact nearest node within a distance (see module docstring).
 
-    GNAT's range table: ``lo[b, p]`` / ``hi[b, p]`` bound the distances of bucket ``b``'s
-    members to pivot ``p`` (kept on insertion; removals leave them valid, only looser). By the
-    triangle inequality every member ``x`` of ``b`` has ``|q − x| ≥ max_p max(d(q, p) − hi[b, p],
-    lo[b, p] − d(q, p))``: the buckets are visited by increasing bound and the search stops at
-    the first bound above the best distance found (or the limit).
+    Every member's coordinates are in one contiguous array (swap-remove). Small indexes answer by
+    a vectorised scan of it. From ``brute_limit`` coordinates on, GNAT's pivot level is kept too:
+    ``lo[b, p]`` / ``hi[b, p]`` bound the distances of bucket ``b``'s members to pivot ``p`` (kept
+    on insertion; removals leave them valid, only looser). By the triangle inequality every member
+    ``x`` of ``b`` has ``|q − x| ≥ max_p max(d(q, p) − hi[b, p], lo[b, p] − d(q, p))``: the buckets
+    are visited by increasing bound and the search stops at the first bound above the best
+    distance found (or the limit).
+
+    Args:
+        dim: dimension of the points.
+        brute_limit: coordinates (members × dim) below which no pivot index is kept, >= 0.
     """
 
-    def __init__(self, dim: int):
+    def __init__(self, dim: int, brute_limit: int = BRUTE_LIMIT):
         self.dim = dim
+        self.brute_limit = int(brute_limit)
         self.count = 0
+        self.X = np.empty((64, dim))         # every member, contiguous (row nn_pos)
+        self.nodes: list[Node] = []
         self.P = np.empty((0, dim))          # pivots (m × dim)
         self.lo = np.empty((0, 0))
         self.hi = np.empty((0, 0))
         self.buckets: list[_Bucket] = []
-        self._next_rebuild = _FIRST_REBUILD
+        self._next_rebuild = 0
         self.rebuilds = 0
 
     def __len__(self) -> int:
         return self.count
+
+    @property
+    def indexed(self) -> bool:
+        """Whether the pivot level is in use (else queries scan every member)."""
+        return bool(self.buckets)
 
     def _pivot_distances(self, q: np.ndarray) -> np.ndarray:
         D = self.P - q
         return np.sqrt(np.einsum("ij,ij->i", D, D))
 
     def add(self, node: Node) -> None:
-        if not self.buckets:                  # first node: it is the first pivot
-            self.P = node.q[None, :].copy()
-            self.buckets.append(_Bucket(self.dim))
-            self.lo = np.full((1, 1), math.inf)
-            self.hi = np.zeros((1, 1))
-        dist = self._pivot_distances(node.q)
-        self._put(int(np.argmin(dist)), node, dist)
+        k = self.count
+        if k == self.X.shape[0]:
+            self.X = np.concatenate([self.X, np.empty_like(self.X)])
+        self.X[k] = node.q
+        node.nn_pos = k
+        self.nodes.append(node)
         self.count += 1
-        if self.count >= self._next_rebuild:
+        if self.buckets:
+            dist = self._pivot_distances(node.q)
+            self._put(int(np.argmin(dist)), node, dist)
+            if self.count >= self._next_rebuild:
+                self._rebuild()
+        elif self.count * self.dim >= self.brute_limit:
             self._rebuild()
 
     def _put(self, b: int, node: Node, dist: np.ndarray) -> None:
@@ -109,35 +132,57 @@ class NearestIndex:
         np.maximum(self.hi[b], dist, out=self.hi[b])
 
     def remove(self, node: Node) -> None:
-        bucket = self.buckets[node.bucket]
-        k = node.bucket_pos
-        last = bucket.nodes.pop()
+        k = node.nn_pos
+        last = self.nodes.pop()
+        self.count -= 1
         if last is not node:
-            bucket.nodes[k] = last
-            bucket.X[k] = bucket.X[len(bucket.nodes)]
-            last.bucket_pos = k
-        node.bucket = node.bucket_pos = -1
-        self.count -= 1                      # the range table stays valid (looser)
+            self.nodes[k] = last
+            self.X[k] = self.X[self.count]
+            last.nn_pos = k
+        node.nn_pos = -1
+        if node.bucket >= 0:
+            bucket = self.buckets[node.bucket]
+            j = node.bucket_pos
+            moved = bucket.nodes.pop()
+            if moved is not node:
+                bucket.nodes[j] = moved
+                bucket.X[j] = bucket.X[len(bucket.nodes)]
+                moved.bucket_pos = j
+            node.bucket = node.bucket_pos = -1        # the range table stays valid (looser)
 
     def _rebuild(self) -> None:
-        """√N pivots evenly spaced over the members; every member to its nearest pivot."""
-        nodes = [n for b in self.buckets for n in b.nodes]
-        n = len(nodes)
+        """√N pivots evenly spaced over the members; every member to its nearest pivot (vectorised)."""
+        n = self.count
+        X = self.X[:n]
         m = max(1, int(math.isqrt(n)))
-        X = np.stack([u.q for u in nodes])
         self.P = X[np.linspace(0, n - 1, m).astype(np.int64)].copy()
-        self.buckets = [_Bucket(self.dim) for _ in range(m)]
-        self.lo = np.full((m, m), math.inf)
-        self.hi = np.zeros((m, m))
-        for a in range(0, n, 2048):              # blocked: memory stays O(2048 · m)
-            Xa = X[a:a + 2048]
-            D = np.sqrt(np.maximum(np.einsum("ij,ij->i", Xa, Xa)[:, None] - 2.0 * Xa @ self.P.T
-                                   + np.einsum("ij,ij->i", self.P, self.P)[None, :], 0.0))
-            for u, row in zip(nodes[a:a + 2048], D):
-                # the range table needs exact distances: rounding of the expansion above could
-                # put a bound a few ulps inside the true value
-                dist = self._pivot_distances(u.q)
-                self._put(int(np.argmin(row)), u, dist)
+        lo = np.full((m, m), math.inf)
+        hi = np.zeros((m, m))
+        assign = np.empty(n, dtype=np.int64)
+        block = max(1, (1 << 21) // (m * self.dim))      # memory of one block: <= 2^21 doubles
+        for a in range(0, n, block):
+            # exact differences (not the |x|² − 2x·p + |p|² expansion, whose rounding could put a
+            # range-table bound a few ulps inside the true distance)
+            diff = X[a:a + block, None, :] - self.P[None, :, :]
+            D = np.sqrt(np.einsum("ijk,ijk->ij", diff, diff))
+            own = np.argmin(D, axis=1)
+            assign[a:a + block] = own
+            np.minimum.at(lo, own, D)
+            np.maximum.at(hi, own, D)
+        self.lo, self.hi = lo, hi
+        order = np.argsort(assign, kind="stable")
+        counts = np.bincount(assign, minlength=m)
+        self.buckets = []
+        start = 0
+        for b in range(m):
+            idx = order[start:start + counts[b]]
+            start += counts[b]
+            bucket = _Bucket(self.dim, 2 * len(idx))
+            bucket.X[:len(idx)] = X[idx]
+            bucket.nodes = [self.nodes[i] for i in idx.tolist()]
+            for pos, u in enumerate(bucket.nodes):
+                u.bucket, u.bucket_pos = b, pos
+            self.buckets.append(bucket)
         self._next_rebuild = 2 * n
         self.rebuilds += 1
 
@@ -146,6 +191,12 @@ class NearestIndex:
         ``(None, inf)``."""
         if self.count == 0:
             return None, math.inf
+        if not self.buckets:
+            diff = self.X[:self.count] - q
+            d2 = np.einsum("ij,ij->i", diff, diff)
+            j = int(np.argmin(d2))
+            d = math.sqrt(float(d2[j]))
+            return (self.nodes[j], d) if d <= limit else (None, math.inf)
         dp = self._pivot_distances(q)
         lower = np.maximum(dp[None, :] - self.hi, self.lo - dp[None, :]).max(axis=1)
         best, found = limit, None
@@ -168,14 +219,14 @@ class NearestIndex:
 class Tree:
     """Milestones of one tree: nodes (swap-remove slots), density grid, nearest index, roots."""
 
-    def __init__(self, index: int, dim: int):
+    def __init__(self, index: int, dim: int, brute_limit: int = BRUTE_LIMIT):
         self.index = index
         self.nodes: list[Node] = []
         self.cells: dict[tuple, list[Node]] = {}
         self.keys: list[tuple] = []            # non-empty cells, for uniform cell selection
         self.key_pos: dict[tuple, int] = {}
         self._roots: dict[int, Node] = {}      # id -> root (O(1) removal; goal trees can have many)
-        self.nn = NearestIndex(dim)
+        self.nn = NearestIndex(dim, brute_limit)
 
     @property
     def roots(self) -> list[Node]:
@@ -268,14 +319,19 @@ def check_trees(trees: list[Tree]) -> list[str]:
             cell = tree.cells.get(node.cell, [])
             if not (0 <= node.cell_pos < len(cell) and cell[node.cell_pos] is node):
                 problems.append(f"tree {tree.index}: milestone {k} missing from its grid cell")
-            nb = tree.nn.buckets[node.bucket] if 0 <= node.bucket < len(tree.nn.buckets) else None
-            if nb is None or not (0 <= node.bucket_pos < len(nb.nodes) and nb.nodes[node.bucket_pos] is node
-                                  and np.array_equal(nb.X[node.bucket_pos], node.q)):
+            nn = tree.nn
+            if not (0 <= node.nn_pos < len(nn) and nn.nodes[node.nn_pos] is node
+                    and np.array_equal(nn.X[node.nn_pos], node.q)):
                 problems.append(f"tree {tree.index}: milestone {k} missing from the nearest index")
-            else:
-                dist = tree.nn._pivot_distances(node.q)
-                if np.any(dist < tree.nn.lo[node.bucket]) or np.any(dist > tree.nn.hi[node.bucket]):
-                    problems.append(f"tree {tree.index}: milestone {k} outside its bucket's range table")
+            if nn.indexed:
+                nb = nn.buckets[node.bucket] if 0 <= node.bucket < len(nn.buckets) else None
+                if nb is None or not (0 <= node.bucket_pos < len(nb.nodes) and nb.nodes[node.bucket_pos] is node
+                                      and np.array_equal(nb.X[node.bucket_pos], node.q)):
+                    problems.append(f"tree {tree.index}: milestone {k} missing from its pivot bucket")
+                else:
+                    dist = nn._pivot_distances(node.q)
+                    if np.any(dist < nn.lo[node.bucket]) or np.any(dist > nn.hi[node.bucket]):
+                        problems.append(f"tree {tree.index}: milestone {k} outside its bucket's range table")
             if (node.parent is None) != (id(node) in roots):
                 problems.append(f"tree {tree.index}: milestone {k} root flag inconsistent")
             if node.parent is not None:
@@ -294,6 +350,7 @@ def check_trees(trees: list[Tree]) -> list[str]:
         n_cells = sum(len(c) for c in tree.cells.values())
         if n_cells != len(tree.nodes) or set(tree.keys) != set(tree.cells):
             problems.append(f"tree {tree.index}: grid holds {n_cells} milestones for {len(tree.nodes)} in the tree")
-        if len(tree.nn) != len(tree.nodes) or sum(len(b.nodes) for b in tree.nn.buckets) != len(tree.nodes):
+        if len(tree.nn) != len(tree.nodes) or (tree.nn.indexed and sum(len(b.nodes) for b in tree.nn.buckets)
+                                               != len(tree.nodes)):
             problems.append(f"tree {tree.index}: nearest index holds {len(tree.nn)} milestones for {len(tree.nodes)}")
     return problems

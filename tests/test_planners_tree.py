@@ -42,12 +42,14 @@ def grow(tree: Tree, rng, n: int, dim: int, clustered: bool = True) -> list[Node
     return nodes
 
 
-@pytest.mark.parametrize("dim,clustered", [(2, True), (6, True), (36, True), (6, False)])
-def test_nearest_equals_brute_force(dim, clustered):
+@pytest.mark.parametrize("dim,clustered,brute_limit", [(2, True, 128), (6, True, 384), (36, True, 2304),
+                                                       (6, False, 384), (6, True, 10**9)])
+def test_nearest_equals_brute_force(dim, clustered, brute_limit):
     rng = np.random.default_rng(dim)
-    tree = Tree(0, dim)
-    grow(tree, rng, 3000, dim, clustered)          # crosses several pivot rebuilds (64, 128, ... 2048)
-    assert tree.nn.rebuilds >= 5
+    tree = Tree(0, dim, brute_limit)
+    grow(tree, rng, 3000, dim, clustered)          # pivot index from 64 nodes on: rebuilds at 64, 128, ... 2048
+    assert tree.nn.indexed == (brute_limit < 3000 * dim)
+    assert tree.nn.rebuilds >= (6 if tree.nn.indexed else 0)
     for _ in range(200):
         q = rng.uniform(-3, 3, dim) if rng.random() < 0.5 else tree.nodes[int(rng.integers(len(tree)))].q + \
             rng.normal(0, 0.05, dim)
@@ -61,7 +63,7 @@ def test_nearest_equals_brute_force(dim, clustered):
 
 
 def test_nearest_limit_is_inclusive_and_empty_index():
-    nn = NearestIndex(2)
+    nn = NearestIndex(2, brute_limit=0)
     assert nn.nearest(np.zeros(2)) == (None, math.inf)
     node = Node(np.array([3.0, 4.0]), None, 0)
     nn.add(node)
@@ -74,8 +76,9 @@ def test_nearest_limit_is_inclusive_and_empty_index():
 def test_removals_keep_invariants_and_nearest_exact():
     rng = np.random.default_rng(1)
     dim = 8
-    tree = Tree(0, dim)
+    tree = Tree(0, dim, brute_limit=512)            # index from 64 milestones on
     grow(tree, rng, 1500, dim)
+    assert tree.nn.indexed
     for step in range(300):
         # remove a random leaf-or-subtree the way SBL deletes (cut, then remove the subtree)
         victim = tree.nodes[int(rng.integers(1, len(tree)))]
@@ -104,7 +107,7 @@ def test_transfer_through_a_bridge_keeps_both_trees_consistent():
     the other tree's bridge end; flags travel with their edges."""
     rng = np.random.default_rng(2)
     dim = 4
-    trees = [Tree(0, dim), Tree(1, dim)]
+    trees = [Tree(0, dim, 256), Tree(1, dim, 256)]
     a_nodes = grow(trees[0], rng, 400, dim)
     grow(trees[1], rng, 400, dim)
     for n in a_nodes[1:]:
