@@ -240,11 +240,11 @@ def _first_collision(world, checker, Q, start, r, clearance, strict, break_dista
         if prefix.free:
             covers = list(checker.last_covers)
             break
-        i = start + prefix.segment
+        r, i = prefix, start + prefix.segment
     seg = SegmentChecker(world, clearance, strict=strict, break_distance=break_distance, backend=backend)
     lf = seg.last_free(Q[i], Q[i + 1], FIRST_COLLISION_TOLERANCE)
     c = lf.collision
-    if c is None:  # the segment's own check found nothing to the left of the path check's witness
+    if c is None:  # not expected (the segment collides); the path check's witness on segment i, then
         return Witness(i, float(r.t), np.array(r.q), tuple(r.pair), float(r.distance_bound), None), covers
     return Witness(i, float(c.t), np.array(c.q), tuple(c.pair), float(c.distance_bound), lf.t_free), covers
 
