@@ -13,6 +13,7 @@ Every variant must reach the default's verdict on every segment, or the run stop
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -94,8 +95,13 @@ def format_report(title: str, r: LeverResult) -> str:
     def med(x, m):
         return float(np.median(x[m])) if m.any() else float("nan")
 
+    def cell(x: float, digits: int) -> str:  # no segments of that kind: a dash, not "nan"
+        return "–" if math.isnan(x) else f"{x:.{digits}f}"
+
     for name, t in r.times.items():
-        lines.append(f"| {name} | {1e3 * med(t, free):.3f} | {1e3 * float(np.mean(t[free])) if free.any() else float('nan'):.3f} | "
-                     f"{med(t, free) / med(base, free):.2f} | {1e3 * med(t, col):.3f} | {med(t, col) / med(base, col):.2f} | "
+        mean_free = 1e3 * float(np.mean(t[free])) if free.any() else float("nan")
+        lines.append(f"| {name} | {cell(1e3 * med(t, free), 3)} | {cell(mean_free, 3)} | "
+                     f"{cell(med(t, free) / med(base, free), 2)} | {cell(1e3 * med(t, col), 3)} | "
+                     f"{cell(med(t, col) / med(base, col), 2)} | "
                      f"{int(np.median(r.queries[name][free])) if free.any() else '–'} |")
     return "\n".join(lines)

@@ -31,7 +31,7 @@ from ompl_exact.validator import array_to_state, make_setup
 
 from .report import progress as show_progress
 
-__all__ = ["SegmentSet", "random_segments", "MAX_DRAWS_PER_SEGMENT", "ground_truth", "time_exact", "time_discrete",
+__all__ = ["SegmentSet", "random_segments", "walk_segments", "MAX_DRAWS_PER_SEGMENT", "ground_truth", "time_exact", "time_discrete",
            "SegmentBenchmark", "run", "format_report", "STATIC_CHECKS"]
 
 #: Static checks the discrete validator can use (see the module docstring).
@@ -82,6 +82,37 @@ def random_segments(world, n: int, rng: np.random.Generator, *, endpoint_clearan
             b.append(qb)
     return SegmentSet(np.array(a), np.array(b), f"qa uniform, qb = qa + U{scale}·(q_rand − qa), "
                       f"endpoints ≥ {endpoint_clearance * 1e3:g} mm from collision")
+
+
+def walk_segments(world, start: np.ndarray, n: int, rng: np.random.Generator, *, step: float = 0.2,
+                  endpoint_clearance: float = 1e-3) -> SegmentSet:
+    """``n`` segments of a random walk from ``start`` that moves one joint per step by
+    ``U(−step, step)`` [rad or m] (clipped to the limits), as the paper's Table 5 walk does; steps
+    whose end is not ``endpoint_clearance`` [m] free are redrawn (cluttered worlds where uniform
+    configurations always collide: car-body, lattice-9).
+
+    Raises:
+        InvalidArgumentError: ``start`` is not that free, or ``MAX_DRAWS_PER_SEGMENT × n`` draws
+            gave fewer than ``n`` segments.
+    """
+    q = np.asarray(start, dtype=float)
+    if not world.is_valid(q, endpoint_clearance):
+        raise InvalidArgumentError(f"the walk's start is not {endpoint_clearance} m from collision")
+    a, b = [], []
+    budget = MAX_DRAWS_PER_SEGMENT * max(1, n)
+    while len(a) < n:
+        budget -= 1
+        if budget < 0:
+            raise InvalidArgumentError(f"only {len(a)} of {n} walk steps found free in {MAX_DRAWS_PER_SEGMENT * n:,} draws")
+        nxt = q.copy()
+        j = int(rng.integers(world.nq))
+        nxt[j] = np.clip(nxt[j] + rng.uniform(-step, step), world.lower[j], world.upper[j])
+        if world.is_valid(nxt, endpoint_clearance):
+            a.append(q)
+            b.append(nxt)
+            q = nxt
+    return SegmentSet(np.array(a), np.array(b), f"random walk from the scene's start, one joint per step "
+                      f"± U(0, {step:g}), endpoints ≥ {endpoint_clearance * 1e3:g} mm from collision")
 
 
 def ground_truth(world, segments: SegmentSet, progress: bool = True) -> np.ndarray:

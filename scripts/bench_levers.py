@@ -17,6 +17,9 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--scene", default="ur5-cage",
                    help="'ur5-cage' (UR5 in a 3 mm wire cage) or a built-in scene name (default ur5-cage)")
+    p.add_argument("--walk", action="store_true",
+                   help="segments of a one-joint random walk from the scene's start (bench.segments.walk_segments) "
+                        "instead of random segments (for cluttered scenes such as car-body and lattice-9)")
     p.add_argument("--n", type=int, default=200, help="number of segments (default 200)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--repeats", type=int, default=3, help="runs per segment and variant; the minimum counts")
@@ -30,8 +33,16 @@ def main(argv: list[str] | None = None) -> int:
     else:
         import scenes
 
-        world, label = scenes.load(args.scene).world, f"scene {args.scene}"
-    segs = seglib.random_segments(world, args.n, np.random.default_rng(args.seed))
+        scene = scenes.load(args.scene)
+        world, label = scene.world, f"scene {args.scene}"
+    rng = np.random.default_rng(args.seed)
+    if args.walk:
+        if args.scene == "ur5-cage":
+            p.error("--walk needs a built-in scene (it starts at the scene's start)")
+        segs = seglib.walk_segments(world, scene.start, args.n, rng)
+        label += ", one-joint walk segments"
+    else:
+        segs = seglib.random_segments(world, args.n, rng)
     result = levers.measure(world, list(zip(segs.starts, segs.ends)), variants=args.variants, repeats=args.repeats)
     report = levers.format_report(f"{label}, seed {args.seed}", result)
     print(report)
