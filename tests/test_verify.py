@@ -286,3 +286,30 @@ def test_json_with_junk_values_never_crashes_nor_verifies(genuine):
                     continue
                 v = oe.verify(world, cert)
                 assert key in unused or not v.ok or bad[key] == doc[key], (key, junk[value])
+
+
+@pytest.mark.parametrize("world_name", ["gadget", "ur5_thin"])
+def test_distance_check_is_sound_against_exact_distances(world_name, request):
+    """The verifier's η check never accepts an η above coal's exact distance (the judge's), and
+    accepts one 1 µm below it: meshes (wires, torus, UR5 links) and every primitive kind."""
+    import importlib
+
+    from ompl_exact.judge import Judge
+
+    V = importlib.import_module("ompl_exact.verify")
+    world = request.getfixturevalue(world_name)
+    judge, tools = Judge(world), V._tools(world)
+    assert list(judge.names) == list(world.pairs)
+    rng = np.random.default_rng(12)
+    checked = 0
+    for _ in range(20):
+        q = world.random_configuration(rng)
+        seg = V._Segment(world, q, q, tools)
+        for k in range(len(world.pairs)):
+            d = judge.pair_distance(k, q)
+            if d <= 0.0:
+                continue
+            assert not seg.at_least(k, 0.0, d * (1 + 1e-9) + 1e-9), (world.pairs[k], d)
+            assert seg.at_least(k, 0.0, d - 1e-6 * (1 + d)), (world.pairs[k], d)
+            checked += 1
+    assert checked > 300
