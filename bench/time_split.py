@@ -16,6 +16,8 @@ If A-SBL's non-edge work matched SBL's, even free edge checks could make A-SBL a
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from . import report
@@ -48,7 +50,8 @@ def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, see
 
     Args:
         scene_names: built-in scene names (or scene files).
-        resolution: SBL's ε, OMPL's fraction of the maximum extent.
+        resolution: SBL's ε, OMPL's fraction of the maximum extent, or ``{scene: ε}`` (e.g.
+            :data:`bench.planners_compare.RULE_EPS`, the paper's ε rule).
         clearance: δ [m] for both planners.
         seeds: planner seeds (one query each per planner).
         time_limit: per query [s].
@@ -62,35 +65,48 @@ def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, see
     out = {}
     for name in scene_names:
         scene = scenes.load(name)
-        row = {}
+        eps = float(resolution[name]) if isinstance(resolution, Mapping) else float(resolution)
+        row = {"eps": eps}
         for kind in ("ASBL", "SBL"):
             runs = []
             for seed in seeds:
-                runs.append(_query(scene, kind, resolution, clearance, int(seed), time_limit))
+                runs.append(_query(scene, kind, eps, clearance, int(seed), time_limit))
                 if progress:
                     progress(f"{name} {kind} seed {seed}: {runs[-1]['seconds']:.3f} s")
             row[kind] = {f: float(np.median([r[f] for r in runs])) for f in _FIELDS}
+            row[kind]["mean_seconds"] = float(np.mean([r["seconds"] for r in runs]))
+            # the rest of the query: sampling, tree bookkeeping, nearest neighbours, transfers
+            row[kind]["other_seconds"] = float(np.median([r["seconds"] - r["checker_seconds"] - r["milestone_seconds"]
+                                                          - r["audit_seconds"] for r in runs]))
             row[kind]["solved"] = f"{sum(r['solved'] for r in runs)}/{len(runs)}"
         sbl = row["SBL"]
         row["bound"] = report.ratio(sbl["seconds"], sbl["seconds"] - sbl["checker_seconds"])
+        row["sbl_over_asbl"] = report.ratio(sbl["seconds"], row["ASBL"]["seconds"])
         out[name] = row
     return out
 
 
-def format_markdown(result: dict, resolution: float, clearance: float, n_seeds: int) -> str:
-    """The split as a Markdown table."""
+def format_markdown(result: dict, resolution, clearance: float, n_seeds: int) -> str:
+    """The split as a Markdown table (``resolution``: as given to :func:`measure`)."""
     rows = []
     for name, r in result.items():
         for kind in ("ASBL", "SBL"):
             x = r[kind]
-            rows.append([name, kind, x["solved"], x["seconds"], x["checker_seconds"],
+            rows.append([name, kind, x["solved"],
+                         x["seconds"], x.get("mean_seconds"), x["checker_seconds"],
                          report.fmt(report.ratio(x["checker_seconds"], x["seconds"]), pct=True),
-                         x["milestone_seconds"], x["audit_seconds"], x["milestones"], x["pair_queries"],
-                         r["bound"] if kind == "SBL" else None])
+                         x["milestone_seconds"], x["audit_seconds"],
+                         report.fmt(report.ratio(x["audit_seconds"], x["seconds"]), pct=True),
+                         x.get("other_seconds"), x["milestones"], x["pair_queries"],
+                         r.get("sbl_over_asbl") if kind == "SBL" else None, r["bound"] if kind == "SBL" else None,
+                         f"{r.get('eps', resolution):g}" if kind == "SBL" else "–"])
+    eps = ("per scene (column SBL ε)" if isinstance(resolution, Mapping) else f"ε = {resolution:g}")
     return "\n".join([
         "# Where a planning query spends its time (A-SBL vs SBL)", "",
-        f"Medians over {n_seeds} seeds per planner and scene; SBL at ε = {resolution:g}, both with δ = "
-        f"{clearance:g} m. Times in s from the planners' counters. \"bound\" = SBL time / (SBL time − its "
-        "edge-check time): the most any edge checker could speed SBL up (Amdahl).", "",
-        report.md_table(["scene", "planner", "solved", "query s", "edge checks s", "edge share", "milestones s",
-                         "audit s", "milestones", "pair queries", "bound"], rows)]) + "\n"
+        f"Medians over {n_seeds} seeds per planner and scene (query s also as mean); SBL at {eps}, both with "
+        f"δ = {clearance:g} m. Times in s from the planners' counters; \"other\" = the rest of the query "
+        "(sampling, trees, nearest neighbours). \"bound\" = SBL time / (SBL time − its edge-check time): the most "
+        "any edge checker could speed SBL up (Amdahl).", "",
+        report.md_table(["scene", "planner", "solved", "query s", "query s (mean)", "edge checks s", "edge share",
+                         "milestones s", "audit s", "audit share", "other s", "milestones", "pair queries",
+                         "SBL/A-SBL", "bound", "SBL ε"], rows)]) + "\n"
