@@ -29,6 +29,10 @@ except ImportError as exc:  # pragma: no cover - depends on the installation
     _REASON = f"the compiled core did not import ({exc})"
 else:
     _REASON = None
+    if not hasattr(_core, "Engine"):  # a source tree: ompl_exact/_core/ (the C++ sources) is a namespace package
+        _core = None
+        _REASON = ("the compiled core is not built in this source tree (ompl_exact/_core/ holds its C++ "
+                   "sources; `pip install .` builds it)")
 
 __all__ = ["available", "unavailable_reason", "core_world", "core_config"]
 

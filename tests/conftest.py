@@ -4,6 +4,7 @@ a thin torus), built from coal primitives and numpy meshes."""
 from __future__ import annotations
 
 import math
+import os
 
 import coal
 import numpy as np
@@ -13,6 +14,12 @@ import pytest
 import ompl_exact as oe
 from ompl_exact import robots as _robots
 from oracle import Oracle, urdf_exclusions
+
+# Subprocesses the tests start (`python -m bench.cli ...`, `python -c ...`) run from the repository
+# root; without this they would import the source tree (cwd first on sys.path) instead of the
+# installed package — whose compiled core the source tree does not have. PYTHONPATH, if set
+# (a development checkout), still applies.
+os.environ["PYTHONSAFEPATH"] = "1"
 
 
 def torus_mesh(major: float, minor: float, n_major: int = 48, n_minor: int = 12):
