@@ -39,7 +39,7 @@ find_package(pinocchio REQUIRED)
 find_package(coal REQUIRED)
 
 nanobind_add_module(_core NB_STATIC NOMINSIZE NOSTRIP
-  bindings.cpp world.cpp motion.cpp distance.cpp engine.cpp)
+  bindings.cpp world.cpp motion.cpp distance.cpp engine.cpp broad.cpp paths.cpp)
 target_link_libraries(_core PRIVATE pinocchio::pinocchio_default coal::coal)
 target_compile_options(_core PRIVATE -Wall -Wno-deprecated-declarations)
 # The module lives in site-packages/ompl_exact/; the libraries in site-packages/cmeel.prefix/lib.

@@ -1,0 +1,187 @@
+// Broad phases and static checks: sweep-and-prune on the bodies' boxes at a configuration (probes,
+// state validity) and along a segment (boxes grown by each body's world λ); probes; static checks.
+#include <algorithm>
+#include <cmath>
+
+#include "states.hpp"
+
+namespace oe {
+
+// Sweep-and-prune on the boxes lo_/hi_ (one per body), each grown by `pad` [m]: sorted along x,
+// then every pair overlapping on x is tested on y and z.
+template <typename F>
+void Engine::sweep(double pad, F&& on_overlap) {
+  const size_t nb = w_.bodies.size();
+  sweep_.resize(nb);
+  for (size_t i = 0; i < nb; ++i) sweep_[i] = {lo_[i][0], (int)i};
+  std::sort(sweep_.begin(), sweep_.end());
+  const double grow = 2.0 * pad;
+  for (size_t x = 0; x < nb; ++x) {
+    const int i = sweep_[x].second;
+    const Vec3s& hi_i = hi_[(size_t)i];
+    const Vec3s& lo_i = lo_[(size_t)i];
+    for (size_t y = x + 1; y < nb && sweep_[y].first <= hi_i[0] + grow; ++y) {
+      const int j = sweep_[y].second;
+      const Vec3s& lo_j = lo_[(size_t)j];
+      const Vec3s& hi_j = hi_[(size_t)j];
+      if (lo_j[1] > hi_i[1] + grow || lo_i[1] > hi_j[1] + grow || lo_j[2] > hi_i[2] + grow || lo_i[2] > hi_j[2] + grow)
+        continue;
+      on_overlap(i, j);
+    }
+  }
+}
+
+namespace {
+// Lower bound [m] on the distance between any point of box i and any point of box j: their
+// largest gap along an axis (negative when they overlap), less the rounding slack.
+inline double box_gap(const Vec3s& lo_i, const Vec3s& hi_i, const Vec3s& lo_j, const Vec3s& hi_j) {
+  const Vec3s g = (lo_j - hi_i).cwiseMax(lo_i - hi_j);
+  return g.maxCoeff() - kRoundingSlack;
+}
+}  // namespace
+
+// Static broad phase: the bodies' world boxes at p (capsule ends ± radius for moving bodies, the
+// hull's box for static ones; both contain the body), grown by half the largest margin; pairs of
+// boxes that overlap on all three axes are the candidates. Any other pair is separated along
+// some axis by more than the largest margin, so farther apart than its own margin: free at p.
+// Worth it from a few dozen pairs on (car-body: 1,125 pairs, lattice-9: 16,299): kSweepMinPairs.
+
+void Engine::fill_boxes(const Point& p, const double* grow) {
+  const size_t nb = w_.bodies.size();
+  lo_.resize(nb);
+  hi_.resize(nb);
+  for (size_t i = 0; i < nb; ++i) {
+    const Body& b = w_.bodies[i];
+    if (b.slot < 0) {
+      lo_[i] = w_.box_lo[i];
+      hi_[i] = w_.box_hi[i];
+    } else {
+      const Vec3s& a = p.cap[2 * (size_t)b.slot];
+      const Vec3s& c = p.cap[2 * (size_t)b.slot + 1];
+      const Vec3s r = Vec3s::Constant(b.capsule.radius + kRoundingSlack + (grow ? grow[i] : 0.0));
+      lo_[i] = a.cwiseMin(c) - r;
+      hi_[i] = a.cwiseMax(c) + r;
+    }
+  }
+}
+
+void Engine::candidates(Point& p, std::vector<int>& out) {
+  out.clear();
+  fill_boxes(p, nullptr);
+  sweep(0.5 * max_margin_, [&](int i, int j) {
+    auto it = w_.pair_of.find(((uint64_t)std::min(i, j) << 32) | (uint64_t)std::max(i, j));
+    if (it != w_.pair_of.end()) out.push_back(it->second);
+  });
+  std::sort(out.begin(), out.end());
+}
+
+// Segment sweep (issue: segments that move few joints). Every point of body b travels at most
+// λ_b = Σ_{j ∈ chain(b)} w_j |Δq_j| in the world frame along the segment (motion.cpp: the same
+// bound as a pair's, over the whole chain), so b stays within its box at `a` grown by λ_b. Two
+// bodies whose grown boxes are more than the pair's margin apart along some axis are that far
+// apart all along the segment: the pair is settled without a query. Such a gap g is also a
+// certificate entry of the usual form: at `a` the ungrown boxes are g + λ_i + λ_j apart, at the
+// other end the bodies are still in the grown boxes (≥ g), and the pair's λ ≤ λ_i + λ_j, so
+// λ < (g + λ_i + λ_j) + g − 2s whenever g > s (margins exceed s: settings.py). Pairs farther
+// than the break distance apart are not visited at all: their distance, like coal's bounds, is
+// reported as at least that much.
+void Engine::segment_candidates(Point& a, const double* dq_abs, Broad& out) {
+  out = Broad();
+  const size_t np = w_.pairs.size();
+  if (!c_.use_sweep || np < kSweepMinPairs) return;
+  out.used = true;
+  const size_t nb = w_.bodies.size();
+  body_lam_.assign(nb, 0.0);
+  for (size_t i = 0; i < nb; ++i)
+    for (const Body::Link& l : w_.bodies[i].chain) body_lam_[i] += l.weight * dq_abs[l.idx_v];
+  fill_boxes(a, body_lam_.data());
+  const double horizon = std::max(c_.break_distance, max_margin_);
+  out.clearance = horizon;
+  sweep(0.5 * horizon + kRoundingSlack, [&](int i, int j) {  // unvisited: g > horizon
+    auto it = w_.pair_of.find(((uint64_t)std::min(i, j) << 32) | (uint64_t)std::max(i, j));
+    if (it == w_.pair_of.end()) return;
+    const int k = it->second;
+    const double g = box_gap(lo_[(size_t)i], hi_[(size_t)i], lo_[(size_t)j], hi_[(size_t)j]);
+    if (g > c_.margin[(size_t)k]) out.clearance = std::min(out.clearance, g);
+    else out.cand.push_back(k);
+  });
+  std::sort(out.cand.begin(), out.cand.end());
+  out.cand_lam.resize(out.cand.size());
+  for (size_t x = 0; x < out.cand.size(); ++x) out.cand_lam[x] = w_.pair_lambda(out.cand[x], dq_abs);
+  if (!c_.record) return;
+  // The certificate lists every pair: the settled ones with the entry derived above.
+  is_cand_.assign(np, 0);
+  for (int k : out.cand) is_cand_[(size_t)k] = 1;
+  for (size_t k = 0; k < np; ++k) {
+    if (is_cand_[k]) continue;
+    const Pair& pr = w_.pairs[k];
+    const double g = box_gap(lo_[(size_t)pr.a], hi_[(size_t)pr.a], lo_[(size_t)pr.b], hi_[(size_t)pr.b]);
+    const double grown = body_lam_[(size_t)pr.a] + body_lam_[(size_t)pr.b];
+    out.covers.push_back(Cover{(int)k, 0.0, 1.0, w_.pair_lambda((int)k, dq_abs), -1.0, 1.0, g + grown, g});
+  }
+}
+
+// First pair within its margin at p (the cheapest deciding query per pair), or -1.
+int Engine::probe(Point& p, Stats& st, const Broad* broad) {
+  place(p, st);
+  st.probes += 1;
+  if (broad != nullptr && broad->used) {
+    // Only the segment's candidates can be within a margin here, and of those the pairs that do
+    // not move relative to each other (λ = 0) are as at the segment's ends, tested there.
+    for (size_t x = 0; x < broad->cand.size(); ++x) {
+      const int k = broad->cand[x];
+      if (broad->cand_lam[x] > 0.0 && dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) return k;
+    }
+    return -1;
+  }
+  if (c_.use_sweep && w_.pairs.size() >= kSweepMinPairs) {
+    candidates(p, cand_);
+    for (int k : cand_)  // ascending: the same witness as the plain loop
+      if (dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) return k;
+    return -1;
+  }
+  for (size_t k = 0; k < w_.pairs.size(); ++k)  // fixed order: the same witness every time
+    if (dist_.static_bound((int)k, p, c_.margin[k], st) < 0.0) return (int)k;
+  return -1;
+}
+
+int Engine::static_check(const double* q) {
+  Stats st;
+  dist_.begin_check();
+  PointPtr p = new_point(q, st);
+  const int k = probe(*p, st);
+  st.probes -= 1;  // not a probe: a static check
+  totals_ += st;
+  return k;
+}
+
+// A yes/no static test (OMPL's state validity): no witness to report, so the pairs can be tried
+// most-recently-colliding first — planners' rejected samples tend to hit the same pairs.
+bool Engine::static_free(const double* q) {
+  Stats st;
+  dist_.begin_check();
+  Point p;
+  p.q.assign(q, q + w_.nq);
+  place(p, st);
+  bool free = true;
+  if (c_.use_sweep && w_.pairs.size() >= kSweepMinPairs) {
+    candidates(p, cand_);
+    for (int k : cand_)
+      if (dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) {
+        free = false;
+        break;
+      }
+  } else {
+    for (size_t i = 0; i < static_order_.size(); ++i) {
+      const int k = static_order_[i];
+      if (dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) {
+        if (i > 0) std::rotate(static_order_.begin(), static_order_.begin() + (long)i, static_order_.begin() + (long)i + 1);
+        free = false;
+        break;
+      }
+    }
+  }
+  totals_ += st;
+  return free;
+}
+}  // namespace oe
