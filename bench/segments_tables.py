@@ -260,12 +260,31 @@ def _trial_colliding(task: Task) -> list[dict]:
 
 
 def _python_reference(sc: _Scene, S, clearance: float, p, primary: dict) -> dict | None:
-    """The Python backend's timing on the same segments when the primary backend is another one."""
+    """The Python backend's timing on the same segments when the primary backend is another one.
+
+    The two backends evaluate different configurations (the compiled core re-derives λ per
+    sub-segment), and with the default (non-strict) clearance a verdict is about the evaluated
+    ones: where a pair passes closer than δ but never touches, one backend may evaluate a
+    configuration inside δ ("colliding") and the other prove the segment free. Such a
+    disagreement is checked, not assumed: the "free" side must be contact-free by the independent
+    judge (:class:`ompl_exact.Judge`, coal's exact distance) and the "colliding" side's witness
+    must be within δ by coal's exact distance; anything else raises.
+    """
     if not p["python_reference"] or primary.get("backend") == "python":
         return None
-    ref = seglib.time_exact(sc.world, S, clearance, float(p["break_distance"]), progress=False, backend="python")
-    if not np.array_equal(ref["free"], primary["free"]):
-        raise AssertionError("the Python and the compiled backend disagree on a segment")
+    from ompl_exact.checker import SegmentChecker  # noqa: PLC0415
+    from ompl_exact.judge import Judge  # noqa: PLC0415
+
+    bd = float(p["break_distance"])
+    ref = seglib.time_exact(sc.world, S, clearance, bd, progress=False, backend="python")
+    for k in np.flatnonzero(ref["free"] != primary["free"]):
+        qa, qb = S.starts[k], S.ends[k]
+        colliding = SegmentChecker(sc.world, clearance, break_distance=bd,
+                                   backend="python" if primary["free"][k] else primary["backend"]).check(qa, qb)
+        judged = Judge(sc.world).check(qa, qb)
+        if colliding.free or judged.collides or witness_distance(sc.world, colliding.q, colliding.pair) > clearance + 1e-9:
+            raise AssertionError(f"segment {k}: the Python and the compiled backend disagree beyond the clearance "
+                                 f"semantics (judge: contact {judged.collides}, min distance {judged.min_distance} m)")
     return ref
 
 
