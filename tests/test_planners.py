@@ -643,6 +643,26 @@ def test_bodies_below_caches_heights_and_freezes_chains_that_are_out():
         planners.random_walk(world, scene.start, goal, active=lambda q: [world.nq])
 
 
+def test_asbl_paths_on_the_cage_scene_pass_the_independent_oracle():
+    """Table 4's cage scene with the planner defaults (bridge distance 0.35 × extent): every
+    A-SBL path is judged by tests/oracle.py (its own pair set from the UR10 files, coal's exact
+    distances, dense near contact), not by the checker."""
+    import scenes
+
+    scene = scenes.load("cage")
+    oracle = robot_oracle(scene.world, "ur10")
+    for seed in range(4):
+        ss = scene.make_setup("exact", clearance=1e-3)
+        planner = planners.ASBL(ss.getSpaceInformation(), config=planners.ASBLConfig(seed=seed))
+        ss.setPlanner(planner)
+        assert ss.solve(30.0)
+        path = planner.last_path
+        assert planner.last_audit.valid and len(path) >= 2
+        assert np.array_equal(path[0], scene.start) and np.array_equal(path[-1], scene.goal)
+        for k, (a, b) in enumerate(zip(path[:-1], path[1:])):
+            assert not oracle.check(a, b).collides, f"seed {seed}: oracle finds segment {k} in collision"
+
+
 def test_audit_checker_cache_does_not_keep_worlds_alive():
     # The audit reuses a cache-less checker per world; that cache must not pin the world.
     import gc
