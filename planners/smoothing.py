@@ -11,11 +11,19 @@ Guarantees:
 * **never longer**: a shortcut is taken only when it shortens the path (by the triangle
   inequality the straight segment is never longer than the section it replaces; equal-length
   replacements are refused);
-* **never invalid**: every shortcut is checked by the exact checker as the chain
-  ``v_i → a → b → v_{j+1}`` (the shortcut ``a → b`` alone first) (the two partial segments cut out of the old ones are checked too, so
-  the new vertices ``a``, ``b`` pass the checker's vertex test and a later independent re-check of
-  the whole path gives the same verdict, segment by segment). Only a free verdict from an exact
+* **never invalid**: every shortcut ``a → b`` is checked by the exact checker, and so are the two
+  pieces ``v_i → a`` and ``b → v_{j+1}`` cut out of the old segments, so that the new vertices
+  pass the checker's vertex test and a later independent re-check of the whole path gives the
+  same verdict, segment by segment. Only a free verdict from an exact
   :class:`~ompl_exact.PathChecker` is accepted; discrete checkers are refused.
+
+Lazy pieces (``defer``, default): a shortcut is taken when ``a → b`` is proven free; its two cut
+pieces lie on segments already proven free, and they are checked at the end only if they are
+still in the path (most are cut away by later shortcuts: on tori they cost ~40 % of the smoothing
+time when checked at every step). If the checker refuses a remaining piece (possible only through
+the clearance δ at a new vertex; never seen in the Table 5 runs), the whole run is replayed from
+the same random state with the pieces checked at every step, so the returned path is always
+certified segment by segment.
 
 Anytime: it stops after ``steps`` steps, or earlier when the length has not improved by more than
 ``tolerance`` (relative) over the last ``patience`` steps, or when ``time_limit`` seconds are spent.
@@ -63,6 +71,8 @@ class SmoothResult:
         stopped: ``"steps"``, ``"converged"``, ``"time"`` or ``"trivial"`` (fewer than 2 vertices or zero length).
         seconds: wall time.
         pair_queries: checker work.
+        pieces_checked: deferred cut pieces certified after the last step (``defer``).
+        replayed: a deferred piece was refused and the run was replayed without deferral.
     """
 
     path: list
@@ -74,6 +84,8 @@ class SmoothResult:
     stopped: str
     seconds: float
     pair_queries: int
+    pieces_checked: int = 0
+    replayed: bool = False
 
     @property
     def ratio(self) -> float:
@@ -101,7 +113,7 @@ def _point(path, cum, i: int, s: float) -> np.ndarray:
 def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
            rng: np.random.Generator | int | None = None, window: float = 0.5, min_window: float = 0.02,
            grow: float = 1.5, shrink: float = 0.7, patience: int | None = None, tolerance: float = 1e-4,
-           time_limit: float | None = None) -> SmoothResult:
+           time_limit: float | None = None, defer: bool = True) -> SmoothResult:
     """Shorten ``path`` by certified random shortcuts (see module docstring).
 
     Args:
@@ -117,6 +129,8 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
             ``tolerance`` relative (None = max(50, steps // 5)); >= 1.
         tolerance: relative improvement threshold for convergence, >= 0.
         time_limit: seconds, > 0, or None.
+        defer: certify the two cut pieces of a shortcut lazily (module docstring); False = with
+            the shortcut, at every step.
 
     Raises:
         InvalidArgumentError: a parameter out of range, or ``checker`` is not an exact PathChecker.
@@ -148,6 +162,7 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         raise EmptyPathError("smooth needs a path with at least one configuration")
     if not isinstance(rng, np.random.Generator):
         rng = np.random.default_rng(0 if rng is None else rng)
+    rng_state = rng.bit_generator.state          # to replay the run without deferral (see below)
 
     t0 = time.perf_counter()
     P = [checker.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
@@ -158,6 +173,7 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
     # Segment lengths are kept incrementally: rebuilding them from the vertices every step costs
     # O(vertices x dimension) (a 180-DOF walk path has ~10^4-10^5 vertices: tens of ms per step).
     seg_len = _lengths(P)
+    proven = [True] * len(seg_len)      # segment k proven free (input segments: assumed, see Args)
     length = float(seg_len.sum())
     w = float(window)
     shortcuts = rejected = queries = 0
@@ -193,19 +209,25 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         if not np.array_equal(P[j + 1], chain[-1]):
             chain.append(P[j + 1])
         r = None
-        if len(chain) == 4 and checker.cache_size > 0:
+        if defer:
+            r = checker.check([a, b])
+            queries += r.stats.pair_queries
+        elif len(chain) == 4 and checker.cache_size > 0:
             # The shortcut first: it is the piece that can collide (the two cut pieces lie on
             # segments already proven free); when free its verdict is in the checker's cache for
             # the chain test below. Same verdicts, 2-8 % less smoothing time (tori, 3,000 steps).
             r = checker.check([a, b])
             queries += r.stats.pair_queries
-        if r is None or r.free:
+        if not defer and (r is None or r.free):
             r = checker.check(chain)
             queries += r.stats.pair_queries
         if r.free:
             new_seg = np.concatenate([seg_len[:i], _lengths(chain), seg_len[j + 1:]])
             new_length = float(new_seg.sum())
             if new_length < length:
+                pieces = [not defer or (np.array_equal(x, a) and np.array_equal(y, b))
+                          for x, y in zip(chain[:-1], chain[1:])]
+                proven = proven[:i] + pieces + proven[j + 1:]
                 P, seg_len, length = P[:i + 1] + chain[1:-1] + P[j + 1:], new_seg, new_length
                 shortcuts += 1
                 w = min(1.0, w * grow)
@@ -214,4 +236,21 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
             rejected += 1
             w = max(min_window, w * shrink)
             history.append(length)
-    return SmoothResult(P, before, length, done, shortcuts, rejected, stopped, time.perf_counter() - t0, queries)
+    # Deferred pieces still in the path: certify them now (those cut away by later shortcuts
+    # never needed it). A piece lies on a proven segment, so it is collision-free; the checker
+    # may still refuse it (a new vertex closer than δ). Then the run is replayed without
+    # deferral from the same random state: its result is certified step by step.
+    pending = [k for k, ok in enumerate(proven) if not ok]
+    for k in pending:
+        r = checker.check([P[k], P[k + 1]])
+        queries += r.stats.pair_queries
+        if not r.free:
+            rng.bit_generator.state = rng_state
+            again = smooth(path, checker, steps, rng=rng, window=window, min_window=min_window, grow=grow,
+                           shrink=shrink, patience=patience, tolerance=tolerance, time_limit=time_limit,
+                           defer=False)
+            return SmoothResult(again.path, again.length_before, again.length_after, again.steps,
+                                again.shortcuts, again.rejected, again.stopped, time.perf_counter() - t0,
+                                queries + again.pair_queries, len(pending), True)
+    return SmoothResult(P, before, length, done, shortcuts, rejected, stopped, time.perf_counter() - t0, queries,
+                        len(pending))

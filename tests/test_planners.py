@@ -524,6 +524,40 @@ def test_smoother_never_longer_never_invalid(window_path):
     assert planners.path_length(current) < 0.9 * before
 
 
+def test_lazy_pieces_give_the_same_path_and_a_refused_piece_replays_the_run(window_path):
+    world, path = window_path
+    for seed in range(3):
+        lazy = planners.smooth(path, oe.PathChecker(world), steps=80, rng=seed)
+        eager = planners.smooth(path, oe.PathChecker(world), steps=80, rng=seed, defer=False)
+        assert len(lazy.path) == len(eager.path) and all(np.array_equal(a, b) for a, b in zip(lazy.path, eager.path))
+        assert (lazy.shortcuts, lazy.rejected) == (eager.shortcuts, eager.rejected)
+        assert planners.audit(world, lazy.path).valid
+
+    # A checker (a real PathChecker) that refuses the first piece checked after the main loop:
+    # the smoother must replay the run without deferral and return exactly that run's path.
+    refusal = oe.PathChecker(world).check([WINDOW_START, WINDOW_GOAL])
+    assert not refusal.free
+
+    class RefusesOnce(oe.PathChecker):
+        def __init__(self, *args, refuse_call, **kwargs):
+            super().__init__(*args, **kwargs)
+            self.calls, self.refuse_call = 0, refuse_call
+
+        def check(self, qs):
+            self.calls += 1
+            return refusal if self.calls == self.refuse_call else super().check(qs)
+
+    counting = RefusesOnce(world, refuse_call=-1)
+    first = planners.smooth(path, counting, steps=80, rng=0)
+    assert first.pieces_checked > 0 and not first.replayed       # the last calls certify the pieces
+    flaky = RefusesOnce(world, refuse_call=counting.calls)        # refuse the very last piece
+    replayed = planners.smooth(path, flaky, steps=80, rng=0)
+    eager = planners.smooth(path, oe.PathChecker(world), steps=80, rng=0, defer=False)
+    assert replayed.replayed and len(replayed.path) == len(eager.path)
+    assert all(np.array_equal(a, b) for a, b in zip(replayed.path, eager.path))
+    assert planners.audit(world, replayed.path).valid
+
+
 def test_smoother_convergence_trivial_paths_and_bad_arguments(window_path):
     world, path = window_path
     checker = oe.PathChecker(world)
