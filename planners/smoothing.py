@@ -18,12 +18,14 @@ Guarantees:
   :class:`~ompl_exact.PathChecker` is accepted; discrete checkers are refused.
 
 Lazy pieces (``defer``, default): a shortcut is taken when ``a → b`` is proven free; its two cut
-pieces lie on segments already proven free, and they are checked at the end only if they are
-still in the path (most are cut away by later shortcuts: on tori they cost ~40 % of the smoothing
-time when checked at every step). If the checker refuses a remaining piece (possible only through
-the clearance δ at a new vertex; never seen in the Table 5 runs), the whole run is replayed from
-the same random state with the pieces checked at every step, so the returned path is always
-certified segment by segment.
+pieces lie on segments already proven free, and they are checked only if they are still in the
+path every :data:`DEFER_BATCH` steps and after the last one (most are cut away by later shortcuts:
+on tori the pieces took ~40 % of the smoothing time when checked at every step). The checker can
+still refuse a piece (a configuration on it closer than δ that the original segment's own test
+did not evaluate; rare, seen on lattice-9); then the run goes back to the last state whose pieces
+were all proven and does those steps again with the pieces checked at once. The returned path
+is therefore always certified segment by segment; with no refusal the result is the same as
+with ``defer=False``.
 
 Anytime: it stops after ``steps`` steps, or earlier when the length has not improved by more than
 ``tolerance`` (relative) over the last ``patience`` steps, or when ``time_limit`` seconds are spent.
@@ -42,7 +44,11 @@ import numpy as np
 from ompl_exact.errors import EmptyPathError, InvalidArgumentError
 from ompl_exact.path import PathChecker
 
-__all__ = ["SmoothResult", "smooth", "path_length"]
+__all__ = ["SmoothResult", "smooth", "path_length", "DEFER_BATCH"]
+
+#: With ``defer``, the cut pieces still in the path are certified every this many steps
+#: (and after the last); a refused piece rolls the run back to the previous certified state.
+DEFER_BATCH = 400
 
 
 def path_length(path: Sequence[np.ndarray]) -> float:
@@ -71,8 +77,8 @@ class SmoothResult:
         stopped: ``"steps"``, ``"converged"``, ``"time"`` or ``"trivial"`` (fewer than 2 vertices or zero length).
         seconds: wall time.
         pair_queries: checker work.
-        pieces_checked: deferred cut pieces certified after the last step (``defer``).
-        replayed: a deferred piece was refused and the run was replayed without deferral.
+        pieces_checked: deferred cut pieces checked (``defer``).
+        replayed: a deferred piece was refused and steps were done again (module docstring).
     """
 
     path: list
@@ -162,7 +168,6 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         raise EmptyPathError("smooth needs a path with at least one configuration")
     if not isinstance(rng, np.random.Generator):
         rng = np.random.default_rng(0 if rng is None else rng)
-    rng_state = rng.bit_generator.state          # to replay the run without deferral (see below)
 
     t0 = time.perf_counter()
     P = [checker.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
@@ -176,17 +181,14 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
     proven = [True] * len(seg_len)      # segment k proven free (input segments: assumed, see Args)
     length = float(seg_len.sum())
     w = float(window)
-    shortcuts = rejected = queries = 0
+    shortcuts = rejected = queries = pieces_checked = done = step = 0
     history = [length]                  # length after each step
     stopped = "steps"
-    done = 0
-    for step in range(steps):
-        if time_limit is not None and time.perf_counter() - t0 > time_limit:
-            stopped = "time"
-            break
-        if step >= patience and history[-patience - 1] - length <= tolerance * history[-patience - 1]:
-            stopped = "converged"
-            break
+    replayed = False
+
+    def attempt(lazy: bool) -> None:
+        """One shortcut attempt (``lazy``: the cut pieces are left unproven)."""
+        nonlocal P, seg_len, proven, length, w, shortcuts, rejected, queries, done
         done += 1
         cum = np.concatenate([[0.0], np.cumsum(seg_len)])
         total = cum[-1]
@@ -196,12 +198,11 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         i, j = _locate(cum, s1), _locate(cum, s2)
         if i == j:                        # both on one segment: nothing to shortcut
             history.append(length)
-            continue
+            return
         a, b = _point(P, cum, i, s1), _point(P, cum, j, s2)
-        old = s2 - s1                     # arc length of the section replaced
-        if float(np.linalg.norm(b - a)) >= old * (1.0 - 1e-9):
+        if float(np.linalg.norm(b - a)) >= (s2 - s1) * (1.0 - 1e-9):
             history.append(length)       # straight already (collinear vertices): no gain
-            continue
+            return
         chain = [P[i]]
         for q in (a, b):
             if not np.array_equal(q, chain[-1]):
@@ -209,48 +210,80 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         if not np.array_equal(P[j + 1], chain[-1]):
             chain.append(P[j + 1])
         r = None
-        if defer:
-            r = checker.check([a, b])
-            queries += r.stats.pair_queries
-        elif len(chain) == 4 and checker.cache_size > 0:
-            # The shortcut first: it is the piece that can collide (the two cut pieces lie on
+        if lazy or (len(chain) == 4 and checker.cache_size > 0):
+            # The shortcut first: it is the piece that can collide (the cut pieces lie on
             # segments already proven free); when free its verdict is in the checker's cache for
-            # the chain test below. Same verdicts, 2-8 % less smoothing time (tori, 3,000 steps).
+            # the chain test below (2-8 % less time on tori than the chain alone).
             r = checker.check([a, b])
             queries += r.stats.pair_queries
-        if not defer and (r is None or r.free):
+        if not lazy and (r is None or r.free):
             r = checker.check(chain)
             queries += r.stats.pair_queries
         if r.free:
             new_seg = np.concatenate([seg_len[:i], _lengths(chain), seg_len[j + 1:]])
             new_length = float(new_seg.sum())
             if new_length < length:
-                pieces = [not defer or (np.array_equal(x, a) and np.array_equal(y, b))
+                pieces = [not lazy or (np.array_equal(x, a) and np.array_equal(y, b))
                           for x, y in zip(chain[:-1], chain[1:])]
                 proven = proven[:i] + pieces + proven[j + 1:]
                 P, seg_len, length = P[:i + 1] + chain[1:-1] + P[j + 1:], new_seg, new_length
                 shortcuts += 1
                 w = min(1.0, w * grow)
-            history.append(length)
         else:
             rejected += 1
             w = max(min_window, w * shrink)
-            history.append(length)
-    # Deferred pieces still in the path: certify them now (those cut away by later shortcuts
-    # never needed it). A piece lies on a proven segment, so it is collision-free; the checker
-    # may still refuse it (a new vertex closer than δ). Then the run is replayed without
-    # deferral from the same random state: its result is certified step by step.
-    pending = [k for k, ok in enumerate(proven) if not ok]
-    for k in pending:
-        r = checker.check([P[k], P[k + 1]])
-        queries += r.stats.pair_queries
-        if not r.free:
-            rng.bit_generator.state = rng_state
-            again = smooth(path, checker, steps, rng=rng, window=window, min_window=min_window, grow=grow,
-                           shrink=shrink, patience=patience, tolerance=tolerance, time_limit=time_limit,
-                           defer=False)
-            return SmoothResult(again.path, again.length_before, again.length_after, again.steps,
-                                again.shortcuts, again.rejected, again.stopped, time.perf_counter() - t0,
-                                queries + again.pair_queries, len(pending), True)
+        history.append(length)
+
+    def certify_pending() -> bool:
+        """Check the deferred pieces still in the path; True when every one is proven free."""
+        nonlocal proven, queries, pieces_checked
+        pending = [k for k, ok in enumerate(proven) if not ok]
+        for k in pending:
+            r = checker.check([P[k], P[k + 1]])
+            queries += r.stats.pair_queries
+            pieces_checked += 1
+            if not r.free:
+                return False
+        if pending:
+            proven = [True] * len(proven)
+        return True
+
+    # Every path update builds new lists and arrays: references make a snapshot.
+    def snapshot():
+        return (step, P, seg_len, proven, length, w, shortcuts, rejected, done, len(history),
+                rng.bit_generator.state)
+
+    def restore(snap) -> None:
+        nonlocal step, P, seg_len, proven, length, w, shortcuts, rejected, done
+        step, P, seg_len, proven, length, w, shortcuts, rejected, done, n_hist, state = snap
+        del history[n_hist:]
+        rng.bit_generator.state = state
+
+    saved = snapshot()
+    eager_until = 0                     # steps up to this one check their pieces at once
+    while step < steps:
+        if defer and step - saved[0] >= DEFER_BATCH:
+            if certify_pending():
+                saved = snapshot()
+            else:                       # a refused piece: back to the last certified state,
+                redo = step             # and the same steps again, checked at once
+                restore(saved)
+                eager_until, replayed = redo, True
+                continue
+        if time_limit is not None and time.perf_counter() - t0 > time_limit:
+            stopped = "time"
+            break
+        if step >= patience and history[-patience - 1] - length <= tolerance * history[-patience - 1]:
+            stopped = "converged"
+            break
+        step += 1
+        attempt(defer and step > eager_until)
+    if defer and not certify_pending():
+        last = step
+        restore(saved)
+        replayed = True
+        while step < last:
+            step += 1
+            attempt(False)
     return SmoothResult(P, before, length, done, shortcuts, rejected, stopped, time.perf_counter() - t0, queries,
-                        len(pending))
+                        pieces_checked, replayed)

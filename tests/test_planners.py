@@ -555,8 +555,20 @@ def test_lazy_pieces_give_the_same_path_and_a_refused_piece_replays_the_run(wind
     eager = planners.smooth(path, oe.PathChecker(world), steps=80, rng=0, defer=False)
     assert replayed.replayed and len(replayed.path) == len(eager.path)
     assert all(np.array_equal(a, b) for a, b in zip(replayed.path, eager.path))
-    assert planners.audit(world, replayed.path).valid
-
+    # Longer runs certify every DEFER_BATCH steps; a refusal anywhere (shortcut or piece) still
+    # gives a certified path, and refused pieces roll back.
+    steps = 3 * planners.smoothing.DEFER_BATCH
+    counting = RefusesOnce(world, refuse_call=-1)
+    base = planners.smooth(path, counting, steps=steps, rng=1, patience=steps)
+    assert base.pieces_checked > 0
+    rolled = 0
+    calls = sorted({*np.linspace(1, counting.calls, 10).astype(int).tolist(),
+                    *range(max(1, counting.calls - base.pieces_checked + 1), counting.calls + 1)})
+    for k in calls:
+        r = planners.smooth(path, RefusesOnce(world, refuse_call=int(k)), steps=steps, rng=1, patience=steps)
+        assert r.length_after <= r.length_before and planners.audit(world, r.path).valid
+        rolled += r.replayed
+    assert rolled >= 1
 
 def test_smoother_convergence_trivial_paths_and_bad_arguments(window_path):
     world, path = window_path
