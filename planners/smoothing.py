@@ -21,8 +21,8 @@ Lazy pieces (``defer``, default): a shortcut is taken when ``a → b`` is proven
 pieces lie on segments already proven free, and they are checked only if they are still in the
 path every :data:`DEFER_BATCH` steps and after the last one (most are cut away by later shortcuts:
 on tori the pieces took ~40 % of the smoothing time when checked at every step). The checker can
-still refuse a piece (a configuration on it closer than δ that the original segment's own test
-did not evaluate; rare, seen on lattice-9); then the run goes back to the last state whose pieces
+still refuse a piece (seen on lattice-9; presumably a configuration on it closer than δ that the
+original segment's own test did not evaluate); then the run goes back to the last state whose pieces
 were all proven and does those steps again with the pieces checked at once. The returned path
 is therefore always certified segment by segment; with no refusal the result is the same as
 with ``defer=False``.
