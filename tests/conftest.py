@@ -155,6 +155,19 @@ def free_configurations(world: oe.CollisionWorld, n: int, rng: np.random.Generat
     return out
 
 
+def walk_paths(world: oe.CollisionWorld, rng: np.random.Generator, n_paths: int, n_points: int,
+               step: float) -> list[list[np.ndarray]]:
+    """Random-walk paths of ``n_points`` from free configurations, steps of ``step`` [rad or m]."""
+    out = []
+    for q in free_configurations(world, n_paths, rng):
+        path = [q]
+        for _ in range(n_points - 1):
+            d = rng.normal(size=world.nq)
+            path.append(np.clip(path[-1] + step * d / np.linalg.norm(d), world.lower, world.upper))
+        out.append(path)
+    return out
+
+
 def robot_exclusions(robot: str, prefix: str = "") -> set[frozenset[str]]:
     """The body pairs an example-robot-data robot is modelled without, read from its URDF/SRDF
     files by the oracle's own parser (see ``oracle.urdf_exclusions``)."""

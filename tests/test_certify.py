@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import ompl_exact as oe
-from conftest import GADGET_CHAIN, free_configurations, robot_oracle
+from conftest import GADGET_CHAIN, robot_oracle, walk_paths
 from oracle import Oracle, chain_exclusions
 from test_adversarial import rod_world, slider_graze, swing_graze
 
@@ -22,16 +22,6 @@ def backend(request):
     return request.param
 
 
-def _paths(world, rng, n_paths, n_points, step):
-    """Random-walk paths of ``n_points`` from free configurations, steps of ``step`` (c-space)."""
-    out = []
-    for q in free_configurations(world, n_paths, rng):
-        path = [q]
-        for _ in range(n_points - 1):
-            d = rng.normal(size=world.nq)
-            path.append(np.clip(path[-1] + step * d / np.linalg.norm(d), world.lower, world.upper))
-        out.append(path)
-    return out
 
 
 def judge_certificate(world, oracle, path, cert, floor=2.5e-4):
@@ -85,22 +75,22 @@ def test_first_colliding_segment_is_reported(backend):
     assert oe.Judge(w).check(path[2], path[3]).collides
 
 
-def test_gadget_paths(backend, gadget):
+def test_gadgetwalk_paths(backend, gadget):
     """Every joint and primitive kind; multi-segment paths, free and colliding."""
     oracle = Oracle(gadget, chain_exclusions(GADGET_CHAIN))
     counts = {True: 0, False: 0}
-    for path in _paths(gadget, np.random.default_rng(7), 14, 5, 0.25):
+    for path in walk_paths(gadget, np.random.default_rng(7), 14, 5, 0.25):
         c = oe.certify(gadget, path, 1e-3, backend=backend)
         counts[c.free] += 1
         judge_certificate(gadget, oracle, path, c)
     assert counts[True] >= 3 and counts[False] >= 3, counts
 
 
-def test_carried_rod_paths(backend):
+def test_carried_rodwalk_paths(backend):
     w = rod_world()
     oracle = robot_oracle(w, "ur5")
     counts = {True: 0, False: 0}
-    for path in _paths(w, np.random.default_rng(8), 8, 4, 0.6):
+    for path in walk_paths(w, np.random.default_rng(8), 8, 4, 0.6):
         c = oe.certify(w, path, 1e-3, backend=backend)
         counts[c.free] += 1
         judge_certificate(w, oracle, path, c)
@@ -108,7 +98,7 @@ def test_carried_rod_paths(backend):
 
 
 def test_json_round_trip(backend, gadget):
-    paths = _paths(gadget, np.random.default_rng(9), 10, 4, 0.2)
+    paths = walk_paths(gadget, np.random.default_rng(9), 10, 4, 0.2)
     certs = [oe.certify(gadget, p, 1e-3, strict=True, backend=backend) for p in paths]
     assert {c.free for c in certs} == {True, False}
     for c in certs:

@@ -15,22 +15,13 @@ import numpy as np
 import pytest
 
 import ompl_exact as oe
-from conftest import free_configurations, gadget_world
+from conftest import gadget_world, walk_paths
 from oracle import Oracle
 from test_adversarial import slider_graze
 
 BACKENDS = ["python", "compiled"]
 
 
-def _paths(world, rng, n_paths, n_points, step):
-    out = []
-    for q in free_configurations(world, n_paths, rng):
-        path = [q]
-        for _ in range(n_points - 1):
-            d = rng.normal(size=world.nq)
-            path.append(np.clip(path[-1] + step * d / np.linalg.norm(d), world.lower, world.upper))
-        out.append(path)
-    return out
 
 
 @pytest.fixture(scope="module")
@@ -40,9 +31,9 @@ def genuine(gadget, ur5_thin):
     out = []
     for backend in BACKENDS:
         for strict, rng in ((False, 1), (True, 2)):
-            for path in _paths(gadget, np.random.default_rng(rng), 5, 4, 0.3):
+            for path in walk_paths(gadget, np.random.default_rng(rng), 5, 4, 0.3):
                 out.append((gadget, oe.certify(gadget, path, 2e-3, strict=strict, backend=backend)))
-        for path in _paths(ur5_thin, np.random.default_rng(3), 3, 3, 0.15):
+        for path in walk_paths(ur5_thin, np.random.default_rng(3), 3, 3, 0.15):
             out.append((ur5_thin, oe.certify(ur5_thin, path, 1e-3, backend=backend)))
     assert sum(c.free for _, c in out) >= 8 and sum(not c.free for _, c in out) >= 4
     return out
@@ -118,7 +109,7 @@ def test_rejects_every_tampered_certificate(genuine):
 
 
 def test_reason_names_the_first_bad_entry(gadget):
-    c = next(c for c in (oe.certify(gadget, p, 1e-3) for p in _paths(gadget, np.random.default_rng(4), 6, 3, 0.2))
+    c = next(c for c in (oe.certify(gadget, p, 1e-3) for p in walk_paths(gadget, np.random.default_rng(4), 6, 3, 0.2))
              if c.free)
     e = c.entries[1]
     r = 0
