@@ -56,10 +56,8 @@ class ASBLConfig:
         connect_distance: largest distance of a bridge between the two trees [c-space units], > 0;
             ``None`` = ``connect_fraction × maximum extent``.
         connect_fraction: bridge distance as a fraction of the maximum extent, in (0, 1]. Default
-            0.35, measured (A-SBL, 4 seeds, mean s at 0.2 / 0.35): cage 0.158 / 0.119, cage-gun
-            1.30 / 0.883, machine-tool 0.014 / 0.020, workshop 0.541 / 0.320, car-body 5.19 /
-            0.032 (6,520 → 14 milestones: with 0.2 the trees had to grow until within bridge
-            distance; a failed lazy bridge costs one path test, cheap next to growing the trees).
+            0.35: with smaller bridges the trees must grow until within bridge distance, while a
+            failed lazy bridge costs one path test (measurements: results/planner-defaults.md).
         projection: density-grid projection: ``"first"`` (the first ``projection_dims``
             coordinates, the proximal joints of an arm) or ``"random"`` (a random linear map).
         projection_dims: dimension of the projection, in [1, 16] and at most the state

@@ -9,18 +9,14 @@ random chain grows like √n, so a random walk drifts out of the channels.
 
 Several chains (``lattice-9``: nine 20-link chains, 180 DOF): the goal "every chain out" is a
 conjunction, and a plain walk keeps moving the chains already out, which wander back in — the
-chance that all nine are out *at once* falls geometrically with their number (measured on
-``lattice-9``, goal below the lowest grid: 1-7 of the 9 chains out at any time over 77k+
-segments). ``active`` restricts the DOF choice to the DOFs still needed — with
-:class:`BodiesBelow`, the chains not yet below the plane: each chain then leaves once and stays
-out (every step still changes a single DOF, as the paper's walk): 44.8k / 44.8k segments on
-``lattice-9`` (2 seeds; paper 27,596). The paper does not say how it chose the DOF.
+chance that all of them are out *at once* falls geometrically with their number. ``active``
+restricts the DOF choice to the DOFs still needed — with :class:`BodiesBelow`, the chains not yet
+below the plane: each chain then leaves once and stays out (every step still changes a single
+DOF, as the paper's walk; the paper does not say how it chose the DOF).
 
-The default step, 1 rad, was measured on the linkage scenes (goal = every link below the base
-plate, 3 seeds each, ``step`` = 0.3 / 0.6 / 1.0 rad): ``lattice`` 10.1k / 12.9k / 5.7k segments
-to the goal (paper Table 5: 6,795); the distal joints of a 20-link chain accept 90-99 % of
-0.3 rad moves, so small steps mostly waste segments on joints that could move much further
-(a per-joint adaptive step did no better: 5.9k). The paper does not give its step.
+The default step, 1 rad: the distal joints of a 20-link chain accept nearly all small moves, so
+small steps mostly spend segments on joints that could move much further (the paper does not
+give its step). The measurements behind both choices: results/RESULTS.md, Table 5.
 
 Every segment of the returned path was proven free by the checker (the rejected ones are only
 counted), so the path is certified under the checker's semantics.
