@@ -304,3 +304,36 @@ def test_distance_check_is_sound_against_exact_distances(world_name, request):
             assert seg.at_least(k, 0.0, d - 1e-6 * (1 + d)), (world.pairs[k], d)
             checked += 1
     assert checked > 300
+
+
+def test_broad_phase_entries_verify_and_tampering_them_is_refused():
+    """A world of 64+ pairs, where the compiled core settles most pairs of a few-joint segment by its
+    broad phase (entry [0, 1], η = box gaps): every pair is covered on every segment, the verifier
+    accepts the certificate, and raising one such η above coal's exact distance is refused."""
+    model, gm = oe.linkage(14, length=0.1, radius=0.01, axes="zyx")
+    world = oe.CollisionWorld.from_model(model, gm)
+    world.add_obstacle("post", coal.Cylinder(0.01, 1.0), np.array([0.6, 0.6, 0.5]))
+    assert len(world.pairs) >= 64
+    rng = np.random.default_rng(4)
+    q = np.zeros(world.nq)
+    assert world.is_valid(q, 1e-3)
+    path = [q]
+    while len(path) < 6:  # one joint per segment, as a walk
+        nxt = path[-1].copy()
+        nxt[int(rng.integers(world.nq))] += rng.uniform(-0.3, 0.3)
+        if world.is_valid(nxt, 1e-3):
+            path.append(nxt)
+    c = oe.certify(world, path, clearance=1e-3, backend="compiled")
+    assert c.free
+    broad = []
+    for i, e in enumerate(c.entries):
+        assert set(e[:, 0].astype(int)) == set(range(len(world.pairs)))  # every pair covered
+        broad += [(i, r) for r in range(len(e)) if e[r, 1] == 0.0 and e[r, 2] == 1.0 and e[r, 4] < 0.0]
+    assert oe.verify(world, c).ok
+    assert len(broad) > len(world.pairs)  # settled without bisection on most segments
+    for i, r in broad[:: max(1, len(broad) // 8)]:
+        e = c.entries[i]
+        k = int(e[r, 0])
+        d = world.pair_distances(path[i + 1])[k]
+        bad = _mutate_entries(c, i, lambda a: (a.__setitem__((r, 7), d + 1e-6), a)[1])
+        assert not oe.verify(world, bad).ok
