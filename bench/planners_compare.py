@@ -26,7 +26,7 @@ import numpy as np
 
 from . import report
 
-__all__ = ["RULE_EPS", "certified_time", "summarize", "markdown", "headline"]
+__all__ = ["RULE_EPS", "certified_time", "scene_runs", "summarize", "markdown", "headline"]
 
 #: The paper's ε rule per scene (OMPL's fraction of the maximum extent), from the 15 Dec sweep
 #: 0.01 / 0.005 / 0.002 / 0.001 / 0.0005 / 0.0002 (results/supplementary/eps-rule.md).
@@ -45,6 +45,14 @@ def certified_time(config: str, run: dict, limit: float) -> float:
     return min(t, float(limit)) if math.isfinite(t) else float(limit)
 
 
+def scene_runs(doc: dict, scene: str):
+    """``(config, phase record, per-run timing dicts)`` of every planner configuration on ``scene``
+    in a ``planners`` result document."""
+    for r in doc["phases"]["main"]:
+        if r["scene"] == scene:
+            yield doc["params"]["planners"][r["index"]], r, [rec["timing"] for rec in r["records"]]
+
+
 def summarize(doc: dict) -> dict:
     """{scene: {"configs": {config: {"certified", "runs", "mean_s", "median_s", "audit_mean_s"}},
     "fastest": config, "asbl_vs_sbl": SBL mean / A-SBL mean}} from a ``planners`` result document."""
@@ -52,11 +60,7 @@ def summarize(doc: dict) -> dict:
     out = {}
     for scene in doc["scenes"]:
         rows = {}
-        for r in doc["phases"]["main"]:
-            if r["scene"] != scene:
-                continue
-            config = doc["params"]["planners"][r["index"]]
-            runs = [rec["timing"] for rec in r["records"]]
+        for config, _, runs in scene_runs(doc, scene):
             times = [certified_time(config, x, limit) for x in runs]
             audits = [float(x["audit_s"]) for x in runs if x.get("audit_s") is not None]
             rows[config] = {"runs": len(runs), "certified": sum(bool(x.get("solved") and x.get("certified"))

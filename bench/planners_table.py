@@ -340,14 +340,11 @@ class PlannersTable(Experiment):
 
     def summarize(self, doc: dict) -> dict:
         limit = float(doc["params"]["time_limit"])
+        to_certified = planners_compare.summarize(doc)
         out = {}
         for scene in doc["scenes"]:
             rows = {}
-            for r in doc["phases"]["main"]:
-                if r["scene"] != scene:
-                    continue
-                config = doc["params"]["planners"][r["index"]]
-                runs = [rec["timing"] for rec in r["records"]]
+            for config, r, runs in planners_compare.scene_runs(doc, scene):
                 solved = [x for x in runs if x.get("solved") and x.get("certified") is not None]
                 times = [x["time_s"] if x.get("solved") and x.get("time_s") is not None else limit for x in runs]
                 rows[config] = {
@@ -361,7 +358,7 @@ class PlannersTable(Experiment):
                 }
             res = doc["params"]["resolutions"][scene]
             out[scene] = {"paper": load_scene(scene).paper, "resolution": res, "configs": rows,
-                          "to_certified": planners_compare.summarize(doc)[scene],
+                          "to_certified": to_certified[scene],
                           "sbl_over_asbl": report.ratio((rows.get("SBL") or {}).get("mean_s"),
                                                         (rows.get("ASBL") or {}).get("mean_s"))}
         return out
