@@ -11,6 +11,7 @@ import numpy as np
 
 from bench import levers
 from bench import segments as seglib
+from bench.report import emit
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -44,10 +45,7 @@ def main(argv: list[str] | None = None) -> int:
     else:
         segs = seglib.random_segments(world, args.n, rng)
     result = levers.measure(world, list(zip(segs.starts, segs.ends)), variants=args.variants, repeats=args.repeats)
-    report = levers.format_report(f"{label}, seed {args.seed}", result)
-    print(report)
-    if args.out:
-        args.out.write_text(report + "\n")
+    emit(levers.format_report(f"{label}, seed {args.seed}", result), args.out)
     return 0
 
 

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from bench import segments as bench
+from bench.report import emit
 from bench.segments import DEFAULT_BREAK_DISTANCE  # noqa: F401 (re-exported for --help)
 
 
@@ -39,10 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     label = f"{args.robot} in a cage of {args.wire_radius * 1e3:g} mm wires, seed {args.seed}"
     result = bench.run(world, label, segs, args.clearances, args.resolutions, args.break_distance,
                        backends=args.backends, statics=args.statics)
-    report = bench.format_report(result)
-    print(report)
-    if args.out:
-        args.out.write_text(report + "\n")
+    emit(bench.format_report(result), args.out)
     return 0
 
 

@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 from bench import hpp
-from bench.report import environment
+from bench.report import emit, environment
 from ompl_exact.errors import OmplExactError
 
 
@@ -61,10 +61,7 @@ def main(argv: list[str] | None = None) -> int:
                                        validators=validators, wire_radius=args.wire_radius, repeat=args.repeat))
     except OmplExactError as exc:
         p.exit(2, f"{p.prog}: error: {exc}\n")
-    report = hpp.format_report(results, env)
-    print(report, end="")
-    if args.out:
-        args.out.write_text(report)
+    emit(hpp.format_report(results, env), args.out)
     return 0
 
 
