@@ -155,6 +155,25 @@ def free_configurations(world: oe.CollisionWorld, n: int, rng: np.random.Generat
     return out
 
 
+def mixed_segments(world: oe.CollisionWorld, rng: np.random.Generator, n: int,
+                   scale: tuple[float, float]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``n`` segments between free configurations: even ones to another random free configuration,
+    odd ones a random direction of length ``U(scale)`` [rad or m] (or, if that end collides, the
+    other configuration)."""
+    qs = free_configurations(world, 2 * n, rng)
+    out = []
+    for i in range(n):
+        qa = qs[2 * i]
+        if i % 2:
+            d = rng.normal(size=world.nq)
+            qb = np.clip(qa + d / np.linalg.norm(d) * rng.uniform(*scale), world.lower, world.upper)
+            qb = qb if world.is_valid(qb) else qs[2 * i + 1]
+        else:
+            qb = qs[2 * i + 1]
+        out.append((qa, qb))
+    return out
+
+
 def walk_paths(world: oe.CollisionWorld, rng: np.random.Generator, n_paths: int, n_points: int,
                step: float) -> list[list[np.ndarray]]:
     """Random-walk paths of ``n_points`` from free configurations, steps of ``step`` [rad or m]."""

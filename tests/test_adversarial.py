@@ -26,7 +26,7 @@ import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-from conftest import GADGET_CHAIN, free_configurations, robot_oracle, rot, tube_mesh
+from conftest import GADGET_CHAIN, mixed_segments, robot_oracle, rot, tube_mesh
 from oracle import Oracle, chain_exclusions
 
 #: Both backends, always: CI makes the compiled one mandatory (tests/test_core.py).
@@ -92,20 +92,6 @@ def long_reach_world() -> oe.CollisionWorld:
 
 
 # ------------------------------------------------------------------ the judge
-def _segments(world, rng, n: int, scale=(0.2, 1.2)):
-    qs = free_configurations(world, 2 * n, rng)
-    out = []
-    for i in range(n):
-        qa = qs[2 * i]
-        if i % 2:
-            d = rng.normal(size=world.nq)
-            qb = np.clip(qa + d / np.linalg.norm(d) * rng.uniform(*scale), world.lower, world.upper)
-            if not world.is_valid(qb):
-                qb = qs[2 * i + 1]
-        else:
-            qb = qs[2 * i + 1]
-        out.append((qa, qb))
-    return out
 
 
 def judge(world, oracle: Oracle, checker, segments) -> dict:
@@ -155,14 +141,14 @@ def test_carried_rod_is_checked_against_its_own_arm():
 
 def test_carried_rod_segments(SC):
     w = rod_world()
-    counts = judge(w, robot_oracle(w, "ur5"), SC(w, 1e-3), _segments(w, np.random.default_rng(1), 40))
+    counts = judge(w, robot_oracle(w, "ur5"), SC(w, 1e-3), mixed_segments(w, np.random.default_rng(1), 40, (0.2, 1.2)))
     assert counts["free"] >= 8 and counts["collision"] >= 8, counts
 
 
 def test_welding_gun_brushing_the_arm_and_a_wire(SC):
     w = gun_world()
     assert any("gun" in p and "wrist_2_link_0" in p for p in w.pairs)
-    counts = judge(w, robot_oracle(w, "ur5"), SC(w, 1e-3), _segments(w, np.random.default_rng(2), 24, (0.1, 0.6)))
+    counts = judge(w, robot_oracle(w, "ur5"), SC(w, 1e-3), mixed_segments(w, np.random.default_rng(2), 24, (0.1, 0.6)))
     assert counts["free"] >= 4 and counts["collision"] >= 4, counts
 
 
@@ -206,7 +192,7 @@ def test_grazing_passes(SC, make, a, b):
 # ------------------------------------------------------------------ thin obstacles, long reach, every joint
 def test_thin_wires_and_plates(SC, ur5_thin):
     counts = judge(ur5_thin, robot_oracle(ur5_thin, "ur5"), SC(ur5_thin, 1e-3),
-                   _segments(ur5_thin, np.random.default_rng(4), 40))
+                   mixed_segments(ur5_thin, np.random.default_rng(4), 40, (0.2, 1.2)))
     assert counts["free"] >= 8 and counts["collision"] >= 8, counts
 
 
@@ -214,12 +200,12 @@ def test_long_reach_chain_among_wires(SC):
     w = long_reach_world()
     oracle = Oracle(w, chain_exclusions(["link1", "link2", "link3"]))
     assert set(oracle.names) == set(w.pairs)
-    counts = judge(w, oracle, SC(w, 1e-3), _segments(w, np.random.default_rng(5), 60, (0.05, 0.6)))
+    counts = judge(w, oracle, SC(w, 1e-3), mixed_segments(w, np.random.default_rng(5), 60, (0.05, 0.6)))
     assert counts["free"] >= 10 and counts["collision"] >= 10, counts
 
 
 def test_prismatic_and_unaligned_joints(SC, gadget):
     oracle = Oracle(gadget, chain_exclusions(GADGET_CHAIN))
     assert set(oracle.names) == set(gadget.pairs)
-    counts = judge(gadget, oracle, SC(gadget, 1e-3), _segments(gadget, np.random.default_rng(6), 120, (0.1, 1.5)))
+    counts = judge(gadget, oracle, SC(gadget, 1e-3), mixed_segments(gadget, np.random.default_rng(6), 120, (0.1, 1.5)))
     assert counts["free"] >= 20 and counts["collision"] >= 20, counts

@@ -20,7 +20,7 @@ import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-from conftest import GADGET_CHAIN, free_configurations, gadget_world, robot_oracle, rot
+from conftest import GADGET_CHAIN, free_configurations, gadget_world, mixed_segments, robot_oracle, rot
 from ompl_exact import _compiled
 from ompl_exact.distance import MIN_MARGIN, ROUNDING_SLACK
 from ompl_exact.settings import CheckerConfig, pair_settings
@@ -38,19 +38,6 @@ def _engine(world, clearance=1e-3, cache_size=0, **options):
     return _compiled.CompiledEngine(world, pair_settings(world, config), config, cache_size, options)
 
 
-def _segments(world, rng, n, scale=(0.1, 1.5)):
-    qs = free_configurations(world, 2 * n, rng)
-    out = []
-    for i in range(n):
-        qa = qs[2 * i]
-        if i % 2:
-            d = rng.normal(size=world.nq)
-            qb = np.clip(qa + d / np.linalg.norm(d) * rng.uniform(*scale), world.lower, world.upper)
-            qb = qb if world.is_valid(qb) else qs[2 * i + 1]
-        else:
-            qb = qs[2 * i + 1]
-        out.append((qa, qb))
-    return out
 
 
 # ------------------------------------------------------------------ the build
@@ -131,7 +118,7 @@ def test_verdicts_equal_the_reference_and_the_oracle(request, name, n):
     compiled = oe.SegmentChecker(world, 0.0, backend="compiled")
     python = oe.SegmentChecker(world, 0.0, backend="python")
     counts = {"free": 0, "collision": 0}
-    for qa, qb in _segments(world, np.random.default_rng(17), n):
+    for qa, qb in mixed_segments(world, np.random.default_rng(17), n, (0.1, 1.5)):
         c, p = compiled.check(qa, qb), python.check(qa, qb)
         counts["free" if c.free else "collision"] += 1
         if c.free:
@@ -187,7 +174,7 @@ def test_cache_reuse_and_resume(ur5_thin):
 
 def test_deterministic_and_world_changes():
     w = gadget_world()
-    segs = _segments(w, np.random.default_rng(31), 30)
+    segs = mixed_segments(w, np.random.default_rng(31), 30, (0.1, 1.5))
     a, b = oe.SegmentChecker(w, backend="compiled"), oe.SegmentChecker(w, backend="compiled")
     for qa, qb in segs:
         ra, rb = a.check(qa, qb), b.check(qa, qb)
@@ -237,7 +224,7 @@ def test_broad_phases_equal_the_plain_loops(panda_thin):
         colliding += k_on is not None
     assert colliding > 20
     oracle = _oracle("panda_thin", world)
-    segs = _few_joint_segments(world, np.random.default_rng(8), 60) + _segments(world, np.random.default_rng(9), 30)
+    segs = _few_joint_segments(world, np.random.default_rng(8), 60) + mixed_segments(world, np.random.default_rng(9), 30, (0.1, 1.5))
     frees = 0
     for qa, qb in segs:
         r_on, r_off = on.check_segment(qa, qb), off.check_segment(qa, qb)
@@ -260,7 +247,7 @@ def test_recorded_entries_cover_every_pair_with_true_bounds(request, name):
     engine = _engine(world, 1e-3, record=True)
     np_ = len(world.pair_indices)
     checked = 0
-    for qa, qb in _few_joint_segments(world, np.random.default_rng(2), 12) + _segments(world, np.random.default_rng(4), 8):
+    for qa, qb in _few_joint_segments(world, np.random.default_rng(2), 12) + mixed_segments(world, np.random.default_rng(4), 8, (0.1, 1.5)):
         r = engine.check_path([qa, qb])
         if not r.free:
             continue
@@ -325,7 +312,7 @@ def test_gjk_failures_are_never_bounds():
 # ------------------------------------------------------------------ threads and interrupts
 @pytest.mark.parametrize("threads", [1, 2, 4])
 def test_check_many_equals_sequential_checks(ur5_thin, threads):
-    segs = _segments(ur5_thin, np.random.default_rng(5), 60)
+    segs = mixed_segments(ur5_thin, np.random.default_rng(5), 60, (0.1, 1.5))
     sc = oe.SegmentChecker(ur5_thin, 1e-3, backend="compiled")
     seq = [sc.check(a, b) for a, b in segs]
     batch = sc.check_many(segs, threads=threads)
