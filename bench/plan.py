@@ -414,10 +414,10 @@ def _finish(args, result, scene, world, status_name, message, raw, planner, ss, 
     if raw is not None:
         result["raw_path"] = [[float(x) for x in q] for q in raw]
         result["path_length"]["before"] = planners.path_length(raw)
-        if planner is not None and planner.last_audit is not None:
+        if planner is not None and planner.last_audit is not None and planner.last_audit.fresh:
             verdict = planner.last_audit                      # audited inside solve, before reporting
             audit_time = planner.last_stats.audit_seconds
-        else:
+        else:   # no planner audit, or A-SBL's re-check through its own checker: the report's is fresh
             verdict = planners.audit(world, raw, args.clearance)
             audit_time = verdict.seconds
         if solved and verdict.valid and args.smooth > 0:

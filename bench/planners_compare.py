@@ -4,9 +4,15 @@ Part of ``ompl-exact bench planners`` (:mod:`bench.planners_table` runs the plan
 turns its runs into the comparison table). A user who needs a path proven collision-free pays:
 
 * A-SBL and SBL: the ``solve`` time, which already contains their audit of the returned path
-  (:func:`planners.audit`, a fresh exact checker; A-SBL never returns a path that fails it);
-* an OMPL planner (RRTConnect, PRM, KPIECE1, BITstar) on a SimpleSetup: its planning time plus
-  the same audit of the returned path, done after the run (``audit_s`` of the run record).
+  (A-SBL: :func:`planners.recheck` through its own exact checker, the default
+  ``ASBLConfig.audit``; it never returns a path that fails it. SBL: :func:`planners.audit`, a
+  fresh exact checker, since its discrete checker proves nothing);
+* an OMPL planner (RRTConnect, PRM, KPIECE1, BITstar) on a SimpleSetup: its planning time plus,
+  done after the run, the same re-check as A-SBL's through its exact validator's checker
+  (``recheck_s``), or with a discrete validator the fresh audit (``audit_s``) as SBL's.
+
+Whether a run is certified is decided by the fresh audit for every configuration (independent
+of every planner's checker cache).
 
 A run counts as *certified* only when the audit proves the path free with clearance δ; an
 unsolved or uncertified run counts as the time limit (so a fast planner whose paths fail the
@@ -41,7 +47,8 @@ def certified_time(config: str, run: dict, limit: float) -> float:
         return float(limit)
     t = float(run["time_s"])
     if config not in _SELF_AUDITED:
-        t += float(run.get("audit_s") or 0.0)
+        extra = run.get("recheck_s") if run.get("recheck_s") is not None else run.get("audit_s")
+        t += float(extra or 0.0)
     return min(t, float(limit)) if math.isfinite(t) else float(limit)
 
 
@@ -96,7 +103,9 @@ def markdown(doc: dict, summary: dict) -> list[str]:
     eps = ", ".join(f"{sc} {r['resolution']:g} ({r['origin']})" for sc, r in res.items())
     return ["## Time to a certified path (the planner a user should pick)", "",
             f"Seconds until a path proven collision-free (δ = {doc['params']['clearance']:g} m) is in hand: "
-            "A-SBL/SBL solve time (their audit included), OMPL planners' time plus the same audit of their path. "
+            "A-SBL/SBL solve time (their audit included: A-SBL re-checks through its own exact checker, "
+            "SBL with a fresh one), OMPL planners' time plus the same re-check of their path (exact validator: "
+            "through its checker; discrete validator: a fresh exact checker). "
             f"Unsolved or uncertified runs count as the {limit:g} s limit. ★ = lowest mean. SBL and the "
             f"discrete validators at ε = {eps or '–'}.", "",
             report.md_table(heads, rows), ""]

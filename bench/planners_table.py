@@ -25,7 +25,10 @@ whatever the executor; a crash of a planner ends only its trial. After every run
 is re-checked by :func:`planners.audit` (a fresh exact checker without cache): *certified* (free
 with clearance δ) and *no contact (exact)* (free at the 10 µm margin). Both are the exact
 checker's own proofs, not an independent judge; "closer than δ" and "in contact" are different
-verdicts and are reported in separate columns.
+verdicts and are reported in separate columns. An OMPL planner with the exact validator gets its
+validator's checker built here (A-SBL's settings, cache included), and its path is also
+re-checked through that checker (:func:`planners.recheck`, ``recheck_s``), as A-SBL re-checks its
+own by default.
 
 The per-trial logs are merged into one standard OMPL benchmark log per scene
 (``planners-SCENE.log``: one experiment, all configurations as planners), and
@@ -76,6 +79,7 @@ def _child(spec: dict) -> dict:
 
     import planners  # noqa: PLC0415
     from ompl_exact.path import PathChecker  # noqa: PLC0415
+    from ompl_exact.validator import ExactMotionValidator  # noqa: PLC0415
 
     ou.setLogLevel(ou.LOG_ERROR)
     ou.RNG.setSeed(int(spec["ompl_seed"]))
@@ -89,12 +93,17 @@ def _child(spec: dict) -> dict:
     obj.setCostThreshold(ob.Cost(math.inf))   # any solution satisfies: stop at the first one
     ss.setOptimizationObjective(obj)
     cfg = planners.ASBLConfig(seed=int(spec["planner_seed"]), clearance=clearance)
+    exact_checker = None        # the exact checker of an OMPL planner's validator (for recheck)
     if kind == "ASBL":
         planner = planners.ASBL(si, checker=PathChecker(world, clearance, cache_size=cfg.cache_size), config=cfg)
     elif kind == "SBL":
         planner = planners.SBL(si, float(spec["resolution"]), config=cfg, world=world)
     else:
         planner = getattr(og, kind)(si)
+        if validator == "exact":    # the same checker settings as A-SBL's, kept here for recheck
+            exact_checker = PathChecker(world, clearance, cache_size=cfg.cache_size)
+            motion_validator = ExactMotionValidator(si, exact_checker)
+            si.setMotionValidator(motion_validator)
     planner.setName(spec["config"])
     bench = ot.Benchmark(ss, spec["scene"])
     bench.addExperimentParameter("discrete_resolution", "REAL", repr(float(spec["setup_resolution"])))
@@ -115,6 +124,8 @@ def _child(spec: dict) -> dict:
         if pdef is not None and pdef.hasExactSolution():
             path = pdef.getSolutionPath()
             qs = [np.array(path.getState(i)[0:n], dtype=float) for i in range(path.getStateCount())]
+            if exact_checker is not None:
+                entry["recheck_s"] = planners.recheck(exact_checker, qs).seconds
             a = planners.audit(world, qs, clearance=clearance)
             entry.update(path_vertices=len(qs), certified=bool(a.valid),
                          collision_free=bool(a.valid or a.contact is False), audit_s=a.seconds,

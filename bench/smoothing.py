@@ -17,9 +17,10 @@ Per scene (``tori`` = Fig. 1, ``lattice`` = Fig. 8, ``lattice-9`` = the 180-DOF 
      makes each of the nine chains thread back down a 12 cm plate hole, a passage the paper's
      example does not have (the walk leaves the grids but not the plate; see RESULTS.md).
 
-   ``freeze`` (default true): the walk moves only the DOFs of chains not yet in the goal
-   (:class:`planners.BodiesBelow`, :func:`planners.random_walk`'s ``active``): with nine chains a
-   plain walk keeps moving the chains already out and they wander back in;
+   ``freeze`` (default true, the walk's own default): the walk moves only the DOFs of chains not
+   yet in the goal (:class:`planners.BodiesBelow`, :func:`planners.random_walk`'s ``active``
+   taken from the goal): with nine chains a plain walk keeps moving the chains already out and
+   they wander back in; false = the plain walk (``active=None``);
 2. :func:`planners.smooth` on the walk's path (even when the goal was not reached, flagged) with
    another fresh checker, for exactly the paper's number of steps (10,000 / 2,000 / 20,000; no
    early stop), σ = length after / length before (c-space, Euclidean);
@@ -48,32 +49,14 @@ GOALS = ("obstacles", "scene")
 SMOOTH_STEPS = {"tori": 10_000, "lattice": 2_000, "lattice-9": 20_000}
 
 
-def out_of_obstacles(scene, plate: str = "plate", below_z: float | None = None):
-    """The paper's Table 5 goal for a linkage scene as a :class:`planners.BodiesBelow`.
-
-    Every link of every chain lies strictly below ``below_z`` (default: the lowest point of the
-    static bodies other than ``plate`` — their hull points minus radius, world frame, an exact
-    lower bound of their geometry); one group per chain (body-name prefix before the last "/"),
-    so ``goal.active`` freezes the chains that are out. Needs a scene with a goal region.
-    """
+def out_of_obstacles(scene, below_z: float | None = None):
+    """The paper's Table 5 goal for a linkage scene (:func:`planners.out_of_obstacles` on the
+    scene's moving bodies); ``below_z`` overrides the plane. Needs a scene with a goal region."""
     import planners  # noqa: PLC0415
 
-    world, region = scene.world, scene.goal_region
-    if region is None:
+    if scene.goal_region is None:
         raise InvalidArgumentError(f"scene {scene.name!r} has no goal region (only linkage scenes do)")
-    if below_z is None:
-        lows = []
-        for b in world.bodies:
-            if b.is_static and b.name != plate:
-                P, r = world.hull(b.index)
-                lows.append(float(np.min(np.asarray(P)[:, 2])) - float(r))
-        if not lows:
-            raise InvalidArgumentError(f"scene {scene.name!r} has no obstacle besides {plate!r}")
-        below_z = min(lows)
-    groups: dict[str, list[str]] = {}
-    for name in region.bodies:
-        groups.setdefault(name.rsplit("/", 1)[0] if "/" in name else "", []).append(name)
-    return planners.BodiesBelow(world, groups, below_z)
+    return planners.out_of_obstacles(scene.world, scene.goal_region.bodies, below_z=below_z)
 
 
 def run_trial(task: Task) -> list[dict]:
@@ -90,8 +73,8 @@ def run_trial(task: Task) -> list[dict]:
     else:   # the scene's region (below the plate), per chain so that "freeze" can apply
         in_goal = out_of_obstacles(scene, below_z=scene.goal_region.below_z)
     walk_args = {k: v for k, v in (("max_steps", p["max_segments"]), ("step", p["step"])) if v is not None}
-    if p["freeze"]:
-        walk_args["active"] = in_goal.active
+    if not p["freeze"]:                 # the walk's default takes ``active`` from the goal
+        walk_args["active"] = None
     out = []
     for i in range(*task.items):
         walk = planners.random_walk(world, scene.start, in_goal, PathChecker(world, clearance),

@@ -5,17 +5,19 @@
 * :class:`ASBLConfig` — their parameters (frozen, validated).
 * :func:`smooth` — randomized shortcut smoothing with a dynamic window, exact-certified.
 * :func:`random_walk` — one-DOF-per-step random walk for the linkage scenes;
-  :class:`BodiesBelow` — its goal "bodies below a plane" with the DOFs still needed.
-* :func:`audit` — independent re-check of a path with a fresh exact checker.
+  :class:`BodiesBelow` — its goal "bodies below a plane" with the DOFs still needed;
+  :func:`out_of_obstacles` — the paper's Table 5 goal for a linkage scene.
+* :func:`audit` — independent re-check of a path with a fresh exact checker;
+  :func:`recheck` — the same through a planner's own exact checker, reusing its proofs.
 
 Both planners are ``ompl.base.Planner`` subclasses usable with ``og.SimpleSetup`` and
 ``ompl.tools.Benchmark``; see :mod:`planners.sbl` for the algorithm and the binding caveats.
 The ``ompl-exact plan`` command is in :mod:`bench.plan`.
 """
 
-from .audit import AuditResult, audit, audit_settings
+from .audit import AuditResult, audit, audit_settings, recheck
 from .config import ASBLConfig
-from .random_walk import BodiesBelow, RandomWalkResult, random_walk
+from .random_walk import BodiesBelow, RandomWalkResult, out_of_obstacles, random_walk
 from .sbl import ASBL, SBL, SBLCore, SBLStats
 from .smoothing import SmoothResult, path_length, smooth
 
@@ -30,8 +32,10 @@ __all__ = [
     "path_length",
     "random_walk",
     "BodiesBelow",
+    "out_of_obstacles",
     "RandomWalkResult",
     "audit",
+    "recheck",
     "audit_settings",
     "AuditResult",
 ]

@@ -1,9 +1,17 @@
 """Independent certification of a returned path.
 
-A planner's own bookkeeping (edge flags, cached verdicts) decides which segments it *believes*
+A planner's own bookkeeping (edge flags, trees, transfers) decides which segments it *believes*
 are free. :func:`audit` does not look at any of it: it re-checks the path from scratch with an
 exact :class:`~ompl_exact.PathChecker` whose cache is disabled (so it keeps nothing between
-calls) and which is not the planner's checker. "Independent" means independent of the planner's
+calls) and which is not the planner's checker.
+
+:func:`recheck` is the cheap form for a planner whose own checker is exact (A-SBL's default,
+``ASBLConfig.audit = "reuse"``): it asks that checker about every segment of the returned path.
+It too ignores the planner's bookkeeping — a segment the planner marked valid without a proof is
+checked now — but it reuses the checker's cached verdicts, keyed by the exact bytes of the two
+endpoints, so a segment proven during planning costs a lookup. It therefore also trusts the
+checker's cache (whose verdicts are exact functions of the endpoints; tests compare cached and
+uncached verdicts), which :func:`audit` does not. "Independent" means independent of the planner's
 bookkeeping and caches: the audit runs the same certificate and backend as the planner's exact
 checker, so it guards against planner bugs, not against a bug in the certificate itself (the
 tests judge that with dense sampling and exact distances). This is the verdict every path
@@ -29,10 +37,10 @@ import numpy as np
 
 from ompl_exact.checker import CheckStats
 from ompl_exact.distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
-from ompl_exact.errors import EmptyPathError
+from ompl_exact.errors import EmptyPathError, InvalidArgumentError
 from ompl_exact.path import PathChecker, PathResult
 
-__all__ = ["AuditResult", "audit", "audit_settings"]
+__all__ = ["AuditResult", "audit", "recheck", "audit_settings"]
 
 
 @dataclass(frozen=True)
@@ -50,6 +58,8 @@ class AuditResult:
         contact: on failure with δ above the 10 µm floor, whether the path also fails at δ = 0,
             i.e. really touches or penetrates an obstacle (False = it only comes closer than δ);
             None when not classified.
+        fresh: True for :func:`audit` (a fresh checker), False for :func:`recheck` (the
+            planner's own checker and its cache).
     """
 
     valid: bool
@@ -63,6 +73,7 @@ class AuditResult:
     stats: CheckStats = field(default_factory=CheckStats)
     seconds: float = 0.0
     contact: bool | None = None
+    fresh: bool = True
 
     def __bool__(self) -> bool:
         return self.valid
@@ -86,6 +97,7 @@ class AuditResult:
             "clearance": self.clearance,
             "strict": self.strict,
             "contact": self.contact,
+            "fresh": self.fresh,
             "pair_queries": self.stats.pair_queries,
             "seconds": self.seconds,
         }
@@ -152,14 +164,44 @@ def audit(world, path: Sequence[object], clearance: float = 1e-3, *, strict: boo
         extra["probe_resolution"] = probe_resolution
     checker = _stateless_checker(world, clearance, strict=strict, pair_clearance=dict(pair_clearance or {}),
                                  break_distance=break_distance, **extra)
+    return _judge(world, checker, path, t0, classify, fresh=True)
+
+
+def recheck(checker: PathChecker, path: Sequence[object], *, classify: bool = True) -> AuditResult:
+    """Re-check ``path`` with a planner's own exact checker, reusing its cached verdicts (module
+    docstring): every segment of ``path`` is asked, so one the checker never proved is checked
+    now; the verdict is the checker's, as :func:`audit` with the same settings would give.
+
+    Args:
+        checker: the planner's exact :class:`~ompl_exact.PathChecker`.
+        path: configurations (at least one).
+        classify: on failure with δ above the 10 µm floor, also test at δ = 0 (``contact``).
+
+    Raises:
+        EmptyPathError: no configuration.
+        InvalidArgumentError: ``checker`` is not an exact PathChecker.
+        InvalidConfigurationError: a configuration is malformed or outside the joint limits.
+    """
+    if not isinstance(checker, PathChecker):
+        raise InvalidArgumentError(f"recheck needs an exact ompl_exact.PathChecker, got {type(checker).__name__}")
+    if path is None or len(path) == 0:
+        raise EmptyPathError("recheck needs a path with at least one configuration")
+    return _judge(checker.world, checker, path, time.perf_counter(), classify, fresh=False)
+
+
+def _judge(world, checker: PathChecker, path, t0: float, classify: bool, *, fresh: bool) -> AuditResult:
+    """``checker``'s verdict on ``path`` as an :class:`AuditResult` (contact classified on failure)."""
+    cfg = checker.config
+    clearance, strict = float(cfg.clearance), bool(cfg.strict)
     r: PathResult = checker.check([np.asarray(q, dtype=float) for q in path])
     contact = None
     if not r.free:
-        if clearance <= MIN_MARGIN and not strict and not pair_clearance:
+        if clearance <= MIN_MARGIN and not strict and not cfg.pair_clearance:
             contact = True
         elif classify:
-            bare = _stateless_checker(world, 0.0, break_distance=break_distance, **extra)
+            extra = {k: v for k, v in audit_settings(checker).items() if k.startswith("probe_")}
+            bare = _stateless_checker(world, 0.0, break_distance=float(cfg.break_distance), **extra)
             contact = not bare.check([np.asarray(q, dtype=float) for q in path]).free
     seconds = time.perf_counter() - t0
-    return AuditResult(r.free, r.segment, r.t, r.q, r.pair, max(len(path) - 1, 0), float(clearance),
-                       bool(strict), r.stats, seconds, contact)
+    return AuditResult(r.free, r.segment, r.t, r.q, r.pair, max(len(path) - 1, 0), clearance,
+                       strict, r.stats, seconds, contact, fresh)

@@ -18,10 +18,12 @@ from dataclasses import asdict, dataclass, replace
 
 from ompl_exact.errors import InvalidArgumentError
 
-__all__ = ["ASBLConfig", "ResolvedConfig", "PROJECTIONS"]
+__all__ = ["ASBLConfig", "ResolvedConfig", "PROJECTIONS", "AUDITS"]
 
 #: Projection kinds for the density grid.
 PROJECTIONS = ("first", "random")
+#: Values of :attr:`ASBLConfig.audit`.
+AUDITS = ("reuse", "fresh")
 
 
 def _number(name: str, v, lo: float, hi: float, *, lo_open: bool = False, allow_none: bool = False) -> None:
@@ -74,6 +76,13 @@ class ASBLConfig:
             from OMPL's RNG (``ompl.util.RNG.setSeed`` makes runs repeatable).
         log_every: seconds between progress lines on the ``planners`` logger (INFO) while
             solving (0 = none), in [0, 3600]; ``planner.progress`` is the callback alternative.
+        audit: how A-SBL re-checks the path it returns (:mod:`planners.audit`): ``"reuse"``
+            (default) — through its own exact checker, whose cached verdicts (keyed by the exact
+            endpoint bytes) answer every segment it proved during planning and which checks any
+            other segment now (:func:`planners.recheck`); ``"fresh"`` — a fresh exact checker
+            without cache (:func:`planners.audit`), independent of the checker's cache too, at
+            the cost of proving the path again (23–36 % of an A-SBL query, results/planner-time-split.md).
+            SBL's discrete checker has no proof to reuse: its paths always get the fresh audit.
     """
 
     radius: float | None = None
@@ -89,6 +98,7 @@ class ASBLConfig:
     cache_size: int = 1 << 16
     seed: int | None = None
     log_every: float = 0.0
+    audit: str = "reuse"
 
     def __post_init__(self) -> None:
         _number("radius", self.radius, 0.0, math.inf, lo_open=True, allow_none=True)
@@ -106,6 +116,8 @@ class ASBLConfig:
         _integer("cache_size", self.cache_size, 0, 10_000_000)
         _integer("seed", self.seed, 0, 2**63 - 1, allow_none=True)
         _number("log_every", self.log_every, 0.0, 3600.0)
+        if self.audit not in AUDITS:
+            raise InvalidArgumentError(f"unknown audit {self.audit!r}; valid choices: {', '.join(AUDITS)}")
 
     def replace(self, **changes) -> "ASBLConfig":
         """A copy with some fields changed (validated again)."""

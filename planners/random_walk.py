@@ -12,7 +12,14 @@ conjunction, and a plain walk keeps moving the chains already out, which wander 
 chance that all of them are out *at once* falls geometrically with their number. ``active``
 restricts the DOF choice to the DOFs still needed — with :class:`BodiesBelow`, the chains not yet
 below the plane: each chain then leaves once and stays out (every step still changes a single
-DOF, as the paper's walk; the paper does not say how it chose the DOF).
+DOF, as the paper's walk; the paper does not say how it chose the DOF). By default the walk takes
+``active`` from its goal when the goal offers one (a :class:`BodiesBelow` does), so
+``random_walk(world, start, out_of_obstacles(world, bodies))`` is the Table 5 walk with nothing
+else to set; ``active=None`` is the plain walk over all DOFs.
+
+:func:`out_of_obstacles` builds the paper's goal for a linkage scene, "retract the linkage(s)
+downward out of the obstacles" (§4.3): every link below the lowest point of every obstacle other
+than the base plate, one group per chain.
 
 The default step, 1 rad: the distal joints of a 20-link chain accept nearly all small moves, so
 small steps mostly spend segments on joints that could move much further (the paper does not
@@ -34,7 +41,8 @@ import numpy as np
 from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
 from ompl_exact.path import PathChecker
 
-__all__ = ["RandomWalkResult", "random_walk", "BodiesBelow", "DEFAULT_STEP", "DEFAULT_MAX_STEPS"]
+__all__ = ["RandomWalkResult", "random_walk", "BodiesBelow", "out_of_obstacles", "FROM_GOAL", "DEFAULT_STEP",
+           "DEFAULT_MAX_STEPS"]
 
 
 @dataclass(frozen=True)
@@ -63,13 +71,16 @@ class RandomWalkResult:
 DEFAULT_STEP = 1.0
 #: Default ``max_steps`` of :func:`random_walk` (segments).
 DEFAULT_MAX_STEPS = 1_000_000
+#: Default ``active`` of :func:`random_walk`: the goal's own ``active`` method when it has one
+#: (:meth:`BodiesBelow.active`), else every DOF.
+FROM_GOAL = "from_goal"
 
 
 def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: PathChecker | None = None,
                 rng: np.random.Generator | int | None = None, max_steps: int = DEFAULT_MAX_STEPS, *,
                 step: float = DEFAULT_STEP, time_limit: float | None = None,
                 progress: Callable[[dict], None] | None = None, progress_interval: float = 10.0,
-                active: Callable[[np.ndarray], Sequence[int]] | None = None) -> RandomWalkResult:
+                active: Callable[[np.ndarray], Sequence[int]] | str | None = FROM_GOAL) -> RandomWalkResult:
     """Random walk changing one DOF per step until ``in_goal`` (see module docstring).
 
     Args:
@@ -83,9 +94,10 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
         time_limit: seconds, > 0, or None.
         progress: optional callable receiving ``{"segments", "free", "colliding", "seconds"}``
             every ``progress_interval`` seconds [s, > 0] (long walks: 10^5 segments take minutes).
-        active: optional ``q -> DOF indices`` the walk may change at ``q`` (None = all, the plain
-            walk); called at the start and after every accepted step. The walk stops when it
-            returns no index. E.g. :meth:`BodiesBelow.active` (module docstring).
+        active: ``q -> DOF indices`` the walk may change at ``q``, called at the start and after
+            every accepted step (the walk stops when it returns no index); None = every DOF (the
+            plain walk); :data:`FROM_GOAL` (default) = ``in_goal.active`` when ``in_goal`` has
+            that method (a :class:`BodiesBelow`: only the chains not yet out move), else None.
 
     Raises:
         InvalidConfigurationError: ``start`` is malformed, out of limits, or not free.
@@ -107,6 +119,13 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
         raise InvalidArgumentError(f"progress_interval must be > 0 seconds, got {progress_interval!r}")
     if not callable(in_goal):
         raise InvalidArgumentError("in_goal must be a callable taking a configuration")
+    if isinstance(active, str):
+        if active != FROM_GOAL:
+            raise InvalidArgumentError(f"active must be a callable, None or {FROM_GOAL!r}, got {active!r}")
+        active = getattr(in_goal, "active", None)
+        active = active if callable(active) else None
+    elif active is not None and not callable(active):
+        raise InvalidArgumentError(f"active must be a callable, None or {FROM_GOAL!r}, got {active!r}")
     if not isinstance(rng, np.random.Generator):
         rng = np.random.default_rng(0 if rng is None else rng)
     t0 = time.perf_counter()
@@ -248,3 +267,38 @@ class BodiesBelow:
         needed = self.moves[~done].any(axis=0)
         frozen = self.moves[done].any(axis=0)
         return np.flatnonzero(needed & ~frozen)
+
+
+def out_of_obstacles(world, bodies: Sequence[str], *, plate: str = "plate",
+                     below_z: float | None = None) -> BodiesBelow:
+    """The paper's Table 5 goal for a linkage scene (§4.3, "retract the linkage(s) downward out of
+    the obstacles") as a :class:`BodiesBelow`.
+
+    Every body in ``bodies`` lies strictly below ``below_z``; default: the lowest point of the
+    static bodies other than ``plate`` (their hull points minus radius, world frame — an exact
+    lower bound of their geometry). One group per chain: the body-name prefix before the last
+    "/" (``"c3/link7"`` → chain ``"c3"``), so :meth:`BodiesBelow.active` freezes a chain once it
+    is out. For a built-in linkage scene: ``out_of_obstacles(scene.world, scene.goal_region.bodies)``.
+
+    Args:
+        world: the :class:`~ompl_exact.CollisionWorld`.
+        bodies: names of the moving bodies that must get out.
+        plate: name of the static body the chains hang from (not an obstacle to leave).
+        below_z: plane height [m], or None for the default above.
+
+    Raises:
+        InvalidArgumentError: no bodies, an unknown body, or no static body besides ``plate``.
+    """
+    if below_z is None:
+        lows = []
+        for b in world.bodies:
+            if b.is_static and b.name != plate:
+                P, r = world.hull(b.index)
+                lows.append(float(np.min(np.asarray(P)[:, 2])) - float(r))
+        if not lows:
+            raise InvalidArgumentError(f"out_of_obstacles: no static body besides {plate!r} to get out of")
+        below_z = min(lows)
+    groups: dict[str, list[str]] = {}
+    for name in bodies:
+        groups.setdefault(name.rsplit("/", 1)[0] if "/" in name else "", []).append(name)
+    return BodiesBelow(world, groups, below_z)

@@ -48,9 +48,11 @@ also pass the checker's own vertex test. Should the checker's vertex test reject
 static check accepted (borderline distances, or per-pair clearances), the path test reports it at
 t = 0/1 and the milestone is deleted with its subtree.
 
-Certification: every path found is re-checked by :func:`planners.audit.audit` with a fresh exact
-checker before it is reported. For :class:`ASBL` a failing audit is a bug: it is logged as an error
-and the planner returns CRASH, never the path. :class:`SBL` returns the path (that is what the
+Certification: every path found is re-checked before it is reported — :class:`ASBL` by default
+through its own exact checker (:func:`planners.recheck`: every segment asked again, the proofs of
+planning answered from the checker's cache; ``ASBLConfig.audit = "fresh"`` for a fresh checker),
+:class:`SBL` by a fresh exact checker (:func:`planners.audit`). For :class:`ASBL` a failing audit
+is a bug: it is logged as an error and the planner returns CRASH, never the path. :class:`SBL` returns the path (that is what the
 baseline does) and keeps the verdict in :attr:`SBLCore.last_audit`.
 
 Where the pieces live: :mod:`planners.tree` (milestones, density grid, nearest index — every
@@ -83,7 +85,7 @@ from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
 from ompl_exact.path import PathChecker
 from ompl_exact.validator import ExactMotionValidator
 
-from .audit import AuditResult, audit, audit_settings
+from .audit import AuditResult, audit, audit_settings, recheck
 from .config import ASBLConfig, ResolvedConfig
 
 from . import lazy
@@ -472,16 +474,20 @@ class SBLCore(ob.Planner):
         return r
 
     def _finish(self, pdef, path: list[np.ndarray], stats: SBLStats):
-        settings = audit_settings(self.checker) or {"clearance": self.config.clearance}
         t = time.perf_counter()
-        verdict = audit(self.world, path, **settings)
+        reuse = self.exact and self.config.audit == "reuse" and isinstance(self.checker, PathChecker)
+        if reuse:
+            verdict = recheck(self.checker, path)
+        else:
+            verdict = audit(self.world, path, **(audit_settings(self.checker) or {"clearance": self.config.clearance}))
         stats.audit_seconds = time.perf_counter() - t
         self.last_audit = verdict
         self.last_path = [np.array(q) for q in path]
         if not verdict.valid:
             if self.exact:
-                self._fail(f"AUDIT FAILED — BUG: the exact checker accepted a path that a fresh exact checker "
-                           f"rejects ({verdict.summary()}); no solution is reported")
+                judge = "its own checker, asked again," if reuse else "a fresh exact checker"
+                self._fail(f"AUDIT FAILED — BUG: the planner assembled a path that {judge} rejects "
+                           f"({verdict.summary()}); no solution is reported")
                 return ob.PlannerStatus.CRASH
             msg = (f"{self.getName()}: returned path is NOT collision-free according to the exact checker "
                    f"({verdict.summary()}); the discrete checker missed it")

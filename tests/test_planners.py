@@ -23,7 +23,7 @@ import ompl_exact as oe
 from conftest import robot_oracle
 import planners
 from ompl_exact.discrete import DiscretePathChecker
-from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
+from ompl_exact.errors import EmptyPathError, InvalidArgumentError, InvalidConfigurationError
 from ompl_exact.validator import array_to_state
 
 ou.setLogLevel(ou.LOG_ERROR)
@@ -178,6 +178,38 @@ def test_asbl_solves_thin_fence_on_9_of_10_seeds_and_every_path_is_certified(fen
         assert planners.audit(fence, path).valid
         assert not fence_oracle.path_collides(path), f"seed {seed}: oracle found a collision"
     assert solved >= 9
+
+
+def test_reuse_audit_answers_from_the_planners_proofs_and_still_checks_the_rest(fence, fence_oracle):
+    """A-SBL's default audit (``recheck`` through its own checker) gives the fresh audit's verdict
+    on the same path; the segments proven while planning cost no pair query; a segment the
+    checker never proved is checked now (so a planner bookkeeping bug cannot slip through); and
+    ``audit="fresh"`` finds the same path (the audit does not steer the search)."""
+    for seed in range(3):
+        status, path, planner = solve(fence, FENCE_START, FENCE_GOAL, seed=seed)
+        assert status == ob.PlannerStatus.EXACT_SOLUTION
+        reuse = planner.last_audit
+        assert reuse.valid and reuse.stats.pair_queries == 0 and reuse.n_segments == len(path) - 1
+        assert planners.audit(fence, path).valid and not fence_oracle.path_collides(path)
+        status2, path2, fresh_planner = solve(fence, FENCE_START, FENCE_GOAL, seed=seed, audit="fresh")
+        assert status2 == status and len(path2) == len(path) and np.allclose(path2, path)
+        assert fresh_planner.last_audit.valid and fresh_planner.last_audit.stats.pair_queries > 0
+        # splice in the straight start -> goal segment, which crosses the fence, into a path a
+        # checker proved: the segments it never proved are checked now
+        forged = [path[0], FENCE_GOAL, *path[1:]]
+        proved = oe.PathChecker(fence)
+        assert proved.check(path).free
+        for checker in (planner.checker, proved):
+            bad = planners.recheck(checker, forged)
+            assert not bad.valid and bad.contact is True and not planners.audit(fence, forged).valid
+            assert not planners.audit(fence, forged[bad.segment:bad.segment + 2]).valid
+        assert bad.stats.pair_queries > 0
+    with pytest.raises(InvalidArgumentError, match="audit"):
+        planners.ASBLConfig(audit="none")
+    with pytest.raises(InvalidArgumentError, match="exact"):
+        planners.recheck(DiscretePathChecker(fence, 0.05), path)
+    with pytest.raises(EmptyPathError):
+        planners.recheck(planner.checker, [])
 
 
 def test_sbl_with_coarse_resolution_returns_paths_the_exact_checker_rejects(fence, fence_oracle):

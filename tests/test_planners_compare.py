@@ -11,9 +11,9 @@ import pytest
 from bench import planners_compare as pc
 
 
-def run(solved=True, certified=True, time_s=1.0, audit_s=0.5):
+def run(solved=True, certified=True, time_s=1.0, audit_s=0.5, **extra):
     return {"solved": solved, "certified": certified if solved else None, "time_s": time_s if solved else None,
-            "audit_s": audit_s if solved else None}
+            "audit_s": audit_s if solved else None, **extra}
 
 
 def doc(runs_by_config: dict, limit: float = 10.0) -> dict:
@@ -33,6 +33,9 @@ def test_certified_time_adds_the_audit_for_ompl_planners_only():
     assert pc.certified_time("RRTConnect[exact]", run(certified=False), 10.0) == 10.0  # uncertified = limit
     assert pc.certified_time("ASBL", run(solved=False), 10.0) == 10.0
     assert pc.certified_time("PRM[exact]", run(time_s=9.9, audit_s=0.5), 10.0) == 10.0  # capped at the limit
+    # an exact validator's path is re-checked through its own checker (as A-SBL's): that time counts
+    assert pc.certified_time("RRTConnect[exact]", run(time_s=1.0, audit_s=0.5, recheck_s=0.01), 10.0) == 1.01
+    assert pc.certified_time("RRTConnect[exact]", run(time_s=1.0, audit_s=0.5, recheck_s=0.0), 10.0) == 1.0
 
 
 def test_fastest_is_lowest_mean_time_to_a_certified_path():
