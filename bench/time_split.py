@@ -7,7 +7,8 @@ a query spent checking edges. Per scene and seed, one A-SBL and one SBL query (S
 * ``seconds`` — the whole ``solve`` call [s];
 * ``checker_seconds`` — inside path (edge) tests [s];
 * ``milestone_seconds`` — static validity of new milestones [s];
-* ``audit_seconds`` — the independent re-check of the returned path [s];
+* ``audit_seconds`` — the re-check of the returned path [s] (A-SBL: through its own exact
+  checker, ``ASBLConfig.audit = "reuse"``; SBL: a fresh exact checker);
 * the rest — tree bookkeeping, sampling, nearest neighbours.
 
 If A-SBL's non-edge work matched SBL's, even free edge checks could make A-SBL at most
