@@ -675,6 +675,22 @@ def test_random_walk_leaves_tori_scene():
     assert planners.audit(scene.world, r.path).valid
 
 
+def test_out_of_obstacles_is_the_papers_goal_and_refuses_bad_bodies():
+    """planners.out_of_obstacles: one group per chain (name prefix), the plane at the lowest
+    obstacle point other than the plate; unknown bodies and an empty body list are refused with
+    a typed error."""
+    import scenes
+
+    scene = scenes.load("lattice")
+    goal = planners.out_of_obstacles(scene.world, scene.goal_region.bodies)
+    assert goal.names == [""] and 0.244 < goal.z < 0.246          # lowest grid face [m]
+    assert planners.out_of_obstacles(scene.world, scene.goal_region.bodies, below_z=-0.005).z == -0.005
+    with pytest.raises(InvalidArgumentError, match="nope"):
+        planners.out_of_obstacles(scene.world, ["nope"])
+    with pytest.raises(InvalidArgumentError, match="at least one group"):
+        planners.out_of_obstacles(scene.world, [])
+
+
 def test_bodies_below_caches_heights_and_freezes_chains_that_are_out():
     """The Table 5 walk on tori with the paper's goal (every link below the lowest torus) and
     ``active``: chains that are out never move again; the path is certified and an independent
