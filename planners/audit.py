@@ -1,9 +1,12 @@
-"""Independent certification of a returned path.
+"""Certification of a returned path: :func:`audit` (independent) and :func:`recheck` (cheap).
 
 A planner's own bookkeeping (edge flags, trees, transfers) decides which segments it *believes*
 are free. :func:`audit` does not look at any of it: it re-checks the path from scratch with an
 exact :class:`~ompl_exact.PathChecker` whose cache is disabled (so it keeps nothing between
-calls) and which is not the planner's checker.
+calls) and which is not the planner's checker. "Independent" means independent of the planner's
+bookkeeping and caches: the audit runs the same certificate and backend as the planner's exact
+checker, so it guards against planner bugs, not against a bug in the certificate itself (the
+tests judge that with dense sampling and exact distances).
 
 :func:`recheck` is the cheap form for a planner whose own checker is exact (A-SBL's default,
 ``ASBLConfig.audit = "reuse"``): it asks that checker about every segment of the returned path.
@@ -11,20 +14,19 @@ It too ignores the planner's bookkeeping — a segment the planner marked valid 
 checked now — but it reuses the checker's cached verdicts, keyed by the exact bytes of the two
 endpoints, so a segment proven during planning costs a lookup. It therefore also trusts the
 checker's cache (whose verdicts are exact functions of the endpoints; tests compare cached and
-uncached verdicts), which :func:`audit` does not. "Independent" means independent of the planner's
-bookkeeping and caches: the audit runs the same certificate and backend as the planner's exact
-checker, so it guards against planner bugs, not against a bug in the certificate itself (the
-tests judge that with dense sampling and exact distances). This is the verdict every path
-returned as a solution must pass:
+uncached verdicts), which :func:`audit` does not.
+
+One of the two is the verdict every path returned as a solution must pass:
 
 * :class:`planners.ASBL` (exact checker): a failing audit is a bug; the planner logs it and returns
   CRASH instead of the path;
-* :class:`planners.SBL` (discrete baseline): the path is returned as the baseline would, and the
-  failing verdict is kept in ``planner.last_audit`` so benchmarks can count invalid paths.
+* :class:`planners.SBL` (discrete baseline, always :func:`audit`): the path is returned as the
+  baseline would, and the failing verdict is kept in ``planner.last_audit`` so benchmarks can
+  count invalid paths.
 
 The exact checker's verdict on a segment depends only on its two endpoints and the checker settings
 (no warm start, deterministic bisection), so a path assembled from segments the planner's exact
-checker proved free with the same settings always passes.
+checker proved free with the same settings always passes either.
 """
 
 from __future__ import annotations

@@ -81,8 +81,8 @@ class ASBLConfig:
             endpoint bytes) answer every segment it proved during planning and which checks any
             other segment now (:func:`planners.recheck`); ``"fresh"`` — a fresh exact checker
             without cache (:func:`planners.audit`), independent of the checker's cache too, at
-            the cost of proving the path again (23–36 % of an A-SBL query, results/planner-time-split.md).
-            SBL's discrete checker has no proof to reuse: its paths always get the fresh audit.
+            the cost of proving the path again (measured: results/planner-time-split.md). SBL's
+            discrete checker has no proof to reuse: its paths always get the fresh audit.
     """
 
     radius: float | None = None

@@ -52,8 +52,9 @@ Certification: every path found is re-checked before it is reported — :class:`
 through its own exact checker (:func:`planners.recheck`: every segment asked again, the proofs of
 planning answered from the checker's cache; ``ASBLConfig.audit = "fresh"`` for a fresh checker),
 :class:`SBL` by a fresh exact checker (:func:`planners.audit`). For :class:`ASBL` a failing audit
-is a bug: it is logged as an error and the planner returns CRASH, never the path. :class:`SBL` returns the path (that is what the
-baseline does) and keeps the verdict in :attr:`SBLCore.last_audit`.
+is a bug: it is logged as an error and the planner returns CRASH, never the path. :class:`SBL`
+returns the path (that is what the baseline does) and keeps the verdict in
+:attr:`SBLCore.last_audit`.
 
 Where the pieces live: :mod:`planners.tree` (milestones, density grid, nearest index — every
 per-iteration operation O(1) or sublinear in the tree size, sized for 10^5 milestones),
@@ -479,7 +480,8 @@ class SBLCore(ob.Planner):
         if reuse:
             verdict = recheck(self.checker, path)
         else:
-            verdict = audit(self.world, path, **(audit_settings(self.checker) or {"clearance": self.config.clearance}))
+            settings = audit_settings(self.checker) or {"clearance": self.config.clearance}
+            verdict = audit(self.world, path, **settings)
         stats.audit_seconds = time.perf_counter() - t
         self.last_audit = verdict
         self.last_path = [np.array(q) for q in path]

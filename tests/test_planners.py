@@ -199,11 +199,13 @@ def test_reuse_audit_answers_from_the_planners_proofs_and_still_checks_the_rest(
         forged = [path[0], FENCE_GOAL, *path[1:]]
         proved = oe.PathChecker(fence)
         assert proved.check(path).free
+        assert not planners.audit(fence, forged).valid
         for checker in (planner.checker, proved):
             bad = planners.recheck(checker, forged)
-            assert not bad.valid and bad.contact is True and not planners.audit(fence, forged).valid
+            assert not bad.valid and bad.contact is True
             assert not planners.audit(fence, forged[bad.segment:bad.segment + 2]).valid
-        assert bad.stats.pair_queries > 0
+            if checker is proved:               # never saw the forged segments: it checked them now
+                assert bad.stats.pair_queries > 0
     with pytest.raises(InvalidArgumentError, match="audit"):
         planners.ASBLConfig(audit="none")
     with pytest.raises(InvalidArgumentError, match="exact"):
