@@ -28,6 +28,9 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.seeds < 1:
         p.error("--seeds must be >= 1")
+    from ompl import util as ou
+
+    ou.setLogLevel(ou.LOG_WARN)                     # one line per path from us, not OMPL's info
     results = judge_paths.judge_paths(args.scenes, args.planners, range(args.seeds), spacing=args.spacing,
                                       time_limit=args.time, progress=lambda line: print(line, file=sys.stderr))
     report.emit(judge_paths.markdown(results, args.spacing), args.out)
