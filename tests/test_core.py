@@ -9,6 +9,7 @@ from __future__ import annotations
 import _thread
 import math
 import shutil
+import signal
 import subprocess
 import threading
 import time
@@ -340,7 +341,16 @@ def test_path_check_many_equals_sequential_checks(ur5_thin, threads):
         oe.PathChecker(ur5_thin, 1e-3).check_many([paths[0], []])
 
 
-def test_keyboard_interrupt_inside_the_core_leaves_it_sound():
+@pytest.fixture
+def sigint_raises():
+    """Python's own SIGINT handler for the test: a process started in the background by a
+    non-interactive shell inherits SIGINT ignored, and ``_thread.interrupt_main`` then does nothing."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
+def test_keyboard_interrupt_inside_the_core_leaves_it_sound(sigint_raises):
     """A KeyboardInterrupt arriving while the core runs (GIL released) is raised at the next poll
     between two steps (the state is consistent there); the checker then gives the same verdicts
     as a fresh one, on the interrupted path and on a colliding one."""
