@@ -11,13 +11,11 @@
 Built-in scenes (:mod:`scenes.builtin`) and scene files (:mod:`scenes.files`) are the same data
 (a *spec*) built by :func:`scenes.spec.build`; each load returns a new world.
 
-Loading cost (2 shared cores, cold = first load in the process / warm = again): procedural meshes
-and their BVHs are cached per process (:func:`clear_cache`), so a warm load only assembles the
-world (URDF parsing, pair list, static checks of start and goal): cage 0.04/0.02 s, cage-gun
-0.08/0.04, thin-rod 0.03/0.03, machine-tool 0.28/0.04, workshop 0.53/0.03, car-body 0.28/0.23
-(six URDFs), tori 0.06/0.02, lattice 0.01/0.01. lattice-9 takes 1-3 s and ~0.5 GB per
-``pinocchio.Data`` of its 180-DOF model (Pinocchio allocates nv^3 derivative tensors; the world
-and each of its static checkers hold one), whether cold or warm. ``import scenes`` ~0.3 s.
+Procedural meshes and their BVHs are cached per process (:func:`clear_cache`), so a second load
+only assembles the world (URDF parsing, pair list, static checks of start and goal). Each
+``pinocchio.Data`` of lattice-9's 180-DOF model is large (Pinocchio allocates nv^3 derivative
+tensors; the world and each of its static checkers hold one). Measured loading times:
+results/core-benchmarks.md.
 """
 
 from __future__ import annotations
