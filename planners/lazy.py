@@ -41,23 +41,10 @@ def check_bridge(planner, a: Node, b: Node, stats) -> list[np.ndarray] | None:
     ns = len(s_chain)
     # edges[i] joins verts[i] and verts[i+1]: the child node holding the flag, or None (bridge).
     edges: list[Node | None] = s_chain[1:] + [None] + g_chain[:-1]
-    unchecked = [e is None or not e.safe for e in edges]
-    first = unchecked.index(True)
-    last = len(unchecked) - 1 - unchecked[::-1].index(True)
-    stats.edges_tested += sum(unchecked[first:last + 1])
-    r = planner._check([v.q for v in verts[first:last + 2]], stats)
-    bridge_safe = False
-    for k, st in enumerate(r.segment_status):
-        if st is True:
-            e = edges[first + k]
-            if e is None:
-                bridge_safe = True
-            elif not e.safe:
-                e.safe = True
-                stats.edges_proven += 1
+    r, first, window, bridge_safe = _test_span(planner, verts, edges, stats)
     if r.free:
         return [v.q for v in verts]
-    bad = vertex_hit(r, verts[first:last + 2])
+    bad = vertex_hit(r, window)
     if bad is not None:
         drop(planner, bad, stats)
         return None
@@ -93,21 +80,12 @@ def check_branch(planner, node: Node, stats) -> list[np.ndarray] | None:
     stats.bridges += 1
     chain = ancestors(node)[::-1]
     edges = chain[1:]
-    unchecked = [not e.safe for e in edges]
-    if not any(unchecked):
+    if all(e.safe for e in edges):
         return [v.q for v in chain]
-    first = unchecked.index(True)
-    last = len(unchecked) - 1 - unchecked[::-1].index(True)
-    stats.edges_tested += sum(unchecked[first:last + 1])
-    r = planner._check([v.q for v in chain[first:last + 2]], stats)
-    for k, st in enumerate(r.segment_status):
-        e = edges[first + k]
-        if st is True and not e.safe:
-            e.safe = True
-            stats.edges_proven += 1
+    r, first, window, _ = _test_span(planner, chain, edges, stats)
     if r.free:
         return [v.q for v in chain]
-    bad = vertex_hit(r, chain[first:last + 2])
+    bad = vertex_hit(r, window)
     if bad is not None:
         drop(planner, bad, stats)
         return None
@@ -120,6 +98,29 @@ def check_branch(planner, node: Node, stats) -> list[np.ndarray] | None:
         tree.remove(u)
     stats.nodes_deleted += len(gone)
     return None
+
+
+def _test_span(planner, verts: list[Node], edges: list[Node | None], stats):
+    """One checker call on the span from the first to the last unchecked edge (``edges[i]`` joins
+    ``verts[i]`` and ``verts[i+1]``; None = the bridge, always unchecked); the edges it proves free
+    become safe. Returns the checker's result, the span's first edge index, its vertices, and
+    whether the bridge was proven free. Needs at least one unchecked edge."""
+    unchecked = [e is None or not e.safe for e in edges]
+    first = unchecked.index(True)
+    last = len(unchecked) - 1 - unchecked[::-1].index(True)
+    stats.edges_tested += sum(unchecked[first:last + 1])
+    window = verts[first:last + 2]
+    r = planner._check([v.q for v in window], stats)
+    bridge_safe = False
+    for k, st in enumerate(r.segment_status):
+        if st is True:
+            e = edges[first + k]
+            if e is None:
+                bridge_safe = True
+            elif not e.safe:
+                e.safe = True
+                stats.edges_proven += 1
+    return r, first, window, bridge_safe
 
 
 def vertex_hit(r, window: list[Node]) -> Node | None:
