@@ -69,8 +69,8 @@ void Engine::candidates(Point& p, std::vector<int>& out) {
   out.clear();
   fill_boxes(p, nullptr);
   sweep(0.5 * max_margin_, [&](int i, int j) {
-    auto it = w_.pair_of.find(((uint64_t)std::min(i, j) << 32) | (uint64_t)std::max(i, j));
-    if (it != w_.pair_of.end()) out.push_back(it->second);
+    const int k = w_.pair_index(i, j);
+    if (k >= 0) out.push_back(k);
   });
   std::sort(out.begin(), out.end());
 }
@@ -91,23 +91,37 @@ void Engine::segment_candidates(Point& a, const double* dq_abs, Broad& out) {
   if (!c_.use_sweep || np < kSweepMinPairs) return;
   out.used = true;
   const size_t nb = w_.bodies.size();
+  // Per body, the partial sums of its chain's w_j |Δq_j| from its own joint upwards: the
+  // first `below` of them are the body's share of a pair's λ (the joints below the pair's
+  // common ancestor, Pair::below_a/below_b), the full sum its world λ (the box growth).
   body_lam_.assign(nb, 0.0);
-  for (size_t i = 0; i < nb; ++i)
-    for (const Body::Link& l : w_.bodies[i].chain) body_lam_[i] += l.weight * dq_abs[l.idx_v];
+  chain_sum_.resize(chain_begin_.back());
+  for (size_t i = 0; i < nb; ++i) {
+    double acc = 0.0;
+    double* out_i = chain_sum_.data() + chain_begin_[i];
+    out_i[0] = 0.0;
+    const std::vector<Body::Link>& chain = w_.bodies[i].chain;
+    for (size_t x = 0; x < chain.size(); ++x) out_i[x + 1] = acc += chain[x].weight * dq_abs[chain[x].idx_v];
+    body_lam_[i] = acc;
+  }
   fill_boxes(a, body_lam_.data());
   const double horizon = std::max(c_.break_distance, max_margin_);
   out.clearance = horizon;
   sweep(0.5 * horizon + kRoundingSlack, [&](int i, int j) {  // unvisited: g > horizon
-    auto it = w_.pair_of.find(((uint64_t)std::min(i, j) << 32) | (uint64_t)std::max(i, j));
-    if (it == w_.pair_of.end()) return;
-    const int k = it->second;
+    const int k = w_.pair_index(i, j);
+    if (k < 0) return;
     const double g = box_gap(lo_[(size_t)i], hi_[(size_t)i], lo_[(size_t)j], hi_[(size_t)j]);
     if (g > c_.margin[(size_t)k]) out.clearance = std::min(out.clearance, g);
     else out.cand.push_back(k);
   });
   std::sort(out.cand.begin(), out.cand.end());
   out.cand_lam.resize(out.cand.size());
-  for (size_t x = 0; x < out.cand.size(); ++x) out.cand_lam[x] = w_.pair_lambda(out.cand[x], dq_abs);
+  // The pair's global λ (World::pair_lambda's terms, summed per body: O(1) per candidate).
+  for (size_t x = 0; x < out.cand.size(); ++x) {
+    const Pair& pr = w_.pairs[(size_t)out.cand[x]];
+    out.cand_lam[x] = chain_sum_[chain_begin_[(size_t)pr.a] + (size_t)pr.below_a] +
+                      chain_sum_[chain_begin_[(size_t)pr.b] + (size_t)pr.below_b];
+  }
   if (!c_.record) return;
   // The certificate lists every pair: the settled ones with the entry derived above.
   is_cand_.assign(np, 0);
@@ -127,10 +141,17 @@ int Engine::probe(Point& p, Stats& st, const Broad* broad) {
   st.probes += 1;
   if (broad != nullptr && broad->used) {
     // Only the segment's candidates can be within a margin here, and of those the pairs that do
-    // not move relative to each other (λ = 0) are as at the segment's ends, tested there.
+    // not move relative to each other (λ = 0) are as at the segment's ends, tested there. The
+    // candidates were found with boxes grown for the whole segment; at p most of them are
+    // farther apart than the margin already by their boxes at p (which contain the bodies), a
+    // test 5-10× cheaper than the capsule bound.
+    fill_boxes(p, nullptr);
     for (size_t x = 0; x < broad->cand.size(); ++x) {
       const int k = broad->cand[x];
-      if (broad->cand_lam[x] > 0.0 && dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) return k;
+      if (broad->cand_lam[x] <= 0.0) continue;
+      const Pair& pr = w_.pairs[(size_t)k];
+      if (box_gap(lo_[(size_t)pr.a], hi_[(size_t)pr.a], lo_[(size_t)pr.b], hi_[(size_t)pr.b]) > c_.margin[(size_t)k]) continue;
+      if (dist_.static_bound(k, p, c_.margin[(size_t)k], st) < 0.0) return k;
     }
     return -1;
   }

@@ -129,8 +129,19 @@ struct World {
   std::vector<int> moving;          // indices of moving bodies (slot order)
   std::vector<Transform3s> static_tf;  // world placement of every body (meaningful if static)
   std::vector<Vec3s> static_cap;       // world capsule end points a, b of every body (if static)
-  // Broad phase (engine.cpp, "sweep"): pair index by body pair, static bodies' world boxes.
+  // Broad phase (broad.cpp, "sweep"): pair index by body pair, static bodies' world boxes. The
+  // sweeps look a pair up for every overlapping box pair (lattice-9: ~10^3 per segment), so
+  // worlds of up to kDensePairBodies bodies keep a dense table (4 bytes per body pair: 144 kB
+  // for lattice-9's 190 bodies), larger ones the hash.
+  static constexpr size_t kDensePairBodies = 2048;
   std::unordered_map<uint64_t, int> pair_of;
+  std::vector<int32_t> pair_table;  // [i · nb + j], both orders; −1: not a pair (empty: use pair_of)
+  // Pair index of bodies i and j, or −1.
+  int pair_index(int i, int j) const {
+    if (!pair_table.empty()) return pair_table[(size_t)i * bodies.size() + (size_t)j];
+    auto it = pair_of.find(((uint64_t)std::min(i, j) << 32) | (uint64_t)std::max(i, j));
+    return it == pair_of.end() ? -1 : it->second;
+  }
   std::vector<Vec3s> box_lo, box_hi;   // per body: world AABB of its hull (static bodies only)
   std::vector<int32_t> w_dof;       // λ weights, CSR: velocity index ...
   std::vector<double> w_val;        // ... and weight [m per rad or m per m]
@@ -410,6 +421,8 @@ class Engine {
   std::vector<std::pair<double, int>> sweep_; // scratch: boxes sorted along x
   std::vector<Vec3s> lo_, hi_;                // scratch: body boxes at the point
   std::vector<double> body_lam_;              // scratch: per body, its λ in the world frame [m]
+  std::vector<double> chain_sum_;             // scratch: per body, partial λ sums up its chain [m]
+  std::vector<size_t> chain_begin_;           // offsets into chain_sum_ (chain length + 1 per body)
   std::vector<char> is_cand_;                 // scratch: per pair, a segment candidate
   double max_margin_ = 0.0;
   int64_t vertex_capacity_ = 0, segment_capacity_ = 0;  // cache bounds (memory, engine.cpp)

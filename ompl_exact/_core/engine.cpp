@@ -59,6 +59,8 @@ Engine::Engine(std::shared_ptr<const World> world, std::shared_ptr<const Config>
   static_order_.resize(w_.pairs.size());
   for (size_t k = 0; k < static_order_.size(); ++k) static_order_[k] = (int)k;
   for (double m : c_.margin) max_margin_ = std::max(max_margin_, m);
+  chain_begin_.assign(w_.bodies.size() + 1, 0);
+  for (size_t i = 0; i < w_.bodies.size(); ++i) chain_begin_[i + 1] = chain_begin_[i] + w_.bodies[i].chain.size() + 1;
   // The caches hold at most cache_size segments and twice as many vertices, and at most
   // kCacheBudget bytes of configurations between them: a 180-DOF configuration with its body
   // placements is ~35 kB, so 2,048 of them would be ~70 MB; an undecided segment keeps its

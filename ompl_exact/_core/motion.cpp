@@ -127,10 +127,12 @@ void compute_lambda_weights(World& w) {
 // bodies' w_j |Δq_j| over the joints below their common ancestor (as the global bound).
 namespace {
 
-double point_axis_distance(const Vec3s& x, const Vec3s& o, const Vec3s& u) {
+// Squared distance from x to the axis through o along the unit u (one square root for the
+// larger of two: sqrt is monotone and correctly rounded, so max(√a, √b) = √max(a, b) exactly).
+double point_axis_distance2(const Vec3s& x, const Vec3s& o, const Vec3s& u) {
   const Vec3s v = x - o;
   const double along = v.dot(u);
-  return std::sqrt(std::max(0.0, v.squaredNorm() - along * along));
+  return std::max(0.0, v.squaredNorm() - along * along);
 }
 
 double body_local_lambda(const World& w, const Body& b, int below, const Point& ref, double len,
@@ -142,11 +144,14 @@ double body_local_lambda(const World& w, const Body& b, int below, const Point& 
   for (int i = 0; i < below; ++i) {
     const Body::Link& l = b.chain[(size_t)i];
     const double dq = len * dq_abs[l.idx_v];
+    // A joint that does not move adds nothing, whatever its weight (walks and shortcuts move few
+    // of a chain's joints: the axis distances below were 15 % of lattice-9's smoothing time).
+    if (dq == 0.0) continue;
     double wj = 1.0;
     if (l.revolute) {
       const Vec3s& o = ref.axis_o[(size_t)l.joint];
       const Vec3s& u = ref.axis_u[(size_t)l.joint];
-      const double e = std::max(point_axis_distance(ca, o, u), point_axis_distance(cb, o, u)) + b.capsule.radius;
+      const double e = std::sqrt(std::max(point_axis_distance2(ca, o, u), point_axis_distance2(cb, o, u))) + b.capsule.radius;
       wj = std::min(l.weight, e + acc);
     }
     acc += wj * dq;

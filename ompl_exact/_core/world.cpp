@@ -260,6 +260,14 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
     w->pairs[k].b = b;
     w->pair_of[((uint64_t)std::min(a, b) << 32) | (uint64_t)std::max(a, b)] = (int)k;
   }
+  if (bodies.size() <= World::kDensePairBodies) {
+    const size_t nb = bodies.size();
+    w->pair_table.assign(nb * nb, -1);
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      const size_t a = (size_t)pairs[k].first, b = (size_t)pairs[k].second;
+      w->pair_table[a * nb + b] = w->pair_table[b * nb + a] = (int32_t)k;
+    }
+  }
   w->box_lo.assign(bodies.size(), Vec3s::Zero());
   w->box_hi.assign(bodies.size(), Vec3s::Zero());
   // Static bodies' world boxes: their hull's (b.hull is in the joint frame, here the world's),
