@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include <coal/BV/OBBRSS.h>
 #include <coal/collision_data.h>
 #include <coal/collision_object.h>
 #include <coal/narrowphase/narrowphase.h>
@@ -87,6 +88,11 @@ struct Body {
   Transform3s placement;            // in the joint frame
   Shape shape = Shape::Mesh;
   std::shared_ptr<coal::CollisionGeometry> geometry;
+  // Primitives and convexes without swept-sphere radius: the OBBRSS coal would fit to the shape,
+  // fitted once in the geometry's own frame (world.cpp). A mesh–shape query places it by the
+  // shape's transform instead of refitting it (coal's generic fit: a PCA of the transformed
+  // points at every query, 5 % of lattice-9 smoothing with convex links). Null otherwise.
+  std::shared_ptr<const coal::OBBRSS> shape_bv;
   Capsule capsule;                  // in the joint frame
   std::vector<Vec3s> hull;          // points P with body ⊆ conv(P) ⊕ ball(hull_radius), joint frame
   double hull_radius = 0.0;

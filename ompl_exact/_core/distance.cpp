@@ -177,9 +177,10 @@ struct Front {
   double skip = 0.0;                // a node at least this far is settled by its sphere [m]
 };
 
+// gbv: the second geometry's Body::shape_bv (null: coal fits one).
 using QueryFn = void (*)(const coal::CollisionGeometry*, const Transform3s&, const coal::CollisionGeometry*,
-                         const Transform3s&, coal::GJKSolver&, const coal::CollisionRequest&, coal::CollisionResult&,
-                         const Front&, Outcome&);
+                         const Transform3s&, const coal::OBBRSS* gbv, coal::GJKSolver&, const coal::CollisionRequest&,
+                         coal::CollisionResult&, const Front&, Outcome&);
 
 double point_segment_distance(const Vec3s& x, const Vec3s& a, const Vec3s& b) {
   const Vec3s u = b - a;
@@ -220,7 +221,7 @@ void run(coal::CollisionTraversalNodeBase& node, coal::CollisionResult& res, con
 }
 
 void mesh_mesh(const coal::CollisionGeometry* a, const Transform3s& ta, const coal::CollisionGeometry* b,
-               const Transform3s& tb, coal::GJKSolver&, const coal::CollisionRequest& req,
+               const Transform3s& tb, const coal::OBBRSS*, coal::GJKSolver&, const coal::CollisionRequest& req,
                coal::CollisionResult& res, const Front& front, Outcome& out) {
   MeshMeshNode node(req);
   coal::initialize(node, *static_cast<const coal::BVHModel<OBBRSS>*>(a), ta, *static_cast<const coal::BVHModel<OBBRSS>*>(b),
@@ -229,20 +230,47 @@ void mesh_mesh(const coal::CollisionGeometry* a, const Transform3s& ta, const co
   out.failed = node.failed;
 }
 
+// The shape's OBBRSS `local` (fitted in its own frame) placed by tf: axes rotated, centres moved;
+// extents, lengths and radius unchanged (a rigid motion keeps the shape inside it, up to
+// rounding far below kRoundingSlack). coal's PCA fit is rotation-equivariant, so this is the
+// volume it would fit at tf, up to rounding.
+OBBRSS placed_bv(const OBBRSS& local, const Transform3s& tf) {
+  OBBRSS bv = local;
+  bv.obb.axes.noalias() = tf.getRotation() * local.obb.axes;
+  bv.obb.To = tf.transform(local.obb.To);
+  bv.rss.axes.noalias() = tf.getRotation() * local.rss.axes;
+  bv.rss.Tr = tf.transform(local.rss.Tr);
+  return bv;
+}
+
 template <typename S>
 void mesh_shape(const coal::CollisionGeometry* a, const Transform3s& ta, const coal::CollisionGeometry* b,
-                const Transform3s& tb, coal::GJKSolver& solver, const coal::CollisionRequest& req,
-                coal::CollisionResult& res, const Front& front, Outcome& out) {
+                const Transform3s& tb, const coal::OBBRSS* gbv, coal::GJKSolver& solver,
+                const coal::CollisionRequest& req, coal::CollisionResult& res, const Front& front, Outcome& out) {
   MeshShapeNode<S> node(req);
   solver.set(req);
-  coal::initialize(node, *static_cast<const coal::BVHModel<OBBRSS>*>(a), ta, *static_cast<const S*>(b), tb, &solver, res);
+  const auto& mesh = *static_cast<const coal::BVHModel<OBBRSS>*>(a);
+  if (gbv == nullptr) {
+    coal::initialize(node, mesh, ta, *static_cast<const S*>(b), tb, &solver, res);
+  } else {  // coal::initialize's assignments, with the shape's volume placed instead of refitted
+    if (mesh.getModelType() != coal::BVH_MODEL_TRIANGLES) throw std::logic_error("mesh–shape query on a mesh without triangles");
+    node.model1 = &mesh;
+    node.tf1 = ta;
+    node.model2 = static_cast<const S*>(b);
+    node.tf2 = tb;
+    node.nsolver = &solver;
+    node.model2_bv = placed_bv(*gbv, tb);
+    node.vertices = mesh.vertices.get() ? mesh.vertices->data() : nullptr;
+    node.tri_indices = mesh.tri_indices.get() ? mesh.tri_indices->data() : nullptr;
+    node.result = &res;
+  }
   run(node, res, front, req.security_margin, out);
   out.failed = node.failed;
 }
 
 template <typename S1, typename S2>
 void shape_shape(const coal::CollisionGeometry* a, const Transform3s& ta, const coal::CollisionGeometry* b,
-                 const Transform3s& tb, coal::GJKSolver& solver, const coal::CollisionRequest& req,
+                 const Transform3s& tb, const coal::OBBRSS*, coal::GJKSolver& solver, const coal::CollisionRequest& req,
                  coal::CollisionResult&, const Front&, Outcome& out) {
   solver.set(req);
   solver.gjk.status = coal::details::GJK::DidNotRun;  // closed-form specialisations leave it so
@@ -366,7 +394,7 @@ double Distance::coal_eta(int k, Point& p, double margin, double brk, Stats& st,
   for (int attempt = 0; attempt < 2; ++attempt) {
     result_.clear();  // a stale contact would make the query return at once
     Outcome out;
-    fn(F.geometry.get(), tf, G.geometry.get(), tg, solver_, request_, result_, front, out);
+    fn(F.geometry.get(), tf, G.geometry.get(), tg, G.shape_bv.get(), solver_, request_, result_, front, out);
     st.pair_queries += 1;
     if (out.within) {  // only converged leaves report collisions: a real (pseudo-)collision
       within = true;

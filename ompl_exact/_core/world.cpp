@@ -8,6 +8,7 @@
 #include <coal/BVH/BVH_model.h>
 #include <coal/shape/convex.h>
 #include <coal/shape/geometric_shapes.h>
+#include <coal/shape/geometric_shapes_utility.h>
 #include <pinocchio/multibody/joint/joint-prismatic-unaligned.hpp>
 #include <pinocchio/multibody/joint/joint-prismatic.hpp>
 #include <pinocchio/multibody/joint/joint-revolute-unaligned.hpp>
@@ -80,6 +81,31 @@ std::shared_ptr<coal::CollisionGeometry> make_geometry(const GeometrySpec& g, si
   }
   out->computeLocalAABB();
   return out;
+}
+
+// The OBBRSS coal's mesh–shape traversal would fit to a shape placed at the identity (Body::
+// shape_bv): the same generic fit (coal::computeBV → fit of the shape's bound vertices), once.
+template <typename S>
+std::shared_ptr<const coal::OBBRSS> fit_shape_bv(const coal::CollisionGeometry& g) {
+  auto bv = std::make_shared<coal::OBBRSS>();
+  coal::computeBV<coal::OBBRSS, S>(static_cast<const S&>(g), Transform3s::Identity(), *bv);
+  return bv;
+}
+
+std::shared_ptr<const coal::OBBRSS> shape_bv(const GeometrySpec& g, const coal::CollisionGeometry& geom) {
+  if (g.shape == Shape::Mesh || g.swept_radius > 0.0) return nullptr;  // coal's fit refuses swept radii
+  switch (g.shape) {
+    case Shape::Box: return fit_shape_bv<coal::Box>(geom);
+    case Shape::Sphere: return fit_shape_bv<coal::Sphere>(geom);
+    case Shape::Capsule: return fit_shape_bv<coal::Capsule>(geom);
+    case Shape::Cylinder: return fit_shape_bv<coal::Cylinder>(geom);
+    case Shape::Cone: return fit_shape_bv<coal::Cone>(geom);
+    case Shape::Ellipsoid: return fit_shape_bv<coal::Ellipsoid>(geom);
+    case Shape::Triangle: return fit_shape_bv<coal::TriangleP>(geom);
+    case Shape::Convex: return fit_shape_bv<coal::ConvexBase>(geom);
+    case Shape::Mesh: break;
+  }
+  return nullptr;
 }
 
 // Points P and radius r with geometry ⊆ conv(P) ⊕ ball(r), local frame (as geometry.hull_points:
@@ -212,11 +238,13 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
   if (w->model.nv != w->model.nq) throw bad("only 1-DOF joints are supported");
 
   std::vector<std::shared_ptr<coal::CollisionGeometry>> geoms(geometries.size());
+  std::vector<std::shared_ptr<const coal::OBBRSS>> bvs(geometries.size());
   std::vector<std::vector<Vec3s>> hulls(geometries.size());
   std::vector<double> hull_r(geometries.size());
   for (size_t i = 0; i < geometries.size(); ++i) {
     geoms[i] = make_geometry(geometries[i], i);
     hull(geometries[i], *geoms[i], hulls[i], hull_r[i]);
+    bvs[i] = shape_bv(geometries[i], *geoms[i]);
   }
   w->bodies.resize(bodies.size());
   w->static_tf.resize(bodies.size());
@@ -231,6 +259,7 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
     b.placement = Transform3s(s.R, s.t);
     b.shape = geometries[(size_t)s.geometry].shape;
     b.geometry = geoms[(size_t)s.geometry];
+    b.shape_bv = bvs[(size_t)s.geometry];
     b.hull_radius = hull_r[(size_t)s.geometry];
     for (const Vec3s& x : hulls[(size_t)s.geometry]) b.hull.push_back(s.R * x + s.t);
     b.capsule = fit_capsule(b.hull, b.hull_radius);
