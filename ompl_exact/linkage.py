@@ -3,7 +3,16 @@
 Link ``i`` runs from joint ``i`` to joint ``i+1`` along the local x axis; joint ``i+1`` sits at
 ``(length, 0, 0)`` in joint ``i``'s frame and rotates about ``axes[i+1]``. Link bodies are thin
 prisms (``sides``-gon cross-section, 4·sides − 4 triangles: 16 for a pentagon, as the paper's
-320-triangle 20-link arms) or exact primitives.
+320-triangle 20-link arms), the same prisms as convex solids, or exact primitives.
+
+``"prism"`` is a triangle mesh: coal measures distances between its *surface* and the other body,
+through a bounding-volume traversal of both meshes. ``"convex"`` is the solid the closed prism
+bounds, a ``coal.ConvexBase`` of the same 2·sides vertices, queried by GJK. The solid contains the
+surface, so its distance to anything is at most the surface's and a segment proven free for the
+convex link is free for the mesh link as well. The two agree except when one body lies wholly inside
+the other without the surfaces meeting (then the solid collides and the surface does not).
+Convex links are cheaper against large meshes: on ``tori``, where the link–torus pairs dominate,
+smoothing runs ~1.9× faster with the same shortcuts taken (results/RESULTS.md, Table 5 notes).
 """
 
 from __future__ import annotations
@@ -18,7 +27,10 @@ import pinocchio as pin
 from .errors import InvalidArgumentError
 from .geometry import as_placement, mesh
 
-__all__ = ["linkage", "prism"]
+__all__ = ["linkage", "prism", "convex_prism", "LINK_SHAPES"]
+
+#: Link shapes of :func:`linkage` (module docstring).
+LINK_SHAPES = ("prism", "convex", "capsule", "box")
 
 
 def prism(length: float, radius: float, sides: int = 5) -> coal.BVHModelOBBRSS:
@@ -37,6 +49,15 @@ def prism(length: float, radius: float, sides: int = 5) -> coal.BVHModelOBBRSS:
     return mesh(V, np.array(F))
 
 
+def convex_prism(length: float, radius: float, sides: int = 5) -> coal.ConvexBase:
+    """The solid of :func:`prism` as a coal convex (its 2·``sides`` vertices) [m]."""
+    points = coal.StdVec_Vec3s()
+    for v in prism(length, radius, sides).vertices():
+        points.append(np.asarray(v, dtype=float))
+    # The hull keeps its triangles (the viewer draws them; GJK uses the points and neighbours).
+    return coal.ConvexBase.convexHull(points, True, None)
+
+
 def linkage(n_links: int, *, length: float = 1.0, radius: float = 0.02, axes: str | Sequence[str] = "z",
             limits: tuple[float, float] = (-math.pi, math.pi), shape: str = "prism", sides: int = 5,
             base: object = None, name: str = "link") -> tuple[pin.Model, pin.GeometryModel]:
@@ -49,7 +70,8 @@ def linkage(n_links: int, *, length: float = 1.0, radius: float = 0.02, axes: st
         axes: joint axes, one letter per joint from ``x``, ``y``, ``z`` (a single letter repeats;
             a shorter string repeats cyclically, e.g. ``"zy"`` alternates).
         limits: joint limits [rad] for every joint.
-        shape: ``"prism"`` (mesh), ``"capsule"`` or ``"box"`` (coal primitives).
+        shape: ``"prism"`` (triangle mesh), ``"convex"`` (the same prism as a convex solid,
+            see the module docstring), ``"capsule"`` or ``"box"`` (coal primitives).
         base: placement of joint 1 in the world.
         name: link/joint name stem: joints ``{name}_joint{i}``, links ``{name}{i}``.
 
@@ -67,9 +89,8 @@ def linkage(n_links: int, *, length: float = 1.0, radius: float = 0.02, axes: st
     if not seq or any(a not in "xyz" for a in seq):
         raise InvalidArgumentError(f"axes must be letters among x, y, z, got {axes!r}")
     joint_types = {"x": pin.JointModelRX, "y": pin.JointModelRY, "z": pin.JointModelRZ}
-    shapes = ("prism", "capsule", "box")
-    if shape not in shapes:
-        raise InvalidArgumentError(f"unknown link shape {shape!r}; valid choices: {', '.join(shapes)}")
+    if shape not in LINK_SHAPES:
+        raise InvalidArgumentError(f"unknown link shape {shape!r}; valid choices: {', '.join(LINK_SHAPES)}")
     model = pin.Model()
     geom = pin.GeometryModel()
     parent = 0
@@ -84,6 +105,8 @@ def linkage(n_links: int, *, length: float = 1.0, radius: float = 0.02, axes: st
         fid = model.addFrame(pin.Frame(f"{name}{i + 1}", jid, pin.SE3.Identity(), pin.FrameType.BODY))
         if shape == "prism":
             g, M = prism(length, radius, sides), pin.SE3.Identity()
+        elif shape == "convex":
+            g, M = convex_prism(length, radius, sides), pin.SE3.Identity()
         elif shape == "capsule":
             # coal capsules run along z: rotate onto x and centre on the link.
             R = pin.utils.rotate("y", math.pi / 2)

@@ -17,7 +17,7 @@ the slowest); the car-body start/goal keep all six tools outside the shell (side
 line, over the hood) so that the 36-DOF problem stays solvable.
 
 Linkage scenes (``tori``, ``lattice``, ``lattice-9``): each skinny 20-link revolute chain (links
-0.07 m x 5 mm, 5-sided prisms of 16 triangles, joint axes alternating z/y, limits ±π) hangs from a
+0.07 m x 5 mm, 5-sided prisms as convex solids, joint axes alternating z/y, limits ±π) hangs from a
 joint 0.35 m *below* a thin base plate (z in [-5, 5] mm) with one hole per chain, points straight
 up through its hole (q = 0) and threads the obstacles above (0.25-0.75 m above the plate; the
 chain ends 1.05 m above it). Link 1 can never reach the plate, whatever its angle, so every chain
@@ -231,7 +231,10 @@ _UP = [0.0, -PI / 2, 0.0]    # rpy taking the chain's local x axis to world +z
 
 def _chain(name: str, x: float, y: float, length: float, radius: float) -> dict:
     return {"name": name, "links": N_LINKS, "length": length, "radius": radius, "axes": "zy",
-            "limits": [-PI, PI], "shape": "prism", "sides": 5,
+            # Convex solids, not the paper's 16-triangle surface meshes: the same prisms (a segment
+            # free for the solid is free for the surface), ~1.9x faster to smooth on tori, where
+            # link-torus queries dominate, and as fast on lattice-9 (ompl_exact.linkage).
+            "limits": [-PI, PI], "shape": "convex", "sides": 5,
             "base": {"xyz": [x, y, -ROOT_DEPTH], "rpy": list(_UP)}}
 
 
@@ -254,7 +257,7 @@ def tori(minor_radius: float = 0.01, link_radius: float = LINK_RADIUS, n_major: 
     return {
         "name": "tori",
         "paper": "Fig. 1",
-        "description": "two skinny 20-DOF revolute linkages (320 triangles each) threaded up through a "
+        "description": "two skinny 20-DOF revolute linkages (convex 5-sided prism links) threaded up through a "
                        "base plate and three thin tori (6,300 triangles each); goal: retract below the plate",
         "linkages": [_chain("a/link", -hole_x, 0.0, LINK_LENGTH, link_radius),
                      _chain("b/link", hole_x, 0.0, LINK_LENGTH, link_radius)],
@@ -297,7 +300,7 @@ def _lattice_spec(name: str, paper: str, description: str, chains: list[tuple[fl
 def lattice(bar_width: float = 0.03, link_radius: float = LINK_RADIUS) -> dict:
     """One skinny 20-DOF linkage threaded through three thin lattice grids (Fig. 8)."""
     return _lattice_spec("lattice", "Fig. 8",
-                         "skinny 20-DOF revolute linkage (320 triangles) threaded up through a base plate "
+                         "skinny 20-DOF revolute linkage (convex prism links) threaded up through a base plate "
                          "and three thin 5x5 lattice grids; goal: retract below the plate",
                          [(0.0, 0.0)], bar_width, link_radius,
                          # one 0.2 m hole in a 1 m plate

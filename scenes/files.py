@@ -40,7 +40,7 @@ Layout (every key is optional unless marked *required*; lengths in metres, angle
     radius = 0.005
     axes = "zy"
     limits = [-3.14159, 3.14159]
-    shape = "prism"                 # prism | capsule | box
+    shape = "prism"                 # prism | convex | capsule | box
     sides = 5
     base = { xyz = [0, 0, -0.2], rpy = [0, -1.5707963, 0] }
 

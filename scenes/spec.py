@@ -32,6 +32,7 @@ from ompl_exact import CollisionWorld, linkage, load_mesh, mesh
 from ompl_exact.distance import MIN_MARGIN, make_request
 from ompl_exact.errors import ModelFileError, OmplExactError
 from ompl_exact.geometry import as_placement
+from ompl_exact.linkage import LINK_SHAPES
 from ompl_exact.robots import robot_names
 
 from . import meshes
@@ -413,8 +414,8 @@ def _linkage_models(ctx: _Ctx, items: object) -> tuple[pin.Model, pin.GeometryMo
             kw["limits"] = (float(lo), float(hi))
         if "shape" in t:
             shape = _string(ctx, t["shape"], f"{key}.shape")
-            if shape not in ("prism", "capsule", "box"):
-                raise ctx.fail(f"{key}.shape", f"unknown link shape {shape!r}; valid: prism, capsule, box")
+            if shape not in LINK_SHAPES:
+                raise ctx.fail(f"{key}.shape", f"unknown link shape {shape!r}; valid: {', '.join(LINK_SHAPES)}")
             kw["shape"] = shape
         if "sides" in t:
             kw["sides"] = _integer(ctx, t["sides"], f"{key}.sides", 3, 64)

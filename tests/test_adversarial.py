@@ -26,7 +26,7 @@ import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-from conftest import GADGET_CHAIN, mixed_segments, robot_oracle, rot, tube_mesh
+from conftest import GADGET_CHAIN, mixed_segments, robot_oracle, rot, torus_mesh, tube_mesh
 from oracle import Oracle, chain_exclusions
 
 #: Both backends, always: CI makes the compiled one mandatory (tests/test_core.py).
@@ -209,3 +209,38 @@ def test_prismatic_and_unaligned_joints(SC, gadget):
     assert set(oracle.names) == set(gadget.pairs)
     counts = judge(gadget, oracle, SC(gadget, 1e-3), mixed_segments(gadget, np.random.default_rng(6), 120, (0.1, 1.5)))
     assert counts["free"] >= 20 and counts["collision"] >= 20, counts
+
+
+# ------------------------------------------------------------------ convex links
+def _threaded_chain(shape: str) -> oe.CollisionWorld:
+    """A skinny 8-link chain (as the linkage scenes', 7 cm × 5 mm) among a thin mesh torus around
+    it, a 1 mm mesh wire and a 2 mm plate; ``shape`` is the links' representation."""
+    base = pin.SE3(rot("y", -math.pi / 2), np.zeros(3))   # the chain points up along +z at q = 0
+    model, gm = oe.linkage(8, length=0.07, radius=0.005, axes="zy", shape=shape, base=base)
+    w = oe.CollisionWorld.from_model(model, gm)
+    V, F = torus_mesh(0.045, 0.004)
+    w.add_obstacle("torus", oe.mesh(V, F), [0.0, 0.0, 0.25])
+    V, F = tube_mesh([0.08, -0.4, 0.15], [0.08, 0.4, 0.15], 0.0005)
+    w.add_obstacle("wire", oe.mesh(V, F))
+    w.add_obstacle("plate", coal.Box(0.6, 0.6, 0.002), [0.0, 0.0, 0.4])
+    return w
+
+
+def test_convex_links_are_judged_free_where_free_and_agree_with_mesh_links():
+    """``linkage(shape="convex")`` (the prism as a coal convex solid, GJK) against mesh obstacles:
+    every "free" is confirmed by the oracle, every witness is a real (pseudo-)collision, and the
+    verdicts equal the mesh links' except on segments passing within 20 µm of contact."""
+    wc, wm = _threaded_chain("convex"), _threaded_chain("prism")
+    assert isinstance(wc.collision_model.geometryObjects[0].geometry, coal.ConvexBase)
+    oracle = Oracle(wc, chain_exclusions([f"link{i + 1}" for i in range(8)]))
+    segments = mixed_segments(wc, np.random.default_rng(41), 60, (0.3, 2.0))
+    counts = judge(wc, oracle, oe.SegmentChecker(wc, 0.0, backend="compiled"), segments)
+    assert counts["free"] >= 10 and counts["collision"] >= 10, counts
+    mesh_checker = oe.SegmentChecker(wm, 0.0, backend="compiled")
+    convex_checker = oe.SegmentChecker(wc, 0.0, backend="compiled")
+    python = oe.SegmentChecker(wc, 0.0, backend="python")
+    for qa, qb in segments:
+        c = convex_checker.check(qa, qb).free
+        for other in (mesh_checker.check(qa, qb).free, python.check(qa, qb).free):
+            if other != c:
+                assert oracle.check(qa, qb, contact=2 * oe.MIN_MARGIN).collides, (qa, qb)

@@ -9,6 +9,7 @@ import gc
 import hashlib
 import io
 
+import coal
 import numpy as np
 import pytest
 from ompl import geometric as og
@@ -17,6 +18,7 @@ from ompl import util as ou
 import scenes
 from ompl_exact import SegmentChecker
 from ompl_exact.errors import InvalidArgumentError, UnknownNameError
+from ompl_exact.linkage import prism
 from scenes import cli, meshes
 from scenes.spec import clear_cache
 
@@ -137,9 +139,13 @@ def test_triangle_counts_match_the_paper():
     tori = scene("tori").world
     toruses = [b for b in tori.bodies if b.name.startswith("torus")]
     assert len(toruses) == 3 and all(within(b.triangles, 6_300) for b in toruses)
+    # The linkage scenes' links are the paper's 16-triangle prisms (320 per 20-link chain), held
+    # as the convex solids they bound (10 vertices each; ompl_exact.linkage).
+    assert prism(0.07, 0.005).num_tris * 20 == 320
     for name, chains in (("tori", 2), ("lattice", 1), ("lattice-9", 9)):
-        robot = scene(name).figures["robot_triangles"]
-        assert within(robot / chains, 320)
+        links = [go.geometry for go in scene(name).world.collision_model.geometryObjects if go.parentJoint > 0]
+        assert len(links) == 20 * chains
+        assert all(isinstance(g, coal.ConvexBase) and g.num_points == 10 for g in links)
 
 
 def test_cage_with_separate_wires_like_the_paper():
