@@ -229,12 +229,16 @@ BELOW_Z = -PLATE_THICKNESS / 2
 _UP = [0.0, -PI / 2, 0.0]    # rpy taking the chain's local x axis to world +z
 
 
-def _chain(name: str, x: float, y: float, length: float, radius: float) -> dict:
+#: Link shape of the linkage scenes (``link_shape`` loading option; ompl_exact.linkage): convex
+#: solids, not the paper's 16-triangle surface meshes (``"prism"``). The same prisms — a segment
+#: free for the solid is free for the surface — ~1.9x faster to smooth on tori, where link-torus
+#: queries dominate, and as fast on lattice-9 (scripts/bench_link_shapes.py).
+LINK_SHAPE = "convex"
+
+
+def _chain(name: str, x: float, y: float, length: float, radius: float, shape: str) -> dict:
     return {"name": name, "links": N_LINKS, "length": length, "radius": radius, "axes": "zy",
-            # Convex solids, not the paper's 16-triangle surface meshes: the same prisms (a segment
-            # free for the solid is free for the surface), ~1.9x faster to smooth on tori, where
-            # link-torus queries dominate, and as fast on lattice-9 (ompl_exact.linkage).
-            "limits": [-PI, PI], "shape": "convex", "sides": 5,
+            "limits": [-PI, PI], "shape": shape, "sides": 5,
             "base": {"xyz": [x, y, -ROOT_DEPTH], "rpy": list(_UP)}}
 
 
@@ -244,7 +248,7 @@ def _hanging(n_chains: int) -> list[float]:
 
 
 def tori(minor_radius: float = 0.01, link_radius: float = LINK_RADIUS, n_major: int | None = None,
-         n_minor: int | None = None) -> dict:
+         n_minor: int | None = None, link_shape: str = LINK_SHAPE) -> dict:
     """Two skinny 20-DOF linkages threaded through three thin tori (Fig. 1)."""
     n_major = _default("torus_obstacle", "n_major") if n_major is None else n_major
     n_minor = _default("torus_obstacle", "n_minor") if n_minor is None else n_minor
@@ -259,8 +263,8 @@ def tori(minor_radius: float = 0.01, link_radius: float = LINK_RADIUS, n_major: 
         "paper": "Fig. 1",
         "description": "two skinny 20-DOF revolute linkages (convex 5-sided prism links) threaded up through a "
                        "base plate and three thin tori (6,300 triangles each); goal: retract below the plate",
-        "linkages": [_chain("a/link", -hole_x, 0.0, LINK_LENGTH, link_radius),
-                     _chain("b/link", hole_x, 0.0, LINK_LENGTH, link_radius)],
+        "linkages": [_chain("a/link", -hole_x, 0.0, LINK_LENGTH, link_radius, link_shape),
+                     _chain("b/link", hole_x, 0.0, LINK_LENGTH, link_radius, link_shape)],
         "obstacles": [
             {"name": "plate", "geometry": {"builtin": "lattice", "width": 0.8, "height": 0.5, "holes": [2, 1],
                                            "bar_width": 0.12, "thickness": PLATE_THICKNESS,
@@ -278,14 +282,14 @@ _OFFSETS = [[0.0, 0.0], [0.03, 0.02], [-0.02, 0.03]]
 
 
 def _lattice_spec(name: str, paper: str, description: str, chains: list[tuple[float, float]],
-                  bar_width: float, link_radius: float, plate: dict) -> dict:
+                  bar_width: float, link_radius: float, plate: dict, link_shape: str) -> dict:
     grid = dict(_GRID, bar_width=bar_width)
     return {
         "name": name,
         "paper": paper,
         "description": description,
-        "linkages": [_chain(f"c{k + 1}/link" if len(chains) > 1 else "link", x, y, LINK_LENGTH, link_radius)
-                     for k, (x, y) in enumerate(chains)],
+        "linkages": [_chain(f"c{k + 1}/link" if len(chains) > 1 else "link", x, y, LINK_LENGTH, link_radius,
+                            link_shape) for k, (x, y) in enumerate(chains)],
         "obstacles": [
             {"name": "plate", "geometry": {"builtin": "lattice", **plate, "thickness": PLATE_THICKNESS,
                                            "center": [0.0, 0.0, 0.0]}},
@@ -297,17 +301,17 @@ def _lattice_spec(name: str, paper: str, description: str, chains: list[tuple[fl
     }
 
 
-def lattice(bar_width: float = 0.03, link_radius: float = LINK_RADIUS) -> dict:
+def lattice(bar_width: float = 0.03, link_radius: float = LINK_RADIUS, link_shape: str = LINK_SHAPE) -> dict:
     """One skinny 20-DOF linkage threaded through three thin lattice grids (Fig. 8)."""
     return _lattice_spec("lattice", "Fig. 8",
                          "skinny 20-DOF revolute linkage (convex prism links) threaded up through a base plate "
                          "and three thin 5x5 lattice grids; goal: retract below the plate",
                          [(0.0, 0.0)], bar_width, link_radius,
                          # one 0.2 m hole in a 1 m plate
-                         {"width": 1.0, "height": 1.0, "holes": [1, 1], "bar_width": 0.4})
+                         {"width": 1.0, "height": 1.0, "holes": [1, 1], "bar_width": 0.4}, link_shape)
 
 
-def lattice_9(bar_width: float = 0.03, link_radius: float = LINK_RADIUS) -> dict:
+def lattice_9(bar_width: float = 0.03, link_radius: float = LINK_RADIUS, link_shape: str = LINK_SHAPE) -> dict:
     """Nine 20-DOF linkages (180 DOF), each through its own column of grid holes (Table 5 (*))."""
     chains = [(i * _PITCH, j * _PITCH) for i in (-1, 0, 1) for j in (-1, 0, 1)]
     return _lattice_spec("lattice-9", "Table 5 (*)",
@@ -316,7 +320,7 @@ def lattice_9(bar_width: float = 0.03, link_radius: float = LINK_RADIUS) -> dict
                          chains, bar_width, link_radius,
                          # 3 x 3 holes of 0.12 m at the grids' hole pitch, one per chain
                          {"width": 3 * _PITCH + 0.074, "height": 3 * _PITCH + 0.074, "holes": [3, 3],
-                          "bar_width": 0.074})
+                          "bar_width": 0.074}, link_shape)
 
 
 #: name -> spec function (its keyword arguments are the loading options).
