@@ -12,7 +12,7 @@ surface, so its distance to anything is at most the surface's and a segment prov
 convex link is free for the mesh link as well. The two agree except when one body lies wholly inside
 the other without the surfaces meeting (then the solid collides and the surface does not).
 Convex links are cheaper against large meshes: on ``tori``, where the link–torus pairs dominate,
-smoothing runs ~1.9× faster with the same shortcuts taken (results/RESULTS.md, Table 5 notes).
+smoothing runs ~1.8× faster with the same shortcuts taken (results/RESULTS.md, Table 5 notes).
 """
 
 from __future__ import annotations

@@ -231,7 +231,7 @@ _UP = [0.0, -PI / 2, 0.0]    # rpy taking the chain's local x axis to world +z
 
 #: Link shape of the linkage scenes (``link_shape`` loading option; ompl_exact.linkage): convex
 #: solids, not the paper's 16-triangle surface meshes (``"prism"``). The same prisms — a segment
-#: free for the solid is free for the surface — ~1.9x faster to smooth on tori, where link-torus
+#: free for the solid is free for the surface — ~1.8x faster to smooth on tori, where link-torus
 #: queries dominate, and as fast on lattice-9 (scripts/bench_link_shapes.py).
 LINK_SHAPE = "convex"
 
