@@ -26,6 +26,8 @@
 #include <coal/collision_data.h>
 #include <coal/collision_object.h>
 #include <coal/narrowphase/narrowphase.h>
+#include <coal/shape/convex.h>
+#include <coal/shape/geometric_shapes.h>
 #include <pinocchio/multibody/data.hpp>
 #include <pinocchio/multibody/model.hpp>
 
@@ -74,6 +76,29 @@ struct CertificationFailure : std::runtime_error {
 
 // ---------------------------------------------------------------------- geometry
 enum class Shape : int32_t { Mesh = 0, Box, Sphere, Capsule, Cylinder, Cone, Ellipsoid, Convex, Triangle };
+
+// The coal class of each primitive kind, stated once: visit_primitive(s, f, none) returns
+// f(ShapeType<S>{}) with S the coal class of kind s, and `none` for a mesh. Used by the query
+// dispatch (distance.cpp) and the shapes' bounding volumes (world.cpp).
+template <typename S>
+struct ShapeType {
+  using type = S;
+};
+template <typename F, typename R>
+R visit_primitive(Shape s, F&& f, R none) {
+  switch (s) {
+    case Shape::Box: return f(ShapeType<coal::Box>{});
+    case Shape::Sphere: return f(ShapeType<coal::Sphere>{});
+    case Shape::Capsule: return f(ShapeType<coal::Capsule>{});
+    case Shape::Cylinder: return f(ShapeType<coal::Cylinder>{});
+    case Shape::Cone: return f(ShapeType<coal::Cone>{});
+    case Shape::Ellipsoid: return f(ShapeType<coal::Ellipsoid>{});
+    case Shape::Convex: return f(ShapeType<coal::ConvexBase>{});
+    case Shape::Triangle: return f(ShapeType<coal::TriangleP>{});
+    case Shape::Mesh: break;
+  }
+  return none;
+}
 
 // A body's container used for cheap lower bounds: every point of the body (inflated by coal's
 // swept-sphere radius) lies within `radius` of the segment [a, b] (in the body's joint frame).

@@ -281,50 +281,22 @@ void shape_shape(const coal::CollisionGeometry* a, const Transform3s& ta, const 
   out.within = !out.failed && out.lb <= req.collision_distance_threshold;
 }
 
-// Dispatch table over the shape kinds (index = Shape); mesh–mesh and mesh–primitive put the
-// mesh first (the caller swaps).
+// Dispatch over the shape kinds; mesh–mesh and mesh–primitive put the mesh first (the caller
+// swaps).
 template <typename S1>
 QueryFn shape_row(Shape s2) {
-  switch (s2) {
-    case Shape::Box: return &shape_shape<S1, coal::Box>;
-    case Shape::Sphere: return &shape_shape<S1, coal::Sphere>;
-    case Shape::Capsule: return &shape_shape<S1, coal::Capsule>;
-    case Shape::Cylinder: return &shape_shape<S1, coal::Cylinder>;
-    case Shape::Cone: return &shape_shape<S1, coal::Cone>;
-    case Shape::Ellipsoid: return &shape_shape<S1, coal::Ellipsoid>;
-    case Shape::Convex: return &shape_shape<S1, coal::ConvexBase>;
-    case Shape::Triangle: return &shape_shape<S1, coal::TriangleP>;
-    case Shape::Mesh: break;
-  }
-  return nullptr;
+  return visit_primitive(s2, [](auto t) -> QueryFn { return &shape_shape<S1, typename decltype(t)::type>; },
+                         QueryFn{nullptr});
 }
 
 QueryFn dispatch(Shape s1, Shape s2) {
   if (s1 == Shape::Mesh) {
-    switch (s2) {
-      case Shape::Mesh: return &mesh_mesh;
-      case Shape::Box: return &mesh_shape<coal::Box>;
-      case Shape::Sphere: return &mesh_shape<coal::Sphere>;
-      case Shape::Capsule: return &mesh_shape<coal::Capsule>;
-      case Shape::Cylinder: return &mesh_shape<coal::Cylinder>;
-      case Shape::Cone: return &mesh_shape<coal::Cone>;
-      case Shape::Ellipsoid: return &mesh_shape<coal::Ellipsoid>;
-      case Shape::Convex: return &mesh_shape<coal::ConvexBase>;
-      case Shape::Triangle: return &mesh_shape<coal::TriangleP>;
-    }
+    if (s2 == Shape::Mesh) return &mesh_mesh;
+    return visit_primitive(s2, [](auto t) -> QueryFn { return &mesh_shape<typename decltype(t)::type>; },
+                           QueryFn{nullptr});
   }
-  switch (s1) {
-    case Shape::Box: return shape_row<coal::Box>(s2);
-    case Shape::Sphere: return shape_row<coal::Sphere>(s2);
-    case Shape::Capsule: return shape_row<coal::Capsule>(s2);
-    case Shape::Cylinder: return shape_row<coal::Cylinder>(s2);
-    case Shape::Cone: return shape_row<coal::Cone>(s2);
-    case Shape::Ellipsoid: return shape_row<coal::Ellipsoid>(s2);
-    case Shape::Convex: return shape_row<coal::ConvexBase>(s2);
-    case Shape::Triangle: return shape_row<coal::TriangleP>(s2);
-    case Shape::Mesh: break;
-  }
-  return nullptr;
+  return visit_primitive(s1, [s2](auto t) -> QueryFn { return shape_row<typename decltype(t)::type>(s2); },
+                         QueryFn{nullptr});
 }
 
 }  // namespace

@@ -93,19 +93,9 @@ std::shared_ptr<const coal::OBBRSS> fit_shape_bv(const coal::CollisionGeometry& 
 }
 
 std::shared_ptr<const coal::OBBRSS> shape_bv(const GeometrySpec& g, const coal::CollisionGeometry& geom) {
-  if (g.shape == Shape::Mesh || g.swept_radius > 0.0) return nullptr;  // coal's fit refuses swept radii
-  switch (g.shape) {
-    case Shape::Box: return fit_shape_bv<coal::Box>(geom);
-    case Shape::Sphere: return fit_shape_bv<coal::Sphere>(geom);
-    case Shape::Capsule: return fit_shape_bv<coal::Capsule>(geom);
-    case Shape::Cylinder: return fit_shape_bv<coal::Cylinder>(geom);
-    case Shape::Cone: return fit_shape_bv<coal::Cone>(geom);
-    case Shape::Ellipsoid: return fit_shape_bv<coal::Ellipsoid>(geom);
-    case Shape::Triangle: return fit_shape_bv<coal::TriangleP>(geom);
-    case Shape::Convex: return fit_shape_bv<coal::ConvexBase>(geom);
-    case Shape::Mesh: break;
-  }
-  return nullptr;
+  if (g.swept_radius > 0.0) return nullptr;  // coal's fit refuses swept radii
+  return visit_primitive(g.shape, [&](auto t) { return fit_shape_bv<typename decltype(t)::type>(geom); },
+                         std::shared_ptr<const coal::OBBRSS>());
 }
 
 // Points P and radius r with geometry ⊆ conv(P) ⊕ ball(r), local frame (as geometry.hull_points:
