@@ -236,7 +236,7 @@ class CompiledEngine:
                           float(w.distance_bound), status, st, int(o.reused))
 
     def check_path(self, qs: list[np.ndarray]):
-        o = self._run(self._engine.check_path, np.ascontiguousarray(np.stack(qs)))
+        o = self._run(self._engine.check_path, np.ascontiguousarray(qs, dtype=float))
         return self._path_result(o, self.record)
 
     def check_paths(self, paths: list[list[np.ndarray]], threads: int) -> list:

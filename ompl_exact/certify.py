@@ -212,7 +212,7 @@ def certify(world, path: Sequence[object], clearance: float = 1e-3, *, strict: b
         raise PathTooShortError(f"a path to certify needs at least two configurations (one segment), got {len(path)}")
     if progress is not None and not callable(progress):
         raise InvalidArgumentError(f"progress must be callable or None, got {progress!r}")
-    Q = np.array([world.validate(q, f"path[{i}]") for i, q in enumerate(path)])
+    Q = world.validate_path(path)
     checker = PathChecker(world, clearance, strict=strict, break_distance=break_distance, backend=backend,
                           record=True)
     n_seg = len(Q) - 1

@@ -157,7 +157,7 @@ class DiscretePathChecker:
             raise WorldChangedError("the CollisionWorld changed after this checker was built; build a new checker")
         if path is None or len(path) == 0:
             raise EmptyPathError("a path needs at least one configuration, got none")
-        qs = [self.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
+        qs = self.world.validate_path(path)
         n_seg = len(qs) - 1
         status: list[bool | None] = [None] * n_seg
         checks0 = self.static_checks

@@ -112,7 +112,7 @@ class PathChecker:
             raise WorldChangedError("the CollisionWorld changed after this checker was built; build a new checker")
         if path is None or len(path) == 0:
             raise EmptyPathError("a path needs at least one configuration, got none")
-        qs = [self.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
+        qs = self.world.validate_path(path)
         return self._engine.check_path(qs)
 
     @exclusive
@@ -133,7 +133,7 @@ class PathChecker:
         for j, path in enumerate(paths):
             if path is None or len(path) == 0:
                 raise EmptyPathError(f"paths[{j}] needs at least one configuration, got none")
-            batch.append([self.world.validate(q, f"paths[{j}][{i}]") for i, q in enumerate(path)])
+            batch.append(self.world.validate_path(path, f"paths[{j}]"))
         if not batch:
             return []
         if isinstance(self._engine, ReferenceEngine):

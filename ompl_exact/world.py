@@ -375,6 +375,28 @@ class CollisionWorld:
         raise InvalidConfigurationError(
             f"{what}[{i}] ({self.joint_names[i]}) = {a[i]:.6g} is outside its limits [{lo[i]:.6g}, {hi[i]:.6g}]")
 
+    def validate_path(self, path: Sequence[object], what: str = "path") -> np.ndarray:
+        """Every configuration of ``path`` checked as :meth:`validate` does, as one (n, nq) float
+        array (a copy; n may be 0).
+
+        One vectorised test for the whole path (a checker's call on a two-configuration segment
+        spent ~25 us validating, as much as the compiled core spends on a cached segment); on a
+        failure every configuration is validated in turn, so the error names the first bad one
+        as ``what[i]``.
+
+        Raises:
+            InvalidConfigurationError: as :meth:`validate`, for ``what[i]``.
+        """
+        try:
+            a = np.array(path, dtype=float)
+        except (TypeError, ValueError):
+            a = None
+        if a is not None and a.ndim == 2 and a.shape[1] == self.nq:
+            built = self._build()
+            if ((a >= built["lower_tol"]) & (a <= built["upper_tol"])).all():  # NaN fails both
+                return a
+        return np.array([self.validate(q, f"{what}[{i}]") for i, q in enumerate(path)], dtype=float).reshape(-1, self.nq)
+
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         """A configuration drawn uniformly within the joint limits."""
         b = self._build()

@@ -170,7 +170,7 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         rng = np.random.default_rng(0 if rng is None else rng)
 
     t0 = time.perf_counter()
-    P = [checker.world.validate(q, f"path[{i}]") for i, q in enumerate(path)]
+    P = list(checker.world.validate_path(path))
     before = path_length(P)
     if len(P) < 2 or before == 0.0:
         return SmoothResult(P, before, before, 0, 0, 0, "trivial", time.perf_counter() - t0, 0)

@@ -246,6 +246,27 @@ def test_bad_configurations(bad, match):
         w.is_valid(bad)
     with pytest.raises(oe.InvalidConfigurationError, match=match):
         oe.SegmentChecker(w).check(np.zeros(6), bad)
+    # a path is validated in one test, and a failure names its first bad configuration
+    with pytest.raises(oe.InvalidConfigurationError, match=r"path\[1\].*" + match):
+        oe.PathChecker(w).check([np.zeros(6), bad, np.zeros(6)])
+    with pytest.raises(oe.InvalidConfigurationError, match=r"paths\[1\]\[2\]"):
+        oe.PathChecker(w).check_many([[np.zeros(6)], [np.zeros(6), np.zeros(6), bad]], threads=1)
+
+
+def test_validate_path_returns_a_checked_copy():
+    """CollisionWorld.validate_path: one (n, nq) float copy of a good path (lists, arrays, ints
+    alike), an empty path as (0, nq); a ragged path names the configuration of the wrong length."""
+    w = oe.CollisionWorld.from_robot("ur5")
+    q = np.zeros(6)
+    A = w.validate_path([q, [0, 0, 1, 0, 0, 0]])
+    assert A.shape == (2, 6) and A.dtype == float and A[1, 2] == 1.0
+    A[0, 0] = 1.0
+    assert q[0] == 0.0                                   # a copy
+    assert w.validate_path([]).shape == (0, 6)
+    with pytest.raises(oe.InvalidConfigurationError, match=r"path\[1\] must have length 6"):
+        w.validate_path([q, np.zeros(5), q])
+    with pytest.raises(oe.InvalidConfigurationError, match=r"seg\[0\].*length 6"):
+        w.validate_path(np.zeros(6), "seg")              # one configuration, not a path
 
 
 def test_static_check_and_exact_distance_agree(ur5_thin):
