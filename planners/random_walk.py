@@ -39,10 +39,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
+from ompl_exact.motion import point_weights
 from ompl_exact.path import PathChecker
 
 __all__ = ["RandomWalkResult", "random_walk", "BodiesBelow", "out_of_obstacles", "FROM_GOAL", "DEFAULT_STEP",
-           "DEFAULT_MAX_STEPS"]
+           "DEFAULT_MAX_STEPS", "HEIGHT_SLACK"]
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,11 @@ class RandomWalkResult:
     seconds: float
     pair_queries: int
 
+
+#: [m] :class:`BodiesBelow` decides a group's side of the plane from its motion bound only when
+#: the bound clears the plane by more than this: far above the rounding of a forward-kinematics
+#: height (~1e-15 m per link), so that a placed group would give the same answer.
+HEIGHT_SLACK = 1e-9
 
 #: Default ``step`` of :func:`random_walk` [rad or m] (see the module docstring).
 DEFAULT_STEP = 1.0
@@ -169,7 +175,9 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
 
 
 def _dofs(indices, n: int) -> np.ndarray:
-    d = np.unique(np.asarray(indices, dtype=np.int64).reshape(-1))
+    d = np.asarray(indices, dtype=np.int64).reshape(-1)
+    if d.size > 1 and not (d[1:] > d[:-1]).all():  # BodiesBelow.active is sorted already (np.unique: ~30 us)
+        d = np.unique(d)
     if d.size and (d[0] < 0 or d[-1] >= n):
         raise InvalidArgumentError(f"active() returned DOF indices outside [0, {n})")
     return d
@@ -182,8 +190,18 @@ class BodiesBelow:
     The height test is exact for the checker's geometry, like :class:`scenes.GoalRegionSpec`:
     each body is inside the convex hull of its hull points dilated by a radius
     (:func:`ompl_exact.geometry.hull_points`), placed by forward kinematics
-    (:meth:`CollisionWorld.placements`). Heights are cached per group and recomputed only for the
-    groups whose DOFs changed since the previous call (a walk step changes one DOF: one group).
+    (:meth:`CollisionWorld.placements`).
+
+    Most calls place nothing. A group's top height ``h`` is evaluated at some configuration
+    ``q_e`` and kept with it. At a later ``q``, ``|h(q) - h(q_e)| <= w_g · |q - q_e|``. Here
+    ``w_g`` is the largest of the group's bodies' motion weights (:func:`ompl_exact.motion.point_weights`:
+    no point of a body travels farther than ``w · |Δq|`` on the straight segment from ``q_e`` to
+    ``q``, which lies within the limits), and a height changes no more than the points it is
+    the top of. When that bound keeps ``h`` on the same side of the plane (with
+    :data:`HEIGHT_SLACK` for rounding), the answer is unchanged and nothing is placed. Otherwise
+    the group is placed at ``q``. On the lattice-9 walk the bound decides most accepted steps,
+    since a chain far above the plane stays above for many steps. Placing a group costs ~0.4 ms
+    in Python, about a third of a walk step's checker time.
 
     Args:
         world: the :class:`~ompl_exact.CollisionWorld`.
@@ -193,6 +211,15 @@ class BodiesBelow:
     A DOF moves a group when its joint is the parent joint of one of the group's bodies or an
     ancestor of it. :meth:`active` returns the DOFs that move no group already below (so those
     stay below) and move at least one group not yet below.
+
+    Attributes:
+        names: group names.
+        z: plane height [m].
+        moves: (groups, nq) bool, DOF moves group.
+        heights: per group, its top height [m] at its last evaluation (``evaluated_at``).
+        evaluated_at: (groups, nq) the configuration of each group's last evaluation.
+        weights: (groups, nq) the groups' motion weights [m per rad or m per m].
+        evaluations: groups placed so far (each costs a forward-kinematics call).
     """
 
     def __init__(self, world, groups: dict, z: float):
@@ -231,18 +258,22 @@ class BodiesBelow:
             self._radius.append(np.concatenate(rad))
             self._owner.append(np.concatenate(own))
         self.moves = moves                      # (groups, nq): DOF moves group
-        self._q: np.ndarray | None = None
+        self.weights = np.zeros((len(self.names), world.nq))
+        for g, name in enumerate(self.names):
+            for i in self._index[g]:
+                P, r = world.hull(i)        # the same set as above, in its parent joint's frame
+                self.weights[g] = np.maximum(self.weights[g], point_weights(model, int(geoms[i].parentJoint), P, r))
         self.heights = np.full(len(self.names), math.inf)
+        self.evaluated_at = np.full((len(self.names), world.nq), np.nan)   # NaN: never evaluated
+        self.evaluations = 0
 
     def _update(self, q: np.ndarray) -> None:
         q = np.asarray(q, dtype=float)
-        if self._q is None:
-            todo = range(len(self.names))
-        else:
-            changed = np.flatnonzero(q != self._q)
-            if changed.size == 0:
-                return
-            todo = np.flatnonzero(self.moves[:, changed].any(axis=1))
+        # Largest change of each group's height since its evaluation (class docstring); NaN for a
+        # group never evaluated, and NaN fails both tests below.
+        reach = np.einsum("gi,gi->g", self.weights, np.abs(q - self.evaluated_at))
+        side = self.heights - self.z
+        todo = np.flatnonzero(~((side - reach > HEIGHT_SLACK) | (side + reach < -HEIGHT_SLACK)))
         for g in todo:
             M = self.world.placements(q, self._index[g])
             rz = np.array([m.rotation[2] for m in M])
@@ -250,7 +281,8 @@ class BodiesBelow:
             own = self._owner[g]
             z = np.einsum("ij,ij->i", self._points[g], rz[own]) + tz[own] + self._radius[g]
             self.heights[g] = float(z.max())
-        self._q = q.copy()
+            self.evaluated_at[g] = q
+        self.evaluations += len(todo)
 
     def below(self, q: np.ndarray) -> np.ndarray:
         """Per group: True when all its bodies are below the plane at ``q``."""

@@ -739,6 +739,45 @@ def test_bodies_below_caches_heights_and_freezes_chains_that_are_out():
         planners.random_walk(world, scene.start, goal, active=lambda q: [world.nq])
 
 
+def test_bodies_below_motion_bound_is_a_bound_and_saves_placements():
+    """BodiesBelow decides a chain's side of the plane from its motion bound w·|q - q_e| when it
+    can. Judged by the chains' top heights computed here from every body's placed hull: the height
+    change between two configurations never exceeds the bound, and a one-DOF walk that crosses
+    the plane gets the judge's verdicts while placing far fewer chains than it is asked about."""
+    import scenes
+    from bench.smoothing import out_of_obstacles
+    from ompl_exact.geometry import hull_points
+
+    scene = scenes.load("tori")
+    world = scene.world
+    goal = out_of_obstacles(scene)
+    geoms = world.collision_model.geometryObjects
+    members = [[world.body(n).index for n in scene.goal_region.bodies if n.startswith(g + "/")] for g in goal.names]
+    hulls = {i: hull_points(geoms[i].geometry) for m in members for i in m}
+
+    def tops(q):                                   # the judge: every body placed, every hull point
+        M = world.placements(q)
+        return np.array([max(float(np.max((np.asarray(M[i].rotation) @ hulls[i][0].T)[2]) + M[i].translation[2])
+                             + hulls[i][1] for i in m) for m in members])
+
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        a = np.clip(scene.goal_region.seed + rng.uniform(-0.6, 0.6, world.nq), scene.lower, scene.upper)
+        b = np.clip(a + rng.uniform(-0.5, 0.5, world.nq) * (rng.random(world.nq) < 0.2), scene.lower, scene.upper)
+        assert np.all(np.abs(tops(b) - tops(a)) <= goal.weights @ np.abs(b - a) + 1e-12)
+    q = scene.goal_region.seed.copy()
+    sides = set()
+    calls = 300
+    for _ in range(calls):
+        k = int(rng.integers(world.nq))            # drift from the goal back towards the start
+        q[k] = np.clip(q[k] + 0.3 * (scene.start[k] - q[k]) + rng.uniform(-0.1, 0.1), scene.lower[k], scene.upper[k])
+        verdict = tops(q) < goal.z
+        assert np.array_equal(goal.below(q), verdict)
+        sides.add(tuple(verdict))
+    assert len(sides) > 1                          # the walk crossed the plane
+    assert goal.evaluations < 0.5 * calls * len(goal.names), goal.evaluations
+
+
 def test_asbl_paths_on_the_cage_scene_pass_the_independent_oracle():
     """Table 4's cage scene with the planner defaults (bridge distance 0.35 × extent): every
     A-SBL path is judged by tests/oracle.py (its own pair set from the UR10 files, coal's exact
