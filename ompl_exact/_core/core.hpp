@@ -174,6 +174,9 @@ struct World {
     return it == pair_of.end() ? -1 : it->second;
   }
   std::vector<Vec3s> box_lo, box_hi;   // per body: world AABB of its hull (static bodies only)
+  // Per moving body (slot order): where its chain's entries start in Point::axis_e; their total.
+  std::vector<int> axis_e_begin;
+  int axis_e_size = 0;
   std::vector<int32_t> w_dof;       // λ weights, CSR: velocity index ...
   std::vector<double> w_val;        // ... and weight [m per rad or m per m]
   int nq = 0;
@@ -227,7 +230,8 @@ struct Point;
 // λ of pair k on a sub-segment of c-space length factor `len` (Δq = len·dq) that has the
 // placed configuration `ref` as one of its points, from the bodies' actual distances to the
 // joint axes at `ref` (motion.cpp, "λ per sub-segment"); never more than the global bound.
-double local_lambda(const World& w, int k, const Point& ref, double len, const double* dq_abs);
+// Fills ref's cache of axis distances (Point::axis_e) as it reads them.
+double local_lambda(const World& w, int k, Point& ref, double len, const double* dq_abs);
 
 // ---------------------------------------------------------------------- checker settings
 struct Config {
@@ -306,6 +310,12 @@ struct Point {
   std::vector<Vec3s> axis_o, axis_u;  // per joint: world origin and unit axis (local λ)
   std::vector<Transform3s> tf;      // per moving body (slot order)
   std::vector<Vec3s> cap;           // per moving body: capsule end points a, b (2 per slot)
+  // Per moving body and joint of its chain (World::axis_e_begin): the bound e_j on the body's
+  // distance to the joint's axis at this configuration [m] (motion.cpp, "λ per sub-segment"),
+  // or −1 until local λ first needs it. One body is in many pairs and a point is the end of
+  // several sub-segments, so each distance is computed once per point instead of once per pair
+  // and sub-segment (tori smoothing: local λ was the top item of the core's profile, 9 %).
+  std::vector<double> axis_e;
 };
 using PointPtr = std::shared_ptr<Point>;
 

@@ -92,6 +92,12 @@ void compute_lambda_weights(World& w) {
       b.chain.push_back(Body::Link{chains[g][pos], body_w[g][pos].first, w.joints[(size_t)chains[g][pos]].revolute,
                                    body_w[g][pos].second});
   }
+  w.axis_e_begin.assign(w.moving.size(), 0);
+  w.axis_e_size = 0;
+  for (size_t s = 0; s < w.moving.size(); ++s) {
+    w.axis_e_begin[s] = w.axis_e_size;
+    w.axis_e_size += (int)w.bodies[(size_t)w.moving[s]].chain.size();
+  }
   w.w_dof.clear();
   w.w_val.clear();
   for (Pair& p : w.pairs) {
@@ -135,11 +141,12 @@ double point_axis_distance2(const Vec3s& x, const Vec3s& o, const Vec3s& u) {
   return std::max(0.0, v.squaredNorm() - along * along);
 }
 
-double body_local_lambda(const World& w, const Body& b, int below, const Point& ref, double len,
+double body_local_lambda(const World& w, const Body& b, int below, Point& ref, double len,
                          const double* dq_abs) {
-  if (below == 0) return 0.0;
+  if (below == 0) return 0.0;  // (a static body has no chain: below > 0 means slot >= 0)
   const Vec3s& ca = ref.cap[2 * (size_t)b.slot];
   const Vec3s& cb = ref.cap[2 * (size_t)b.slot + 1];
+  double* cached = ref.axis_e.data() + w.axis_e_begin[(size_t)b.slot];
   double acc = 0.0;  // λ of the body relative to the frame of the joint being considered
   for (int i = 0; i < below; ++i) {
     const Body::Link& l = b.chain[(size_t)i];
@@ -149,20 +156,22 @@ double body_local_lambda(const World& w, const Body& b, int below, const Point& 
     if (dq == 0.0) continue;
     double wj = 1.0;
     if (l.revolute) {
-      const Vec3s& o = ref.axis_o[(size_t)l.joint];
-      const Vec3s& u = ref.axis_u[(size_t)l.joint];
-      const double e = std::sqrt(std::max(point_axis_distance2(ca, o, u), point_axis_distance2(cb, o, u))) + b.capsule.radius;
+      double& e = cached[i];
+      if (e < 0.0) {
+        const Vec3s& o = ref.axis_o[(size_t)l.joint];
+        const Vec3s& u = ref.axis_u[(size_t)l.joint];
+        e = std::sqrt(std::max(point_axis_distance2(ca, o, u), point_axis_distance2(cb, o, u))) + b.capsule.radius;
+      }
       wj = std::min(l.weight, e + acc);
     }
     acc += wj * dq;
   }
-  (void)w;
   return acc;
 }
 
 }  // namespace
 
-double local_lambda(const World& w, int k, const Point& ref, double len, const double* dq_abs) {
+double local_lambda(const World& w, int k, Point& ref, double len, const double* dq_abs) {
   const Pair& p = w.pairs[(size_t)k];
   const Body& A = w.bodies[(size_t)p.a];
   const Body& B = w.bodies[(size_t)p.b];
