@@ -188,7 +188,16 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
       return s;
     }
     double eb = ea;
-    if (!rigid) {
+    if (rigid) {
+      // The bound holds at the other end (above), so it is that vertex's bound too: kept there,
+      // the next segment from it finds it. A walk step moves one joint, so most near pairs are
+      // rigid on it and on the steps that follow; without this each accepted step queried them
+      // all again at its new vertex (lattice-9 walk: see the issue 12 note).
+      VertexBound& at_b = vb->bound((int)k);
+      const VertexBound& at_a = va->bound((int)k);
+      // (Unless vb holds one that serves this need already, or a "within" found there.)
+      if (std::isnan(at_b.eta) || (at_b.eta >= 0.0 && at_b.eta < need && at_b.upto < need)) at_b = at_a;
+    } else {
       eb = endpoint_eta(*vb, (int)k, need, st, within);
       if (within) {
         s->status = 0;
