@@ -63,10 +63,11 @@ Engine::Engine(std::shared_ptr<const World> world, std::shared_ptr<const Config>
   for (size_t i = 0; i < w_.bodies.size(); ++i) chain_begin_[i + 1] = chain_begin_[i] + w_.bodies[i].chain.size() + 1;
   // The caches hold at most cache_size segments and twice as many vertices, and at most
   // kCacheBudget bytes of configurations between them: a 180-DOF configuration with its body
-  // placements is ~35 kB, so 2,048 of them would be ~70 MB; an undecided segment keeps its
-  // bisection points (counted as 8).
+  // placements and axis distances is ~50 kB, so 2,048 of them would be ~100 MB; an undecided
+  // segment keeps its bisection points (counted as 8).
   const double point_bytes = (double)sizeof(Point) + 8.0 * w_.nq + 48.0 * (double)w_.model.njoints +
-                             (double)w_.moving.size() * (double)(sizeof(Transform3s) + 2 * sizeof(Vec3s));
+                             (double)w_.moving.size() * (double)(sizeof(Transform3s) + 2 * sizeof(Vec3s)) +
+                             8.0 * (double)w_.axis_e_size;  // Point::axis_e
   const double vertex_bytes = point_bytes + (w_.pairs.size() < kSweepMinPairs ? 16.0 * (double)w_.pairs.size() : 4096.0);
   vertex_capacity_ = std::min<int64_t>(2 * c_.cache_size, std::max<int64_t>(16, (int64_t)(0.5 * kCacheBudget / vertex_bytes)));
   segment_capacity_ = std::min<int64_t>(c_.cache_size, std::max<int64_t>(16, (int64_t)(0.5 * kCacheBudget / (8.0 * point_bytes))));

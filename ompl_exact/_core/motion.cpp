@@ -146,6 +146,7 @@ double body_local_lambda(const World& w, const Body& b, int below, Point& ref, d
   if (below == 0) return 0.0;  // (a static body has no chain: below > 0 means slot >= 0)
   const Vec3s& ca = ref.cap[2 * (size_t)b.slot];
   const Vec3s& cb = ref.cap[2 * (size_t)b.slot + 1];
+  if (ref.axis_e.empty()) ref.axis_e.assign((size_t)w.axis_e_size, -1.0);
   double* cached = ref.axis_e.data() + w.axis_e_begin[(size_t)b.slot];
   double acc = 0.0;  // λ of the body relative to the frame of the joint being considered
   for (int i = 0; i < below; ++i) {

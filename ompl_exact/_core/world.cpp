@@ -340,7 +340,7 @@ void Kinematics::place(Point& p) {
     p.cap[2 * s] = J.rotation() * b.capsule.a + J.translation();
     p.cap[2 * s + 1] = J.rotation() * b.capsule.b + J.translation();
   }
-  p.axis_e.assign((size_t)w_.axis_e_size, -1.0);
+  p.axis_e.clear();  // local λ fills it on first use (motion.cpp)
   p.placed = true;
 }
 
