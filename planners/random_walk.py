@@ -199,9 +199,9 @@ class BodiesBelow:
     ``q``, which lies within the limits), and a height changes no more than the points it is
     the top of. When that bound keeps ``h`` on the same side of the plane (with
     :data:`HEIGHT_SLACK` for rounding), the answer is unchanged and nothing is placed. Otherwise
-    the group is placed at ``q``. On the lattice-9 walk the bound decides most accepted steps,
-    since a chain far above the plane stays above for many steps. Placing a group costs ~0.4 ms
-    in Python, about a third of a walk step's checker time.
+    the group is placed at ``q``. On the lattice-9 walk the bound decides ~80 % of the accepted
+    steps (a chain far above the plane stays above for many steps); placing a chain from Python
+    costs ~0.4 ms, against ~1 ms for the checker's test of a walk segment.
 
     Args:
         world: the :class:`~ompl_exact.CollisionWorld`.
