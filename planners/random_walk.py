@@ -268,7 +268,8 @@ class BodiesBelow:
         self.evaluations = 0
 
     def _update(self, q: np.ndarray) -> None:
-        q = np.asarray(q, dtype=float)
+        # Validated first: the weights bound motion within the joint limits only.
+        q = self.world.validate(q, "q")
         # Largest change of each group's height since its evaluation (class docstring); NaN for a
         # group never evaluated, and NaN fails both tests below.
         reach = np.einsum("gi,gi->g", self.weights, np.abs(q - self.evaluated_at))

@@ -776,6 +776,11 @@ def test_bodies_below_motion_bound_is_a_bound_and_saves_placements():
         sides.add(tuple(verdict))
     assert len(sides) > 1                          # the walk crossed the plane
     assert goal.evaluations < 0.5 * calls * len(goal.names), goal.evaluations
+    # the bound holds within the joint limits only: a configuration outside them is refused
+    # even where the bound alone would have answered
+    q[0] = scene.upper[0] + 0.5
+    with pytest.raises(InvalidConfigurationError, match="outside its limits"):
+        goal.below(q)
 
 
 def test_asbl_paths_on_the_cage_scene_pass_the_independent_oracle():

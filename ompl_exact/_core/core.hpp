@@ -312,9 +312,10 @@ struct Point {
   std::vector<Vec3s> cap;           // per moving body: capsule end points a, b (2 per slot)
   // Per moving body and joint of its chain (World::axis_e_begin): the bound e_j on the body's
   // distance to the joint's axis at this configuration [m] (motion.cpp, "λ per sub-segment"),
-  // or −1 until local λ first needs it (empty until then: probes and static tests never do). One body is in many pairs and a point is the end of
-  // several sub-segments, so each distance is computed once per point instead of once per pair
-  // and sub-segment (tori smoothing: local λ was the top item of the core's profile, 9 %).
+  // or −1 until local λ first needs it (the vector stays empty until then: probes and static
+  // tests never need it). One body is in many pairs and a point is the end of several
+  // sub-segments, so each distance is computed once per point instead of once per pair and
+  // sub-segment (tori smoothing: local λ was the top item of the core's profile, 9 %).
   std::vector<double> axis_e;
 };
 using PointPtr = std::shared_ptr<Point>;
