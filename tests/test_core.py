@@ -137,27 +137,30 @@ def test_one_dof_walk_verdicts_match_the_reference_and_the_oracle(ur5_thin):
     each step every pair of bodies above the moved joint is rigid, and the compiled core keeps
     its endpoint bound for the next step's vertex (engine.cpp, new_segment). The oracle judges
     every free verdict; the Python reference may disagree only where the oracle finds near
-    contact."""
+    contact. No probes, so that the certificate alone decides: with probes, collisions are
+    found at the sampled configurations and a wrong carried bound goes unseen (a core that
+    carried every pair's bound, rigid or not, passed this test with probes and failed it without)."""
     oracle = robot_oracle(ur5_thin, "ur5")
-    compiled = oe.PathChecker(ur5_thin, 0.0, backend="compiled")
-    python = oe.PathChecker(ur5_thin, 0.0, backend="python")
-    rng = np.random.default_rng(41)
-    q = free_configurations(ur5_thin, 1, rng)[0]
+    compiled = oe.PathChecker(ur5_thin, 0.0, probe_depth=0, backend="compiled")
+    python = oe.PathChecker(ur5_thin, 0.0, probe_depth=0, backend="python")
     free = colliding = 0
-    for _ in range(120):
-        nxt = q.copy()
-        k = int(rng.integers(ur5_thin.nq))
-        nxt[k] = np.clip(q[k] + rng.uniform(-2.0, 2.0), ur5_thin.lower[k], ur5_thin.upper[k])
-        c, p = compiled.check([q, nxt]), python.check([q, nxt])
-        if c.free != p.free:
-            assert oracle.check(q, nxt, contact=2 * MIN_MARGIN).collides, "verdicts differ on a clear segment"
-        if c.free:
-            assert not oracle.check(q, nxt).collides
-            free += 1
-            q = nxt
-        else:
-            colliding += 1
-    assert free > 20 and colliding >= 5, (free, colliding)
+    for seed in (41, 42, 43):                      # three walks of 150 steps
+        rng = np.random.default_rng(seed)
+        q = free_configurations(ur5_thin, 1, rng)[0]
+        for _ in range(150):
+            nxt = q.copy()
+            k = int(rng.integers(ur5_thin.nq))
+            nxt[k] = np.clip(q[k] + rng.uniform(-1.0, 1.0), ur5_thin.lower[k], ur5_thin.upper[k])
+            c, p = compiled.check([q, nxt]), python.check([q, nxt])
+            if c.free != p.free:
+                assert oracle.check(q, nxt, contact=2 * MIN_MARGIN).collides, "verdicts differ on a clear segment"
+            if c.free:
+                assert not oracle.check(q, nxt).collides, f"walk {seed}: a free verdict on a colliding segment"
+                free += 1
+                q = nxt
+            else:
+                colliding += 1
+    assert free > 100 and colliding > 20, (free, colliding)
 
 
 def test_paths_of_every_shape_agree(ur5_thin):
