@@ -379,10 +379,10 @@ class CollisionWorld:
         """Every configuration of ``path`` checked as :meth:`validate` does, as one (n, nq) float
         array (a copy; n may be 0).
 
-        One vectorised test for the whole path (a checker's call on a two-configuration segment
-        spent ~25 us validating, as much as the compiled core spends on a cached segment); on a
-        failure every configuration is validated in turn, so the error names the first bad one
-        as ``what[i]``.
+        One vectorised test for the whole path: validating the two configurations of a segment one
+        by one took ~25 us, four times what the compiled core spends on a cached segment. On a
+        failure every configuration is validated in turn, so the error names the first bad one as
+        ``what[i]``.
 
         Raises:
             InvalidConfigurationError: as :meth:`validate`, for ``what[i]``.
