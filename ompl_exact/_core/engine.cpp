@@ -193,7 +193,7 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
       // The bound holds at the other end (above), so it is that vertex's bound too: kept there,
       // the next segment from it finds it. A walk step moves one joint, so most near pairs are
       // rigid on it and on the steps that follow; without this each accepted step queried them
-      // all again at its new vertex (lattice-9 walk: see the issue 12 note).
+      // all again at its new vertex (17 % of the lattice-9 walk's pair queries).
       VertexBound& at_b = vb->bound((int)k);
       const VertexBound& at_a = va->bound((int)k);
       // (Unless vb holds one that serves this need already, or a "within" found there.)
