@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import functools
 
+import coal
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
@@ -155,3 +157,51 @@ def test_repeated_segment_in_one_path_shares_its_state(PC, ur5_thin):
         assert len(set(again.segment_status)) == 1  # every copy has the same verdict
         checked += 1
     assert checked >= 3
+
+
+# ------------------------------------------------------------------ probes (compiled core)
+def _ball_on_rail() -> oe.CollisionWorld:
+    """A 1 cm ball on a rail along x in [-1, 1] m and a 5 cm ball at x = 0: the path is in
+    collision exactly where |x| < 0.06 m (λ = |Δx|)."""
+    model = pin.Model()
+    j = model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "rail", np.array([1e3]), np.array([1e3]),
+                       np.array([-1.0]), np.array([1.0]))
+    gm = pin.GeometryModel()
+    gm.addGeometryObject(pin.GeometryObject("ball", j, 0, pin.SE3.Identity(), coal.Sphere(0.01)))
+    w = oe.CollisionWorld.from_model(model, gm)
+    w.add_obstacle("post", coal.Sphere(0.05), [0.0, 0.0, 0.0])
+    return w
+
+
+def _free_along(w, a: float, b: float) -> bool:
+    """Oracle: exact distances at 1 mm steps (the ball moves 1 mm per step), all > 1 mm."""
+    xs = np.linspace(a, b, int(abs(b - a) / 1e-3) + 2)
+    return min(w.distance([x]).distance for x in xs) > 1e-3
+
+
+def test_probes_found_free_are_not_repeated():
+    """A check that ends at one segment's probe collision keeps the other segments' free probe
+    levels: checking such a segment later does only the levels left (either direction)."""
+    w = _ball_on_rail()
+    # Probes run level by level over the path, longer segments first: segment 0 (0.8 m, free)
+    # has its midpoint probed, then segment 1's midpoint (0.3 m segment, x = 0.05) collides.
+    path = [[1.0], [0.2], [-0.1]]
+    assert _free_along(w, 1.0, 0.2) and not _free_along(w, 0.2, -0.1)
+    full = 2 ** oe.settings.DEFAULT_PROBE_DEPTH - 1
+    fresh = oe.PathChecker(w, 1e-3, backend="compiled", cache_size=0).check([[1.0], [0.2]])
+    assert fresh.free and fresh.stats.probes == full
+    other = [[1.0], [0.2], [0.0]]  # segment 1: x = 0.1 free, then x = 0.15 free, x = 0.05 hit
+    cold = oe.PathChecker(w, 1e-3, backend="compiled", cache_size=0).check(other)
+    assert (cold.free, cold.segment, cold.t) == (False, 1, 0.75) and cold.stats.probes == 6
+    for later_path in ([[1.0], [0.2]], [[0.2], [1.0]]):
+        chk = oe.PathChecker(w, 1e-3, backend="compiled")
+        r = chk.check(path)
+        assert not r.free and r.segment == 1 and r.t == 0.5 and r.stats.probes == 2
+        # Another path through segment 0: the same witness as a checker that keeps nothing (the
+        # skipped probe was free), one probe fewer (x = 0.6, segment 0's midpoint).
+        kept = chk.check(other)
+        assert (kept.free, kept.segment, kept.t) == (cold.free, cold.segment, cold.t)
+        assert kept.stats.probes == 6 - 1
+        # Segment 0 on its own: only its last probe level is left (its first two are known free).
+        later = chk.check(later_path)
+        assert later.free and later.stats.probes == full - 3

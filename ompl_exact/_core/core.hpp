@@ -455,6 +455,11 @@ class Engine {
   Distance dist_;
   LRU<SegmentPtr> segments_;
   LRU<VertexPtr> vertices_;
+  // Per segment key (canonical), the probe levels a path check found free before it ended at
+  // another segment's collision: the next check of that segment goes on from there. Probes only
+  // look for collisions (the bisection proves what is free), so skipping done ones loses nothing.
+  // Bounded like segments_; an entry is its key and an int.
+  LRU<int> probed_levels_;
   int64_t cache_hits_ = 0;
   Stats totals_;
   int64_t steps_since_poll_ = 0;

@@ -145,7 +145,14 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
   }
 
   // Probes on new segments, level by level, longest first: a "fat" collision anywhere on the
-  // path is found before any bound. Probe points (path orientation) are kept for the bisection.
+  // path is found before any bound. Levels an earlier check found free are skipped
+  // (probed_levels_): A-SBL tests the same tree edges in path after path, and a test that ends at
+  // one edge's probe collision used to forget the others' probes (A-SBL's cage-gun path tests,
+  // seed 0: 1,641 probes, 695 with this).
+  // (Longest sub-segment first over the whole path, as a discrete checker's shared queue, was
+  // tried: half the probes, but the collisions it finds first are on long bridges rather than on
+  // tree edges, and A-SBL on cage-gun grew 1.7× the milestones.) Probe points (path orientation)
+  // are kept for the bisection.
   std::vector<std::unordered_map<double, PointPtr>> probed((size_t)n_seg);
   {
     std::vector<double> length((size_t)n_seg, 0.0);
@@ -156,30 +163,46 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
       levels[(size_t)i] = probe_levels(c_, length[(size_t)i]);
       max_levels = std::max(max_levels, levels[(size_t)i]);
     }
-    std::vector<int> by_length = fresh;
-    std::stable_sort(by_length.begin(), by_length.end(), [&](int a, int b) { return length[(size_t)a] > length[(size_t)b]; });
+    struct Task {
+      double span;  // c-space length of the sub-segments this level halves
+      int level, seg;
+    };
+    std::vector<Task> tasks;
+    std::vector<int> done((size_t)n_seg, 0);  // levels found free, this check or an earlier one
+    for (int i : fresh) {
+      if (int* d = probed_levels_.get(keys[(size_t)i])) done[(size_t)i] = std::min(*d, levels[(size_t)i]);
+      for (int level = done[(size_t)i]; level < levels[(size_t)i]; ++level)
+        tasks.push_back(Task{std::ldexp(length[(size_t)i], -level), level, i});
+    }
+    // Level, then length, then path order: a fixed order, so the same witness.
+    std::sort(tasks.begin(), tasks.end(), [](const Task& x, const Task& y) {
+      if (x.level != y.level) return x.level < y.level;
+      return x.span != y.span ? x.span > y.span : x.seg < y.seg;
+    });
     const auto level_ts = probe_levels_ts(max_levels);
     std::vector<double> q((size_t)n);
-    for (int level = 0; level < max_levels; ++level) {
-      for (int i : by_length) {
-        if (level >= levels[(size_t)i]) continue;
-        const double* a = qs + (size_t)i * n;
-        const double* b = qs + (size_t)(i + 1) * n;
-        for (double t : level_ts[(size_t)level]) {
-          for (int j = 0; j < n; ++j) q[(size_t)j] = a[j] + t * (b[j] - a[j]);
-          PointPtr p = new_point(q.data(), st);
-          probed[(size_t)i][t] = p;
-          const int k = probe(*p, st, &broad[(size_t)i]);
-          if (k >= 0) {
-            auto dead = std::make_shared<Segment>();
-            dead->status = 0;
-            dead->witness = Witness{flipped[(size_t)i] ? 1.0 - t : t, p->q, k, c_.margin[(size_t)k]};
-            segments_.put(keys[(size_t)i], dead, segment_capacity_);
-            segs[(size_t)i] = dead;
-            return collision(i, *dead, flipped[(size_t)i], status, segs, reused, st);
-          }
+    for (const Task& task : tasks) {
+      const int level = task.level, i = task.seg;
+      const double* a = qs + (size_t)i * n;
+      const double* b = qs + (size_t)(i + 1) * n;
+      for (double t : level_ts[(size_t)level]) {
+        for (int j = 0; j < n; ++j) q[(size_t)j] = a[j] + t * (b[j] - a[j]);
+        PointPtr p = new_point(q.data(), st);
+        probed[(size_t)i][t] = p;
+        const int k = probe(*p, st, &broad[(size_t)i]);
+        if (k >= 0) {
+          auto dead = std::make_shared<Segment>();
+          dead->status = 0;
+          dead->witness = Witness{flipped[(size_t)i] ? 1.0 - t : t, p->q, k, c_.margin[(size_t)k]};
+          segments_.put(keys[(size_t)i], dead, segment_capacity_);
+          segs[(size_t)i] = dead;
+          probed_levels_.erase(keys[(size_t)i]);
+          for (int j : fresh)  // tasks run whole levels: every other segment's count is exact
+            if (j != i && done[(size_t)j] > 0) probed_levels_.put(keys[(size_t)j], done[(size_t)j], segment_capacity_);
+          return collision(i, *dead, flipped[(size_t)i], status, segs, reused, st);
         }
       }
+      done[(size_t)i] = level + 1;
     }
   }
   // New segments: vertex bounds and queues, stored in canonical orientation once complete.
@@ -188,6 +211,7 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
     const double* a = qs + (size_t)(flip ? i + 1 : i) * n;
     const double* b = qs + (size_t)(flip ? i : i + 1) * n;
     SegmentPtr seg = new_segment(a, b, va_of[(size_t)i], vb_of[(size_t)i], broad[(size_t)i], st);
+    probed_levels_.erase(keys[(size_t)i]);  // the segment's own state is cached from here on
     for (auto& tp : probed[(size_t)i]) {
       const double t = flip ? 1.0 - tp.first : tp.first;
       if (seg->at.count(t)) continue;
@@ -419,6 +443,7 @@ std::vector<double> Engine::placements(const double* q) {
 void Engine::clear_cache() {
   segments_.clear();
   vertices_.clear();
+  probed_levels_.clear();
 }
 
 // ---------------------------------------------------------------------- batches on threads
