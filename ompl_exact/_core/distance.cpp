@@ -182,13 +182,6 @@ using QueryFn = void (*)(const coal::CollisionGeometry*, const Transform3s&, con
                          const Transform3s&, const coal::OBBRSS* gbv, coal::GJKSolver&, const coal::CollisionRequest&,
                          coal::CollisionResult&, const Front&, Outcome&);
 
-double point_segment_distance(const Vec3s& x, const Vec3s& a, const Vec3s& b) {
-  const Vec3s u = b - a;
-  const double uu = u.squaredNorm();
-  const double s = uu > 0.0 ? std::min(1.0, std::max(0.0, (x - a).dot(u) / uu)) : 0.0;
-  return (x - (a + s * u)).norm();
-}
-
 void run(coal::CollisionTraversalNodeBase& node, coal::CollisionResult& res, const Front& front, double margin,
          Outcome& out) {
   double settled = kInf;  // absolute distance bound of the nodes the spheres settle
