@@ -131,6 +131,18 @@ def gadget_world() -> oe.CollisionWorld:
 GADGET_CHAIN = [f"body{i}" for i in range(8)]
 
 
+def slider_world(obstacle, placement, body=None):
+    """One prismatic joint along x in [-1, 1] m carrying a 1 cm sphere (λ = |Δx| exactly)."""
+    model = pin.Model()
+    j = model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "slide", np.array([1e3]), np.array([1e3]),
+                       np.array([-1.0]), np.array([1.0]))
+    gm = pin.GeometryModel()
+    gm.addGeometryObject(pin.GeometryObject("ball", j, 0, pin.SE3.Identity(), body or coal.Sphere(0.01)))
+    w = oe.CollisionWorld.from_model(model, gm)
+    w.add_obstacle("obstacle", obstacle, placement)
+    return w
+
+
 @pytest.fixture(scope="session")
 def gadget() -> oe.CollisionWorld:
     return gadget_world()

@@ -9,23 +9,10 @@ import coal
 import functools
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-from conftest import free_configurations, robot_oracle
-
-
-def slider_world(obstacle, placement, body=None):
-    """One prismatic joint along x in [-1, 1] m carrying a 1 cm sphere (λ = |Δx| exactly)."""
-    model = pin.Model()
-    j = model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "slide", np.array([1e3]), np.array([1e3]),
-                       np.array([-1.0]), np.array([1.0]))
-    gm = pin.GeometryModel()
-    gm.addGeometryObject(pin.GeometryObject("ball", j, 0, pin.SE3.Identity(), body or coal.Sphere(0.01)))
-    w = oe.CollisionWorld.from_model(model, gm)
-    w.add_obstacle("obstacle", obstacle, placement)
-    return w
+from conftest import free_configurations, robot_oracle, slider_world
 
 
 # ------------------------------------------------------------------ the certificate's two cases

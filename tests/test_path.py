@@ -6,11 +6,10 @@ import functools
 
 import coal
 import numpy as np
-import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-from conftest import free_configurations
+from conftest import free_configurations, slider_world
 
 
 def _paths(world, rng, n_paths, n_vertices):
@@ -160,19 +159,6 @@ def test_repeated_segment_in_one_path_shares_its_state(PC, ur5_thin):
 
 
 # ------------------------------------------------------------------ probes (compiled core)
-def _ball_on_rail() -> oe.CollisionWorld:
-    """A 1 cm ball on a rail along x in [-1, 1] m and a 5 cm ball at x = 0: the path is in
-    collision exactly where |x| < 0.06 m (λ = |Δx|)."""
-    model = pin.Model()
-    j = model.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "rail", np.array([1e3]), np.array([1e3]),
-                       np.array([-1.0]), np.array([1.0]))
-    gm = pin.GeometryModel()
-    gm.addGeometryObject(pin.GeometryObject("ball", j, 0, pin.SE3.Identity(), coal.Sphere(0.01)))
-    w = oe.CollisionWorld.from_model(model, gm)
-    w.add_obstacle("post", coal.Sphere(0.05), [0.0, 0.0, 0.0])
-    return w
-
-
 def _free_along(w, a: float, b: float) -> bool:
     """Oracle: exact distances at 1 mm steps (the ball moves 1 mm per step), all > 1 mm."""
     xs = np.linspace(a, b, int(abs(b - a) / 1e-3) + 2)
@@ -182,7 +168,7 @@ def _free_along(w, a: float, b: float) -> bool:
 def test_probes_found_free_are_not_repeated():
     """A check that ends at one segment's probe collision keeps the other segments' free probe
     levels: checking such a segment later does only the levels left (either direction)."""
-    w = _ball_on_rail()
+    w = slider_world(coal.Sphere(0.05), [0.0, 0.0, 0.0])  # in collision exactly where |x| < 0.06 m
     # Probes run level by level over the path, longer segments first: segment 0 (0.8 m, free)
     # has its midpoint probed, then segment 1's midpoint (0.3 m segment, x = 0.05) collides.
     path = [[1.0], [0.2], [-0.1]]
