@@ -232,6 +232,12 @@ struct Point;
 // joint axes at `ref` (motion.cpp, "λ per sub-segment"); never more than the global bound.
 // Fills ref's cache of axis distances (Point::axis_e) as it reads them.
 double local_lambda(const World& w, int k, Point& ref, double len, const double* dq_abs);
+// The same bound for one body on a segment (len 1) that has the placed `ref` as an end, for
+// every prefix of its chain: prefix[x] = the body's share of local_lambda for a pair with
+// below = x (bit for bit: the same operations), x = 0..chain size. Returns the whole chain's,
+// how far [m] any point of the body moves in the world frame on the segment; every term is at
+// most the global weight's, so it never exceeds the chain's global sum.
+double body_local_prefix(const World& w, int body, Point& ref, const double* dq_abs, double* prefix);
 
 // ---------------------------------------------------------------------- checker settings
 struct Config {
@@ -381,6 +387,9 @@ struct Broad {
   std::vector<double> cand_lam;     // their global λ on the segment [m]
   double clearance = 0.0;           // lower bound [m] on every other pair's distance all along it
   std::vector<Cover> covers;        // Config::record: one entry per settled pair
+  // Per body (Engine::chain_begin_ offsets), body_local_prefix about the segment's start: a
+  // candidate's local λ there in O(1) (new_segment does the same about the other end).
+  std::vector<double> lam_a;
 };
 
 // ---------------------------------------------------------------------- the engine
@@ -431,6 +440,7 @@ class Engine {
   // their margin somewhere on it; every other pair is settled. Leaves out.used false when the
   // world is too small for it to pay.
   void segment_candidates(Point& a, const double* dq_abs, Broad& out);
+  void sort_pairs(std::vector<int>& v);
   // Calls on_overlap(i, j) for every pair of bodies whose boxes lo_/hi_ overlap on all axes
   // once each is grown by `pad` [m].
   template <typename F>
@@ -466,11 +476,15 @@ class Engine {
   std::vector<int> static_order_;             // static_free tries the last colliding pair first
   std::vector<int> cand_;                     // scratch: candidate pairs of a static test
   std::vector<std::pair<double, int>> sweep_; // scratch: boxes sorted along x
+  std::vector<double> soa_;                   // scratch: the sorted boxes' other bounds (sweep)
+  std::vector<int> row_;                      // scratch: one row's overlaps (sweep)
   std::vector<Vec3s> lo_, hi_;                // scratch: body boxes at the point
   std::vector<double> body_lam_;              // scratch: per body, its λ in the world frame [m]
   std::vector<double> chain_sum_;             // scratch: per body, partial λ sums up its chain [m]
   std::vector<size_t> chain_begin_;           // offsets into chain_sum_ (chain length + 1 per body)
   std::vector<char> is_cand_;                 // scratch: per pair, a segment candidate
+  std::vector<double> lam_b_;                 // scratch: Broad::lam_a about a segment's other end
+  std::vector<char> mark_;                    // scratch: sort_pairs
   double max_margin_ = 0.0;
   int64_t vertex_capacity_ = 0, segment_capacity_ = 0;  // cache bounds (memory, engine.cpp)
 };

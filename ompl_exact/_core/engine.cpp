@@ -151,7 +151,17 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
   place(*va->point, st);
   place(*vb->point, st);
   std::vector<Entry> heap;
-  // The broad phase settled every pair but its candidates (segment_candidates).
+  // The broad phase settled every pair but its candidates (segment_candidates). With it, the
+  // candidates' local λ at both ends come from per-body prefixes (Broad::lam_a, lam_b_ here):
+  // the same values as local_lambda's, one chain walk per body instead of two per pair.
+  if (broad.used && c_.segment_lambda) {
+    lam_b_.assign(chain_begin_.back(), 0.0);
+    for (size_t i = 0; i < w_.bodies.size(); ++i)
+      if (!w_.bodies[i].chain.empty()) body_local_prefix(w_, (int)i, *vb->point, dq_abs, lam_b_.data() + chain_begin_[i]);
+  }
+  const auto ends_lambda = [&](const std::vector<double>& pre, const Pair& pr) {
+    return pre[chain_begin_[(size_t)pr.a] + (size_t)pr.below_a] + pre[chain_begin_[(size_t)pr.b] + (size_t)pr.below_b];
+  };
   const size_t count = broad.used ? broad.cand.size() : w_.pairs.size();
   double clearance = broad.used ? broad.clearance : kInf;
   if (c_.record) s->covers = broad.covers;
@@ -159,8 +169,9 @@ SegmentPtr Engine::new_segment(const double* qa, const double* qb, const VertexP
     const size_t k = broad.used ? (size_t)broad.cand[x] : x;
     Lam L{broad.used ? broad.cand_lam[x] : w_.pair_lambda((int)k, dq_abs), -1.0, 1.0};
     if (c_.segment_lambda && L.lam > 0.0) {  // both ends are points of the segment
-      L = least(L, Lam{local_lambda(w_, (int)k, *va->point, 1.0, dq_abs), 0.0, 1.0});
-      L = least(L, Lam{local_lambda(w_, (int)k, *vb->point, 1.0, dq_abs), 1.0, 1.0});
+      const Pair& pr = w_.pairs[k];
+      L = least(L, Lam{broad.used ? ends_lambda(broad.lam_a, pr) : local_lambda(w_, (int)k, *va->point, 1.0, dq_abs), 0.0, 1.0});
+      L = least(L, Lam{broad.used ? ends_lambda(lam_b_, pr) : local_lambda(w_, (int)k, *vb->point, 1.0, dq_abs), 1.0, 1.0});
     }
     const double lam = L.lam;
     const double s2 = c_.strict2[k];

@@ -142,7 +142,7 @@ double point_axis_distance2(const Vec3s& x, const Vec3s& o, const Vec3s& u) {
 }
 
 double body_local_lambda(const World& w, const Body& b, int below, Point& ref, double len,
-                         const double* dq_abs) {
+                         const double* dq_abs, double* prefix = nullptr) {
   if (below == 0) return 0.0;  // (a static body has no chain: below > 0 means slot >= 0)
   const Vec3s& ca = ref.cap[2 * (size_t)b.slot];
   const Vec3s& cb = ref.cap[2 * (size_t)b.slot + 1];
@@ -154,23 +154,31 @@ double body_local_lambda(const World& w, const Body& b, int below, Point& ref, d
     const double dq = len * dq_abs[l.idx_v];
     // A joint that does not move adds nothing, whatever its weight (walks and shortcuts move few
     // of a chain's joints: the axis distances below were 15 % of lattice-9's smoothing time).
-    if (dq == 0.0) continue;
-    double wj = 1.0;
-    if (l.revolute) {
-      double& e = cached[i];
-      if (e < 0.0) {
-        const Vec3s& o = ref.axis_o[(size_t)l.joint];
-        const Vec3s& u = ref.axis_u[(size_t)l.joint];
-        e = std::sqrt(std::max(point_axis_distance2(ca, o, u), point_axis_distance2(cb, o, u))) + b.capsule.radius;
+    if (dq != 0.0) {
+      double wj = 1.0;
+      if (l.revolute) {
+        double& e = cached[i];
+        if (e < 0.0) {
+          const Vec3s& o = ref.axis_o[(size_t)l.joint];
+          const Vec3s& u = ref.axis_u[(size_t)l.joint];
+          e = std::sqrt(std::max(point_axis_distance2(ca, o, u), point_axis_distance2(cb, o, u))) + b.capsule.radius;
+        }
+        wj = std::min(l.weight, e + acc);
       }
-      wj = std::min(l.weight, e + acc);
+      acc += wj * dq;
     }
-    acc += wj * dq;
+    if (prefix != nullptr) prefix[i + 1] = acc;  // the value for below = i + 1
   }
   return acc;
 }
 
 }  // namespace
+
+double body_local_prefix(const World& w, int body, Point& ref, const double* dq_abs, double* prefix) {
+  const Body& b = w.bodies[(size_t)body];
+  prefix[0] = 0.0;
+  return body_local_lambda(w, b, (int)b.chain.size(), ref, 1.0, dq_abs, prefix);
+}
 
 double local_lambda(const World& w, int k, Point& ref, double len, const double* dq_abs) {
   const Pair& p = w.pairs[(size_t)k];
