@@ -271,6 +271,31 @@ def test_broad_phases_equal_the_plain_loops(panda_thin):
     assert 10 < frees < len(segs)
 
 
+def test_segment_broad_phase_grows_boxes_by_the_whole_motion():
+    """A 14-link chain (92 pairs: the segment broad phase is on) swings 90° about its base joint and
+    passes through a thin post near the end of the swing; at both ends every link is > 15 cm
+    from the post. The post is in no link's box at the start, only in boxes grown by each link's
+    motion bound (here ~1.7 m of arc for the links that hit it, against a 0.97 m box gap): the
+    checker must report the collision the oracle finds, with a witness the oracle confirms, and
+    a swing that stops short of the post must be free for both. (With the growth halved in the
+    core this test fails: the swing is called free — tried.)"""
+    model, gm = oe.linkage(14, length=0.1, radius=0.01, axes="zyx")
+    world = oe.CollisionWorld.from_model(model, gm)
+    ang = math.radians(80.0)
+    world.add_obstacle("post", coal.Cylinder(0.01, 1.0), np.array([math.cos(ang), math.sin(ang), 0.0]))
+    assert len(world.pairs) >= 64
+    oracle = Oracle(world, [(f"link{i}", f"link{i + 1}") for i in range(1, 14)])
+    qa, qb, short = np.zeros(world.nq), np.zeros(world.nq), np.zeros(world.nq)
+    qb[0], short[0] = math.pi / 2, math.radians(70.0)
+    engine = _engine(world, 1e-3)
+    assert oracle.check(qa, qb).collides and not oracle.check(qa, short).collides
+    r = engine.check_segment(qa, qb)
+    assert not r.free
+    assert set(r.pair) <= {"post", "link10", "link11"} and "post" in r.pair, r.pair
+    assert oracle.pair_distance(oracle.names.index(r.pair), r.q) <= r.distance_bound + 1e-9
+    assert engine.check_segment(qa, short).free
+
+
 @pytest.mark.parametrize("name", ["panda_thin", "ur5_thin"])
 def test_recorded_entries_cover_every_pair_with_true_bounds(request, name):
     """A free path's recorded entries: for every segment and pair, intervals that tile [0, 1],
