@@ -273,9 +273,9 @@ def test_broad_phases_equal_the_plain_loops(panda_thin):
 
 def test_segment_broad_phase_grows_boxes_by_the_whole_motion():
     """A 14-link chain (92 pairs: the segment broad phase is on) swings 90° about its base joint and
-    passes through a thin post near the end of the swing; at both ends every link is > 15 cm
+    passes through a thin post near the end of the swing; at both ends every link is > 10 cm
     from the post. The post is in no link's box at the start, only in boxes grown by each link's
-    motion bound (here ~1.7 m of arc for the links that hit it, against a 0.97 m box gap): the
+    motion bound (here 1.6-1.7 m of arc for the links that hit it, against a 0.97 m box gap): the
     checker must report the collision the oracle finds, with a witness the oracle confirms, and
     a swing that stops short of the post must be free for both. (With the growth halved in the
     core this test fails: the swing is called free — tried.)"""

@@ -329,7 +329,8 @@ def test_broad_phase_entries_verify_and_tampering_them_is_refused():
     for i, e in enumerate(c.entries):
         assert set(e[:, 0].astype(int)) == set(range(len(world.pairs)))  # every pair covered
         # A broad-phase entry spans [0, 1] about ref_t = 0 with η_a = η_b + λ_i + λ_j (the boxes'
-        # growth), at least the pair's λ: a capsule-settled entry has |η_a − η_b| below λ, or λ = 0.
+        # growth), at least the pair's λ; a capsule-settled entry has |η_a − η_b| ≤ λ (the two
+        # capsules move at most λ relative to each other), equal only by coincidence.
         broad += [(i, r) for r in range(len(e)) if e[r, 1] == 0.0 and e[r, 2] == 1.0 and e[r, 4] == 0.0
                   and e[r, 3] > 0.0 and e[r, 6] - e[r, 7] >= e[r, 3] * (1.0 - 1e-12)]
     assert oe.verify(world, c).ok
