@@ -21,6 +21,9 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import UnsupportedModelError
+# At module level: an import inside a per-check function cost ~6 us per call (importlib's
+# relative-name resolution), a tenth of a cached segment check's Python overhead.
+from .results import CheckStats, LastFreeResult, PathResult, SegmentResult
 
 try:  # the extension is optional only where the platform cannot build it (README, "Backends")
     from . import _core
@@ -34,7 +37,7 @@ else:
         _REASON = ("the compiled core is not built in this source tree (ompl_exact/_core/ holds its C++ "
                    "sources; `pip install .` builds it)")
 
-__all__ = ["available", "unavailable_reason", "core_world", "core_config"]
+__all__ = ["available", "unavailable_reason", "core_world", "core_config", "within_limits"]
 
 _JOINT_CODES = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2, "JointModelRevoluteUnaligned": 3,
                 "JointModelPX": 4, "JointModelPY": 5, "JointModelPZ": 6, "JointModelPrismaticUnaligned": 7}
@@ -50,6 +53,16 @@ def available() -> bool:
 def unavailable_reason() -> str | None:
     """Why the compiled core cannot be used here (``None`` when it can)."""
     return _REASON
+
+
+def within_limits(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> bool:
+    """True when ``q`` (a C-contiguous float64 array, shape (n, nq)) has every entry a number
+    within ``[lower[j], upper[j]]`` for its column j (arrays of shape (nq,)); False otherwise,
+    also on a shape mismatch. The compiled check when the core imported (~1 us per segment,
+    numpy's ~13 us was most of a cached segment check's cost), else numpy's."""
+    if _core is not None:
+        return bool(_core.within_limits(q, lower, upper))
+    return bool(q.shape[1:] == lower.shape and ((q >= lower) & (q <= upper)).all())
 
 
 def _joint_specs(model: pin.Model) -> list[tuple]:
@@ -143,8 +156,6 @@ def core_config(margins, strict2, config, probe_spacing: float, cache_size: int)
 
 # ---------------------------------------------------------------------- the engine adapter
 def _stats(s) -> "CheckStats":
-    from .results import CheckStats
-
     return CheckStats(int(s.pair_queries), int(s.fk_evaluations), int(s.points), int(s.max_depth), int(s.probes),
                       int(s.capsule_bounds), int(s.unbounded))
 
@@ -181,8 +192,6 @@ class CompiledEngine:
         self.last_covers: list[np.ndarray] | None = None
 
     def _segment_result(self, o):
-        from .results import SegmentResult
-
         st = _stats(o.stats)
         if o.free:
             return SegmentResult(True, clearance_bound=float(o.clearance), stats=st)
@@ -206,8 +215,6 @@ class CompiledEngine:
         return [self._segment_result(o) for o in outs]
 
     def last_free(self, a: np.ndarray, b: np.ndarray, tol: float):
-        from .results import LastFreeResult, SegmentResult
-
         o = self._run(self._engine.last_free, a, b, self._nq, tol)
         st = _stats(o.stats)
         col = None
@@ -221,8 +228,6 @@ class CompiledEngine:
         return LastFreeResult(t, a + t * (b - a), col, st)
 
     def _path_result(self, o, record: bool):
-        from .results import PathResult
-
         st = _stats(o.stats)
         status = tuple(None if s < 0 else bool(s) for s in o.status)
         if o.free:

@@ -60,6 +60,7 @@ from .models import (
     lock_joints,
     parse_srdf,
 )
+from ._compiled import within_limits
 from .static import StaticChecker
 
 __all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticChecker", "SUPPORTED_JOINTS", "SUPPORTED_GEOMETRIES"]
@@ -361,11 +362,11 @@ class CollisionWorld:
         except (TypeError, ValueError) as exc:
             raise InvalidConfigurationError(f"{what} is not a numeric vector: {q!r}") from exc
         built = self._build()
-        if a.shape != (self.nq,):
+        if a.shape != built["lower_tol"].shape:
             raise InvalidConfigurationError(
                 f"{what} must have length {self.nq} (joints: {', '.join(self.joint_names)}), got shape {a.shape}")
-        # One combined test on the hot path (NaN fails both comparisons); diagnose only on failure.
-        if ((a >= built["lower_tol"]) & (a <= built["upper_tol"])).all():
+        # One combined test on the hot path (NaN fails it); diagnose only on failure.
+        if within_limits(a.reshape(1, -1), built["lower_tol"], built["upper_tol"]):
             return a
         if not np.all(np.isfinite(a)):
             i = int(np.argmax(~np.isfinite(a)))
@@ -379,8 +380,9 @@ class CollisionWorld:
         """Every configuration of ``path`` checked as :meth:`validate` does, as one (n, nq) float
         array (a copy; n may be 0).
 
-        One vectorised test for the whole path: validating the two configurations of a segment one
-        by one took ~25 us, four times what the compiled core spends on a cached segment. On a
+        One test for the whole path (:func:`~ompl_exact._compiled.within_limits`): validating the
+        two configurations of a segment one by one took ~25 us, numpy's comparisons on the whole
+        array ~13 us, both more than the compiled core spends on a cached segment (~3 us). On a
         failure every configuration is validated in turn, so the error names the first bad one as
         ``what[i]``.
 
@@ -391,9 +393,9 @@ class CollisionWorld:
             a = np.array(path, dtype=float)
         except (TypeError, ValueError):
             a = None
-        if a is not None and a.ndim == 2 and a.shape[1] == self.nq:
+        if a is not None and a.ndim == 2:
             built = self._build()
-            if ((a >= built["lower_tol"]) & (a <= built["upper_tol"])).all():  # NaN fails both
+            if within_limits(a, built["lower_tol"], built["upper_tol"]):  # NaN and a wrong nq fail it
                 return a
         return np.array([self.validate(q, f"{what}[{i}]") for i, q in enumerate(path)], dtype=float).reshape(-1, self.nq)
 

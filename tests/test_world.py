@@ -269,6 +269,27 @@ def test_validate_path_returns_a_checked_copy():
         w.validate_path(np.zeros(6), "seg")              # one configuration, not a path
 
 
+def test_within_limits_compiled_and_numpy_agree_on_the_edges():
+    """The compiled fast path of configuration validation (_compiled.within_limits) says what the
+    numpy test says: bounds inclusive, NaN, ±inf, a value one ulp outside, a wrong width."""
+    from ompl_exact import _compiled
+
+    if not _compiled.available():
+        pytest.skip(f"compiled core not built: {_compiled.unavailable_reason()}")
+    lo, hi = np.array([-1.0, 0.0, -np.pi]), np.array([1.0, 2.0, np.pi])
+
+    def numpy_says(q):
+        return bool(q.shape[1:] == lo.shape and ((q >= lo) & (q <= hi)).all())
+
+    cases = [np.array([lo, hi]), np.array([[0.0, 1.0, 0.0]]), np.array([[np.nextafter(1.0, 2.0), 1.0, 0.0]]),
+             np.array([[0.0, np.nextafter(0.0, -1.0), 0.0]]), np.array([[0.0, 1.0, np.nan]]),
+             np.array([[0.0, 1.0, 0.0], [np.inf, 1.0, 0.0]]), np.array([[-np.inf, 1.0, 0.0]]),
+             np.zeros((2, 4)), np.zeros((1, 2))]
+    says = [_compiled.within_limits(np.ascontiguousarray(q), lo, hi) for q in cases]
+    assert says == [numpy_says(q) for q in cases]
+    assert says == [True, True, False, False, False, False, False, False, False]
+
+
 def test_static_check_and_exact_distance_agree(ur5_thin):
     rng = np.random.default_rng(3)
     for _ in range(200):
