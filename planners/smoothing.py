@@ -183,6 +183,11 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
     w = float(window)
     shortcuts = rejected = queries = pieces_checked = done = step = 0
     history = [length]                  # length after each step
+    # Arc length at each vertex, for the segment lengths it was summed from: rebuilt only when a
+    # shortcut (or a replay) replaced ``seg_len`` — never changed in place — not at every step
+    # (most steps are rejected or degenerate; the sum is O(vertices) and a 180-DOF walk path
+    # starts with ~60,000 of them).
+    cum_of: list = [None, None]         # [seg_len it belongs to, cum]
     stopped = "steps"
     replayed = False
 
@@ -190,7 +195,9 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         """One shortcut attempt (``lazy``: the cut pieces are left unproven)."""
         nonlocal P, seg_len, proven, length, w, shortcuts, rejected, queries, done
         done += 1
-        cum = np.concatenate([[0.0], np.cumsum(seg_len)])
+        if cum_of[0] is not seg_len:
+            cum_of[:] = [seg_len, np.concatenate([[0.0], np.cumsum(seg_len)])]
+        cum = cum_of[1]
         total = cum[-1]
         width = w * total
         lo = rng.uniform(0.0, max(total - width, 0.0))
