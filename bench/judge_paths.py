@@ -131,8 +131,11 @@ def judge_paths(scene_names: Sequence[str], planner_names: Iterable[str] = PLANN
     return out
 
 
-def markdown(results: Sequence[JudgedPath], spacing: float) -> str:
-    """Per scene and planner: solved, paths in contact (judge), smallest distance [mm]."""
+def markdown(results: Sequence[JudgedPath], spacing: float, clearance: float | None = None) -> str:
+    """Per scene and planner: solved, paths in contact (judge), smallest distance [mm].
+
+    ``clearance``: the planners' δ [m], stated in the text when given.
+    """
     from . import report  # noqa: PLC0415
 
     rows, keys = [], []
@@ -148,6 +151,7 @@ def markdown(results: Sequence[JudgedPath], spacing: float) -> str:
     return "\n".join([
         "# Returned paths judged independently of the certificate", "",
         f"`ompl_exact.judge.Judge` (coal's exact distances, conservative advancement, spacing {1e3 * spacing:g} mm "
-        "near contact) on every returned path, unsmoothed. \"in contact\" = some sample at exact distance ≤ 0.", "",
+        "near contact) on every returned path, unsmoothed. \"in contact\" = some sample at exact distance ≤ 0." +
+        ("" if clearance is None else f" Planners' checkers at δ = {clearance:g} m."), "",
         report.md_table(["scene", "planner", "solved", "in contact (judge)", "smallest distance mm", "judge s (median)"],
                         rows)]) + "\n"

@@ -24,16 +24,21 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seeds", type=int, default=5, help="queries per planner and scene (default 5)")
     p.add_argument("--spacing", type=float, default=7.5e-4, help="judge's spacing near contact [m] (default 7.5e-4)")
     p.add_argument("--time", type=float, default=20.0, help="time limit per query [s] (default 20)")
+    p.add_argument("--clearance", type=float, default=1e-3,
+                   help="δ of the planners' checkers [m] (default 1e-3; the paper ran A-SBL at 0.01)")
     p.add_argument("--out", type=Path, help="also write the Markdown table here")
     args = p.parse_args(argv)
     if args.seeds < 1:
         p.error("--seeds must be >= 1")
+    if not 0.0 <= args.clearance <= 1.0:
+        p.error(f"--clearance must be in [0, 1] m, got {args.clearance}")
     from ompl import util as ou
 
     ou.setLogLevel(ou.LOG_WARN)                     # one line per path from us, not OMPL's info
     results = judge_paths.judge_paths(args.scenes, args.planners, range(args.seeds), spacing=args.spacing,
-                                      time_limit=args.time, progress=lambda line: print(line, file=sys.stderr))
-    report.emit(judge_paths.markdown(results, args.spacing), args.out)
+                                      time_limit=args.time, clearance=args.clearance,
+                                      progress=lambda line: print(line, file=sys.stderr))
+    report.emit(judge_paths.markdown(results, args.spacing, args.clearance), args.out)
     return 0
 
 
