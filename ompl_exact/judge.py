@@ -6,9 +6,11 @@ judge shares with the checker only the world's Pinocchio/coal objects; everythin
 
 * pair set: the world's pairs, or — for tests that must catch a pair the world drops — its own:
   every pair of bodies on different joints minus an explicit list of excluded name pairs;
-* motion bound: the crude one of the paper's §2, ``|ṗ| ≤ R_b · Σ|Δq_k|`` over the joints of the
-  body's chain, with ``R_b`` the sum of the chain's joint offsets plus the body's coal bounding
-  sphere (prismatic travel added) — no axis projections, no hull points, no pair masks;
+* motion bound: the crude one of the paper's §2 joint by joint, ``|ṗ| ≤ Σ_k R_{b,k} |Δq_k|`` over
+  the joints ``k`` of the body's chain, with ``R_{b,k}`` the distance from joint ``k``'s origin to
+  the body bounded by the joint offsets below ``k`` plus the body's coal bounding sphere
+  (prismatic travel added; 1 for a prismatic ``k``) — no axis projections, no hull points, no
+  pair masks;
 * distances: coal's exact ``distance`` query per pair (not the collision traversal, no margin);
 * sampling: per pair, conservative advancement — from ``t`` step by ``max(d(t), spacing) / rate``
   where ``rate`` bounds how fast the pair's distance can change. Where ``d >= spacing`` no contact
@@ -87,41 +89,44 @@ class Judge:
                           if geoms[i].parentJoint != geoms[j].parentJoint
                           and frozenset((geoms[i].name, geoms[j].name)) not in skip]
         self.names = [(geoms[i].name, geoms[j].name) for i, j in self.pairs]
-        self.radius = np.array([self._reach(go) for go in geoms])
-        self.chains = [self._chain_dofs(int(go.parentJoint)) for go in geoms]
+        self.chains = [self._chain(go) for go in geoms]
         self._request = coal.DistanceRequest()
         self._result = coal.DistanceResult()
         self._q: np.ndarray | None = None
 
-    def _chain_dofs(self, joint: int) -> list[int]:
-        out = []
-        while joint != 0:
-            out.append(self.model.joints[joint].idx_v)
-            joint = self.model.parents[joint]
-        return out
-
-    def _reach(self, go) -> float:
-        """Bound on the distance from any joint origin of the body's chain to any of its points."""
+    def _chain(self, go) -> tuple[list[int], np.ndarray]:
+        """Velocity indices of the joints moving the body and, per joint, its weight [m per rad, or
+        1 for a prismatic joint] in the speed bound (see :meth:`speed_bound`)."""
         g = go.geometry
         g.computeLocalAABB()  # includes a primitive's swept-sphere inflation
+        # r: bound on the distance from the current joint's origin to any point of the body. It
+        # starts at the body's own joint (its coal bounding sphere placed in that joint's frame)
+        # and grows, one joint up, by the offset of the joint just left (and its travel, if
+        # prismatic): the chain of origins between them is that long at most.
         r = float(np.linalg.norm(go.placement.act(np.asarray(g.aabb_center))) + g.aabb_radius)
+        dofs, weights = [], []
         j = int(go.parentJoint)
         while j != 0:
+            prismatic = self.model.joints[j].shortname().startswith("JointModelP")
+            dofs.append(self.model.joints[j].idx_v)
+            # revolute (unit axis through its origin): |ω × (p − o)| ≤ r |q̇|; prismatic: |q̇|
+            weights.append(1.0 if prismatic else r)
             r += float(np.linalg.norm(self.model.jointPlacements[j].translation))
-            if self.model.joints[j].shortname().startswith("JointModelP"):
+            if prismatic:
                 i = self.model.joints[j].idx_q
                 r += max(abs(self.model.lowerPositionLimit[i]), abs(self.model.upperPositionLimit[i]))
             j = self.model.parents[j]
-        return r
+        return dofs, np.array(weights, dtype=float)
+
+    def speed_bound(self, geometry: int, dq_abs: np.ndarray) -> float:
+        """Bound [m per unit of the segment parameter t] on the speed of every point of the
+        collision geometry with index ``geometry`` along a segment with ``|Δq| = dq_abs``."""
+        dofs, weights = self.chains[geometry]
+        return float(weights @ dq_abs[dofs]) if dofs else 0.0
 
     def _rate(self, k: int, dq_abs: np.ndarray) -> float:
         """Bound on |d/dt distance| of pair ``k`` on a segment with |Δq| = ``dq_abs``."""
-        rate = 0.0
-        for g in self.pairs[k]:
-            dofs = self.chains[g]
-            if dofs:  # revolute: |ω×(p−o)| ≤ R; prismatic: speed 1 — max(R, 1) covers both
-                rate += max(self.radius[g], 1.0) * float(dq_abs[dofs].sum())
-        return rate
+        return sum(self.speed_bound(g, dq_abs) for g in self.pairs[k])
 
     def pair_distance(self, k: int, q) -> float:
         """coal's exact distance [m] of the judge's pair ``k`` at ``q``."""

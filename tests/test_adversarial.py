@@ -170,6 +170,57 @@ def test_the_oracle_fails_a_world_that_drops_a_pair(SC):
         judge(w, oracle, SC(w, 1e-3), segs)
 
 
+def _body_points(geometry) -> np.ndarray:
+    """Points of a coal geometry in its own frame: a mesh's vertices, a convex's points, and for
+    a primitive those of its local box's corners, edge midpoints and face centres that coal puts
+    in or on it (the extreme points along the axes and diagonals that it has)."""
+    if isinstance(geometry, coal.BVHModelBase):
+        return np.asarray(geometry.vertices())
+    if isinstance(geometry, coal.ConvexBase):
+        return np.asarray(geometry.points())
+    geometry.computeLocalAABB()
+    lo, hi = np.asarray(geometry.aabb_local.min_), np.asarray(geometry.aabb_local.max_)
+    dot, req, res = coal.Sphere(1e-12), coal.DistanceRequest(), coal.DistanceResult()
+    out = []
+    for u in np.ndindex(3, 3, 3):
+        x = lo + np.array(u) / 2.0 * (hi - lo)
+        res.clear()
+        if coal.distance(dot, coal.Transform3s(np.eye(3), x), geometry, coal.Transform3s(), req, res) <= 1e-9:
+            out.append(x)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("name", ["ur5_thin", "panda_thin", "gadget"])
+def test_the_oracles_speed_bound_holds_for_every_point(request, name):
+    """The oracle steps by distance / speed bound, so it can miss a contact only where its bound
+    is too small. Points of every body (the gadget has every primitive and prismatic and
+    unaligned joints) move between two samples of a segment at most the bound times the
+    parameter step, and the bound is not vacuous (some point comes within a factor 4 of it)."""
+    world = request.getfixturevalue(name)
+    oracle = Oracle(world)
+    geoms = world.collision_model.geometryObjects
+    points = [np.array([go.placement.act(x) for x in _body_points(go.geometry)]) for go in geoms]  # joint frames
+    assert all(len(p) > 0 for p in points)
+    data = world.model.createData()
+    ts = np.linspace(0.0, 1.0, 65)
+    tightest = 0.0
+    for qa, qb in mixed_segments(world, np.random.default_rng(12), 30, (0.1, 1.5)):
+        dq_abs = np.abs(qb - qa)
+        where = []
+        for t in ts:
+            pin.forwardKinematics(world.model, data, qa + t * (qb - qa))
+            frames = [data.oMi[int(go.parentJoint)] for go in geoms]
+            where.append([points[g] @ M.rotation.T + M.translation for g, M in enumerate(frames)])
+        for g, go in enumerate(geoms):
+            if int(go.parentJoint) == 0:
+                continue
+            bound = oracle.speed_bound(g, dq_abs) * (ts[1] - ts[0])
+            moved = max(float(np.linalg.norm(where[i + 1][g] - where[i][g], axis=1).max()) for i in range(len(ts) - 1))
+            assert moved <= bound * (1 + 1e-9) + 1e-12, (go.name, moved, bound)
+            tightest = max(tightest, moved / bound)
+    assert tightest > 0.25, tightest
+
+
 # ------------------------------------------------------------------ grazing passes
 @pytest.mark.parametrize("make, a, b", [(slider_graze, -0.5, 0.5), (swing_graze, -0.3, 0.3)])
 def test_grazing_passes(SC, make, a, b):
