@@ -23,7 +23,9 @@ Per scene (``tori`` = Fig. 1, ``lattice`` = Fig. 8, ``lattice-9`` = the 180-DOF 
    they wander back in; false = the plain walk (``active=None``);
 2. :func:`planners.smooth` on the walk's path (even when the goal was not reached, flagged) with
    another fresh checker, for exactly the paper's number of steps (10,000 / 2,000 / 20,000; no
-   early stop), σ = length after / length before (c-space, Euclidean);
+   early stop), σ = length after / length before (c-space, Euclidean); ``vertex_shortcuts``
+   (default: the smoother's own default) is the share of vertex-to-vertex shortcuts, 0 = the
+   paper's smoother (every shortcut between two points drawn anywhere on the path);
 3. optionally (``audit``) :func:`planners.audit` of the smoothed path with a third checker.
 
 With ``time_limit`` unset the run is a pure function of the seed (no wall-clock decision).
@@ -59,6 +61,14 @@ def out_of_obstacles(scene, below_z: float | None = None):
     return planners.out_of_obstacles(scene.world, scene.goal_region.bodies, below_z=below_z)
 
 
+def _default_vertex_shortcuts() -> float:
+    import inspect  # noqa: PLC0415
+
+    import planners  # noqa: PLC0415
+
+    return inspect.signature(planners.smooth).parameters["vertex_shortcuts"].default
+
+
 def run_trial(task: Task) -> list[dict]:
     import planners  # noqa: PLC0415
     from ompl_exact.path import PathChecker  # noqa: PLC0415
@@ -80,9 +90,10 @@ def run_trial(task: Task) -> list[dict]:
         walk = planners.random_walk(world, scene.start, in_goal, PathChecker(world, clearance),
                                     rng=item_rng(task.seed, task.experiment, task.scene, i, "walk"),
                                     time_limit=p["time_limit"], **walk_args)
+        smooth_args = {} if p.get("vertex_shortcuts") is None else {"vertex_shortcuts": p["vertex_shortcuts"]}
         sm = planners.smooth(walk.path, PathChecker(world, clearance), steps,
                              rng=item_rng(task.seed, task.experiment, task.scene, i, "smooth"),
-                             patience=max(1, steps), time_limit=p["time_limit"])
+                             patience=max(1, steps), time_limit=p["time_limit"], **smooth_args)
         audit = None
         if p["audit"] and len(sm.path) > 1:
             a = planners.audit(world, sm.path, clearance=clearance)
@@ -125,6 +136,9 @@ class Smoothing(Experiment):
         s = p["smooth_steps"]
         if s is not None and not (isinstance(s, int) and s >= 0):
             raise InvalidArgumentError(f"smooth_steps must be an integer >= 0 or null, got {s!r}")
+        v = p.get("vertex_shortcuts")
+        if v is not None and not (isinstance(v, (int, float)) and not isinstance(v, bool) and 0 <= v <= 1):
+            raise InvalidArgumentError(f"vertex_shortcuts must be a probability in [0, 1] or null, got {v!r}")
         t = p["time_limit"]
         if t is not None and not (isinstance(t, (int, float)) and t > 0):
             raise InvalidArgumentError(f"time_limit must be > 0 s or null, got {t!r}")
@@ -173,7 +187,10 @@ class Smoothing(Experiment):
                  f"at most {most:,} segments, goal: {goal}"
                  + ("; the walk moves only the chains not yet in the goal (`freeze`)" if p.get("freeze") else "")
                  + "; smoothing: the paper's number of steps unless set "
-                 f"(`smooth_steps`={p['smooth_steps']}); exact checker δ = {p['clearance']:g} m throughout. "
+                 f"(`smooth_steps`={p['smooth_steps']}), vertex shortcuts "
+                 + (f"{p['vertex_shortcuts']:g}" if p.get("vertex_shortcuts") is not None
+                    else f"{_default_vertex_shortcuts():g} (the smoother's default)")
+                 + f"; exact checker δ = {p['clearance']:g} m throughout. "
                  "σ = path length after smoothing / before.", "",
                  report.md_table(["scene (paper)", "goal reached", "walk # segs", "walk s", "smooth # steps",
                                   "smooth s", "σ", "paper # segs", "paper walk s", "paper # steps", "paper smooth s",
@@ -224,7 +241,7 @@ EXPERIMENTS = {
         n_meaning="random walks (each followed by smoothing) per scene",
         default_n=1, tiny_n=1, chunk=1,
         defaults={"goal": "obstacles", "freeze": True, "step": None, "max_segments": None, "smooth_steps": None,
-                  "clearance": 1e-3, "time_limit": None, "audit": True},
+                  "vertex_shortcuts": None, "clearance": 1e-3, "time_limit": None, "audit": True},
         tiny_params={"max_segments": 200, "smooth_steps": 20},
     ),
 }

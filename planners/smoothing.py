@@ -27,6 +27,17 @@ were all proven and does those steps again with the pieces checked at once. The 
 is therefore always certified segment by segment; with no refusal the result is the same as
 with ``defer=False``.
 
+Vertex shortcuts (``vertex_shortcuts``, default 0.8): with that probability a step joins the
+path *vertices* nearest (in arc length) to its two draws instead of the draws themselves. Such a
+shortcut removes the vertices between its ends and cuts no pieces (nothing is deferred); the
+others cut corners inside segments. On Table 5's paths the mix gave shorter paths than drawing
+anywhere on tori, slightly longer ones on the lattices, and a fraction of the checks on all three
+(``results/RESULTS.md``, Table 5 notes, 21 Dec); ``vertex_shortcuts=0`` is the paper's smoother, step
+for step (no extra random draw). OMPL's ``PathSimplifier`` likewise has a vertex-to-vertex move
+(``reduceVertices``) besides shortcuts between points inside segments. When both draws snap to one
+vertex or to the two ends of one segment there is nothing to shortcut, and the step is counted like
+a draw on a single segment.
+
 Anytime: it stops after ``steps`` steps, or earlier when the length has not improved by more than
 ``tolerance`` (relative) over the last ``patience`` steps, or when ``time_limit`` seconds are spent.
 Lengths are Euclidean in c-space (OMPL's RealVector metric), in c-space units.
@@ -119,7 +130,8 @@ def _point(path, cum, i: int, s: float) -> np.ndarray:
 def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
            rng: np.random.Generator | int | None = None, window: float = 0.5, min_window: float = 0.02,
            grow: float = 1.5, shrink: float = 0.7, patience: int | None = None, tolerance: float = 1e-4,
-           time_limit: float | None = None, defer: bool = True) -> SmoothResult:
+           time_limit: float | None = None, defer: bool = True,
+           vertex_shortcuts: float = 0.8) -> SmoothResult:
     """Shorten ``path`` by certified random shortcuts (see module docstring).
 
     Args:
@@ -137,6 +149,8 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         time_limit: seconds, > 0, or None.
         defer: certify the two cut pieces of a shortcut lazily (module docstring); False = with
             the shortcut, at every step.
+        vertex_shortcuts: probability in [0, 1] that a step's shortcut joins the vertices nearest
+            to its two draws (module docstring); 0 = always the draws themselves (the paper's).
 
     Raises:
         InvalidArgumentError: a parameter out of range, or ``checker`` is not an exact PathChecker.
@@ -164,6 +178,9 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         raise InvalidArgumentError(f"tolerance must be >= 0, got {tolerance!r}")
     if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit > 0):
         raise InvalidArgumentError(f"time_limit must be > 0 seconds or None, got {time_limit!r}")
+    if not (isinstance(vertex_shortcuts, (int, float)) and not isinstance(vertex_shortcuts, bool)
+            and 0 <= vertex_shortcuts <= 1):
+        raise InvalidArgumentError(f"vertex_shortcuts must be a probability in [0, 1], got {vertex_shortcuts!r}")
     if path is None or len(path) == 0:
         raise EmptyPathError("smooth needs a path with at least one configuration")
     if not isinstance(rng, np.random.Generator):
@@ -193,7 +210,7 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
 
     def attempt(lazy: bool) -> None:
         """One shortcut attempt (``lazy``: the cut pieces are left unproven)."""
-        nonlocal P, seg_len, proven, length, w, shortcuts, rejected, queries, done
+        nonlocal queries, done
         done += 1
         if cum_of[0] is not seg_len:
             cum_of[:] = [seg_len, np.concatenate([[0.0], np.cumsum(seg_len)])]
@@ -203,6 +220,18 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         lo = rng.uniform(0.0, max(total - width, 0.0))
         s1, s2 = np.sort(rng.uniform(lo, min(lo + width, total), size=2))
         i, j = _locate(cum, s1), _locate(cum, s2)
+        # A vertex shortcut? (No draw at 0 or 1, so that 0 repeats the paper's smoother exactly.)
+        if vertex_shortcuts >= 1 or (vertex_shortcuts > 0 and rng.uniform() < vertex_shortcuts):
+            # The vertices nearest to the draws; u + 1 == v is the segment itself: no gain.
+            u = i if s1 - cum[i] <= cum[i + 1] - s1 else i + 1
+            v = j if s2 - cum[j] <= cum[j + 1] - s2 else j + 1
+            if v - u < 2 or float(np.linalg.norm(P[v] - P[u])) >= (cum[v] - cum[u]) * (1.0 - 1e-9):
+                history.append(length)   # (or straight already: collinear vertices)
+                return
+            r = checker.check([P[u], P[v]])
+            queries += r.stats.pair_queries
+            conclude(r.free, u, v, [P[u], P[v]], [True])
+            return
         if i == j:                        # both on one segment: nothing to shortcut
             history.append(length)
             return
@@ -226,14 +255,19 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         if not lazy and (r is None or r.free):
             r = checker.check(chain)
             queries += r.stats.pair_queries
-        if r.free:
-            new_seg = np.concatenate([seg_len[:i], _lengths(chain), seg_len[j + 1:]])
+        pieces = [not lazy or (np.array_equal(x, a) and np.array_equal(y, b)) for x, y in zip(chain[:-1], chain[1:])]
+        conclude(r.free, i, j + 1, chain, pieces)
+
+    def conclude(free: bool, lo: int, hi: int, chain: list, pieces: list) -> None:
+        """After a check: when ``free``, replace vertices ``lo..hi`` by ``chain`` (the same two ends;
+        ``pieces``: which of its segments are proven) if that shortens the path; adapt the window."""
+        nonlocal P, seg_len, proven, length, w, shortcuts, rejected
+        if free:
+            new_seg = np.concatenate([seg_len[:lo], _lengths(chain), seg_len[hi:]])
             new_length = float(new_seg.sum())
-            if new_length < length:
-                pieces = [not lazy or (np.array_equal(x, a) and np.array_equal(y, b))
-                          for x, y in zip(chain[:-1], chain[1:])]
-                proven = proven[:i] + pieces + proven[j + 1:]
-                P, seg_len, length = P[:i + 1] + chain[1:-1] + P[j + 1:], new_seg, new_length
+            if new_length < length:     # (rounding can eat a tiny gain: then nothing changes)
+                proven = proven[:lo] + pieces + proven[hi:]
+                P, seg_len, length = P[:lo + 1] + chain[1:-1] + P[hi:], new_seg, new_length
                 shortcuts += 1
                 w = min(1.0, w * grow)
         else:

@@ -17,6 +17,7 @@ from bench import experiments as ex
 from bench import report
 from bench.planners_table import merge_logs, split_log
 from bench.cli import main
+from ompl_exact.errors import InvalidArgumentError
 
 EXPERIMENTS = list(ex.ORDER)
 
@@ -179,3 +180,14 @@ def test_smoothing_is_certified_and_never_longer(tiny):
         assert d["walk_segments"] == doc["params"]["max_segments"] or d["reached"]
         assert d["length_after"] <= d["length_before"] and d["audit_valid"] is True
         assert d["smooth_steps"] == doc["params"]["smooth_steps"]
+
+
+def test_smoothing_parameters_are_validated_with_their_names():
+    from bench.smoothing import EXPERIMENTS as SMOOTHING
+
+    exp = SMOOTHING["smoothing"]
+    exp.check_params(dict(exp.defaults))
+    exp.check_params({**exp.defaults, "vertex_shortcuts": 0})        # the paper's smoother
+    for bad in (1.5, -0.1, True, "all"):
+        with pytest.raises(InvalidArgumentError, match="vertex_shortcuts"):
+            exp.check_params({**exp.defaults, "vertex_shortcuts": bad})

@@ -558,11 +558,28 @@ def test_smoother_never_longer_never_invalid(window_path):
     assert planners.path_length(current) < 0.9 * before
 
 
+def test_vertex_shortcuts_keep_the_paths_vertices_and_cut_no_pieces(window_path):
+    world, path = window_path
+    keys = {np.asarray(q, dtype=float).tobytes() for q in path}
+    only = planners.smooth(path, oe.PathChecker(world), steps=80, rng=0, vertex_shortcuts=1.0)
+    assert only.shortcuts > 0 and only.pieces_checked == 0 and not only.replayed
+    # Every vertex of the result is one of the input's, in the input's order.
+    index = [next(k for k, q in enumerate(path) if np.array_equal(q, v)) for v in only.path]
+    assert all(v.tobytes() in keys for v in only.path) and index == sorted(index) and len(index) == len(set(index))
+    assert only.length_after < only.length_before and planners.audit(world, only.path).valid
+    # 0 never snaps: its pieces are the ones a mix with some vertex steps also certifies.
+    anywhere = planners.smooth(path, oe.PathChecker(world), steps=80, rng=0, vertex_shortcuts=0.0)
+    assert anywhere.pieces_checked > 0 and any(v.tobytes() not in keys for v in anywhere.path)
+    for p in (-0.1, 1.5, True, "half", math.nan):
+        with pytest.raises(InvalidArgumentError, match="vertex_shortcuts"):
+            planners.smooth(path, oe.PathChecker(world), vertex_shortcuts=p)
+
+
 def test_lazy_pieces_give_the_same_path_and_a_refused_piece_replays_the_run(window_path):
     world, path = window_path
-    for seed in range(3):
-        lazy = planners.smooth(path, oe.PathChecker(world), steps=80, rng=seed)
-        eager = planners.smooth(path, oe.PathChecker(world), steps=80, rng=seed, defer=False)
+    for seed, p in zip(range(4), (0.0, 0.0, 0.0, 0.8)):
+        lazy = planners.smooth(path, oe.PathChecker(world), steps=80, rng=seed, vertex_shortcuts=p)
+        eager = planners.smooth(path, oe.PathChecker(world), steps=80, rng=seed, defer=False, vertex_shortcuts=p)
         assert len(lazy.path) == len(eager.path) and all(np.array_equal(a, b) for a, b in zip(lazy.path, eager.path))
         assert (lazy.shortcuts, lazy.rejected) == (eager.shortcuts, eager.rejected)
         assert planners.audit(world, lazy.path).valid
@@ -582,11 +599,11 @@ def test_lazy_pieces_give_the_same_path_and_a_refused_piece_replays_the_run(wind
             return refusal if self.calls == self.refuse_call else super().check(qs)
 
     counting = RefusesOnce(world, refuse_call=-1)
-    first = planners.smooth(path, counting, steps=80, rng=0)
+    first = planners.smooth(path, counting, steps=80, rng=0, vertex_shortcuts=0.0)
     assert first.pieces_checked > 0 and not first.replayed       # the last calls certify the pieces
     flaky = RefusesOnce(world, refuse_call=counting.calls)        # refuse the very last piece
-    replayed = planners.smooth(path, flaky, steps=80, rng=0)
-    eager = planners.smooth(path, oe.PathChecker(world), steps=80, rng=0, defer=False)
+    replayed = planners.smooth(path, flaky, steps=80, rng=0, vertex_shortcuts=0.0)
+    eager = planners.smooth(path, oe.PathChecker(world), steps=80, rng=0, defer=False, vertex_shortcuts=0.0)
     assert replayed.replayed and len(replayed.path) == len(eager.path)
     assert all(np.array_equal(a, b) for a, b in zip(replayed.path, eager.path))
     # Longer runs certify every DEFER_BATCH steps; a refusal anywhere (shortcut or piece) still
