@@ -575,6 +575,18 @@ def test_vertex_shortcuts_keep_the_paths_vertices_and_cut_no_pieces(window_path)
             planners.smooth(path, oe.PathChecker(world), vertex_shortcuts=p)
 
 
+def test_smoothed_paths_have_no_contact_by_the_independent_judge(window_path):
+    # The judge samples with coal's exact distances and its own speed bound (ompl_exact.judge),
+    # not the certificate: the smoothed paths of each shortcut kind, through a 2 mm wall's window.
+    world, path = window_path
+    judge = oe.Judge(world, 5e-4)
+    for p in (0.0, 0.8, 1.0):
+        r = planners.smooth(path, oe.PathChecker(world), steps=120, rng=2, vertex_shortcuts=p)
+        assert r.shortcuts > 0
+        verdict = judge.path(r.path)
+        assert not verdict.collides and verdict.min_distance > 0.0, (p, verdict)
+
+
 def test_lazy_pieces_give_the_same_path_and_a_refused_piece_replays_the_run(window_path):
     world, path = window_path
     for seed, p in zip(range(4), (0.0, 0.0, 0.0, 0.8)):
