@@ -30,13 +30,14 @@ with ``defer=False``.
 Vertex shortcuts (``vertex_shortcuts``, default 0.8): with that probability a step joins the
 path *vertices* nearest (in arc length) to its two draws instead of the draws themselves. Such a
 shortcut removes the vertices between its ends and cuts no pieces (nothing is deferred); the
-others cut corners inside segments. On Table 5's paths the mix gave shorter paths than drawing
-anywhere on tori, slightly longer ones on the lattices, and a fraction of the checks on all three
-(``results/RESULTS.md``, Table 5 notes, 21 Dec); ``vertex_shortcuts=0`` is the paper's smoother, step
-for step (no extra random draw). OMPL's ``PathSimplifier`` likewise has a vertex-to-vertex move
-(``reduceVertices``) besides shortcuts between points inside segments. When both draws snap to one
-vertex or to the two ends of one segment there is nothing to shortcut, and the step is counted like
-a draw on a single segment.
+others cut corners inside segments. On Table 5's walks, at the paper's step counts, the mix gave
+shorter paths than drawing anywhere on tori and paths 0.3-0.9 points of σ longer on the lattices,
+with 0.3-0.6x the pair queries on all three; given equal work, the two reach about the same σ on
+the lattices (``results/RESULTS.md``, Table 5 notes, 21 Dec). ``vertex_shortcuts=0`` is the
+paper's smoother, step for step (no extra random draw). OMPL's ``PathSimplifier`` likewise has a
+vertex-to-vertex move (``reduceVertices``) besides shortcuts between points inside segments. When
+both draws snap to one vertex or to the two ends of one segment there is nothing to shortcut, and
+the step is counted like a draw on a single segment.
 
 Anytime: it stops after ``steps`` steps, or earlier when the length has not improved by more than
 ``tolerance`` (relative) over the last ``patience`` steps, or when ``time_limit`` seconds are spent.
@@ -255,7 +256,8 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         if not lazy and (r is None or r.free):
             r = checker.check(chain)
             queries += r.stats.pair_queries
-        pieces = [not lazy or (np.array_equal(x, a) and np.array_equal(y, b)) for x, y in zip(chain[:-1], chain[1:])]
+        pieces = [not lazy or (np.array_equal(x, a) and np.array_equal(y, b))
+                  for x, y in zip(chain[:-1], chain[1:])]
         conclude(r.free, i, j + 1, chain, pieces)
 
     def conclude(free: bool, lo: int, hi: int, chain: list, pieces: list) -> None:
