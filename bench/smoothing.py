@@ -61,14 +61,6 @@ def out_of_obstacles(scene, below_z: float | None = None):
     return planners.out_of_obstacles(scene.world, scene.goal_region.bodies, below_z=below_z)
 
 
-def _default_vertex_shortcuts() -> float:
-    import inspect  # noqa: PLC0415
-
-    import planners  # noqa: PLC0415
-
-    return inspect.signature(planners.smooth).parameters["vertex_shortcuts"].default
-
-
 def run_trial(task: Task) -> list[dict]:
     import planners  # noqa: PLC0415
     from ompl_exact.path import PathChecker  # noqa: PLC0415
@@ -176,6 +168,7 @@ class Smoothing(Experiment):
                          report.ratio(r["ms_per_walk_segment"], 1e3 * pr["walk_s"] / pr["walk_segments"]) if pr else None])
         p = doc["params"]
         from planners.random_walk import DEFAULT_MAX_STEPS, DEFAULT_STEP  # noqa: PLC0415
+        from planners.smoothing import VERTEX_SHORTCUTS  # noqa: PLC0415
 
         step = p["step"] if p.get("step") is not None else DEFAULT_STEP
         most = p["max_segments"] if p.get("max_segments") is not None else DEFAULT_MAX_STEPS
@@ -189,7 +182,7 @@ class Smoothing(Experiment):
                  + "; smoothing: the paper's number of steps unless set "
                  f"(`smooth_steps`={p['smooth_steps']}), vertex shortcuts "
                  + (f"{p['vertex_shortcuts']:g}" if p.get("vertex_shortcuts") is not None
-                    else f"{_default_vertex_shortcuts():g} (the smoother's default)")
+                    else f"{VERTEX_SHORTCUTS:g} (the smoother's default)")
                  + f"; exact checker δ = {p['clearance']:g} m throughout. "
                  "σ = path length after smoothing / before.", "",
                  report.md_table(["scene (paper)", "goal reached", "walk # segs", "walk s", "smooth # steps",

@@ -14,8 +14,9 @@ Guarantees:
 * **never invalid**: every shortcut ``a → b`` is checked by the exact checker, and so are the two
   pieces ``v_i → a`` and ``b → v_{j+1}`` cut out of the old segments, so that the new vertices
   pass the checker's vertex test and a later independent re-check of the whole path gives the
-  same verdict, segment by segment. Only a free verdict from an exact
-  :class:`~ompl_exact.PathChecker` is accepted; discrete checkers are refused.
+  same verdict, segment by segment (a vertex shortcut, below, cuts no pieces). Only a free
+  verdict from an exact :class:`~ompl_exact.PathChecker` is accepted; discrete checkers are
+  refused.
 
 Lazy pieces (``defer``, default): a shortcut is taken when ``a → b`` is proven free; its two cut
 pieces lie on segments already proven free, and they are checked only if they are still in the
@@ -56,11 +57,15 @@ import numpy as np
 from ompl_exact.errors import EmptyPathError, InvalidArgumentError
 from ompl_exact.path import PathChecker
 
-__all__ = ["SmoothResult", "smooth", "path_length", "DEFER_BATCH"]
+__all__ = ["SmoothResult", "smooth", "path_length", "DEFER_BATCH", "VERTEX_SHORTCUTS"]
 
 #: With ``defer``, the cut pieces still in the path are certified every this many steps
 #: (and after the last); a refused piece rolls the run back to the previous certified state.
 DEFER_BATCH = 400
+
+#: Default share of steps whose shortcut joins the path vertices nearest to the two draws
+#: (module docstring, "Vertex shortcuts"); 0 = the paper's smoother.
+VERTEX_SHORTCUTS = 0.8
 
 
 def path_length(path: Sequence[np.ndarray]) -> float:
@@ -132,7 +137,7 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
            rng: np.random.Generator | int | None = None, window: float = 0.5, min_window: float = 0.02,
            grow: float = 1.5, shrink: float = 0.7, patience: int | None = None, tolerance: float = 1e-4,
            time_limit: float | None = None, defer: bool = True,
-           vertex_shortcuts: float = 0.8) -> SmoothResult:
+           vertex_shortcuts: float = VERTEX_SHORTCUTS) -> SmoothResult:
     """Shorten ``path`` by certified random shortcuts (see module docstring).
 
     Args:
