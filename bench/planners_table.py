@@ -20,8 +20,8 @@ does; ``simplify`` is off (the returned path is the planner's).
 
 One trial = one (scene, planner configuration) with ``n`` runs of ``ompl.tools.Benchmark``, in a
 **fresh Python process** (``python -m bench.planners_table``) seeded with
-``ompl.util.RNG.setSeed`` (OMPL's seed can be set once per process only), so trials are isolated
-whatever the executor; a crash of a planner ends only its trial. After every run the returned path
+``ompl.util.RNG.setSeed`` (OMPL's seed can be set once per process only; every configuration of a
+scene gets the same seeds, :func:`trial_seeds`), so trials are isolated whatever the executor; a crash of a planner ends only its trial. After every run the returned path
 is re-checked by :func:`planners.audit` (a fresh exact checker without cache): *certified* (free
 with clearance δ) and *no contact (exact)* (free at the 10 µm margin). Both are the exact
 checker's own proofs, not an independent judge; "closer than δ" and "in contact" are different
@@ -57,7 +57,7 @@ from . import paper, planners_compare, report
 from .executors import Task, item_seed
 from .experiments import Context, Experiment, load_scene
 
-__all__ = ["EXPERIMENTS", "PlannersTable", "run_trial", "CONFIGS", "merge_logs", "build_database", "split_log"]
+__all__ = ["EXPERIMENTS", "PlannersTable", "run_trial", "trial_seeds", "CONFIGS", "merge_logs", "build_database", "split_log"]
 
 OMPL_PLANNERS = ("RRTConnect", "PRM", "KPIECE1", "BITstar")
 
@@ -162,17 +162,28 @@ def _repo_root() -> str:
     return str(Path(__file__).resolve().parents[2])
 
 
+def trial_seeds(seed: int, experiment: str, scene: str) -> tuple[int, int]:
+    """(OMPL seed, SBL planners' seed) of every configuration's trial on ``scene``.
+
+    The same for every configuration, and independent of its place in the list: each planner's
+    runs start from the same seeds (before 21 Dec they were derived from the configuration's index
+    and name, so a planner's figures changed with the list it was run in; on cage-gun RRTConnect's
+    10-run mean was 1.19-1.25 s at one list position and 2.30-2.54 s at another)."""
+    ss = item_seed(seed, experiment, scene, 0, "planner runs")
+    s1, s2 = (int(x) for x in ss.generate_state(2, dtype=np.uint32))
+    return 1 + s1 % (2**31 - 2), s2
+
+
 def run_trial(task: Task) -> dict:
     """Run one (scene, configuration) trial in a fresh process; records are the runs."""
     p = task.params
     config = p["planners"][task.index]
     eps = p["resolutions"][task.scene]
-    ss = item_seed(task.seed, task.experiment, task.scene, task.index, config)
-    s1, s2 = (int(x) for x in ss.generate_state(2, dtype=np.uint32))
+    ompl_seed, planner_seed = trial_seeds(task.seed, task.experiment, task.scene)
     spec = {"scene": task.scene, "config": config, "runs": task.items[1] - task.items[0],
             "time_limit": p["time_limit"], "max_memory": p["max_memory"], "clearance": p["clearance"],
             "resolution": eps["resolution"], "setup_resolution": eps["setup_resolution"], "eps_rad": eps["rad"],
-            "ompl_seed": 1 + s1 % (2**31 - 2), "planner_seed": s2}
+            "ompl_seed": ompl_seed, "planner_seed": planner_seed}
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([_repo_root(), *([env["PYTHONPATH"]] if env.get("PYTHONPATH") else [])])
     limit = spec["runs"] * (float(p["time_limit"]) + 60.0) + 120.0

@@ -165,6 +165,9 @@ def test_planner_logs_build_a_planner_arena_database(tiny):
     assert exps == [("cage", doc["n"])]
     s = doc["summary"]["cage"]["configs"]
     assert s["ASBL"]["certified"] == s["ASBL"]["solved"]       # exact checking: every path certified
+    # Every configuration's runs started from the same seeds (bench.planners_table.trial_seeds).
+    seeds = {(r["data"]["ompl_seed"], r["data"]["planner_seed"]) for r in ex.records(doc, "main", "cage")}
+    assert len(seeds) == 1 and len({r["data"]["config"] for r in ex.records(doc, "main", "cage")}) == len(configs)
 
 
 def test_the_database_builder_is_the_wheels_ompl_benchmark_statistics(tiny, tmp_path):
@@ -191,3 +194,12 @@ def test_smoothing_parameters_are_validated_with_their_names():
     for bad in (1.5, -0.1, True, "all"):
         with pytest.raises(InvalidArgumentError, match="vertex_shortcuts"):
             exp.check_params({**exp.defaults, "vertex_shortcuts": bad})
+
+
+def test_every_planner_configuration_of_a_scene_starts_from_the_same_seeds():
+    from bench.planners_table import trial_seeds
+
+    a = trial_seeds(0, "planners", "cage-gun")
+    assert a == trial_seeds(0, "planners", "cage-gun")          # stable, whatever the list of planners
+    assert a != trial_seeds(1, "planners", "cage-gun") and a != trial_seeds(0, "planners", "cage")
+    assert 1 <= a[0] < 2**31 and 0 <= a[1] < 2**32
