@@ -21,9 +21,10 @@ does; ``simplify`` is off (the returned path is the planner's).
 One trial = one (scene, planner configuration) with ``n`` runs of ``ompl.tools.Benchmark``, in a
 **fresh Python process** (``python -m bench.planners_table``) seeded with
 ``ompl.util.RNG.setSeed`` (OMPL's seed can be set once per process only; every configuration of a
-scene gets the same seeds, :func:`trial_seeds`), so trials are isolated whatever the executor; a crash of a planner ends only its trial. After every run the returned path
-is re-checked by :func:`planners.audit` (a fresh exact checker without cache): *certified* (free
-with clearance δ) and *no contact (exact)* (free at the 10 µm margin). Both are the exact
+scene gets the same seeds, :func:`trial_seeds`), so trials are isolated whatever the executor; a
+crash of a planner ends only its trial. After every run the returned path is re-checked by
+:func:`planners.audit` (a fresh exact checker without cache): *certified* (free with clearance δ)
+and *no contact (exact)* (free at the 10 µm margin). Both are the exact
 checker's own proofs, not an independent judge; "closer than δ" and "in contact" are different
 verdicts and are reported in separate columns. An OMPL planner with the exact validator gets its
 validator's checker built here (A-SBL's settings, cache included), and its path is also
@@ -57,7 +58,8 @@ from . import paper, planners_compare, report
 from .executors import Task, item_seed
 from .experiments import Context, Experiment, load_scene
 
-__all__ = ["EXPERIMENTS", "PlannersTable", "run_trial", "trial_seeds", "CONFIGS", "merge_logs", "build_database", "split_log"]
+__all__ = ["EXPERIMENTS", "PlannersTable", "run_trial", "trial_seeds", "CONFIGS", "merge_logs", "build_database",
+           "split_log"]
 
 OMPL_PLANNERS = ("RRTConnect", "PRM", "KPIECE1", "BITstar")
 
