@@ -13,6 +13,20 @@ a query spent checking edges. Per scene and seed, one A-SBL and one SBL query (S
 
 If A-SBL's non-edge work matched SBL's, even free edge checks could make A-SBL at most
 ``seconds / (seconds − checker_seconds)`` (SBL's) times faster than SBL.
+
+The *ceiling* of SBL/A-SBL looks from the other side. Whatever order or filter A-SBL's path tests
+use, A-SBL must still check its milestones and prove every edge of the path it returns with its
+exact checker (that proof is what makes the path certified). After each A-SBL query the returned
+path is proven again by a fresh exact checker with A-SBL's settings (``proof_seconds``, not part
+of the query). An A-SBL whose failing path tests, bookkeeping and sampling cost nothing, and whose
+trees grew as they did, would take ``milestone_seconds + proof_seconds``; the ceiling is SBL's
+median query time divided by the median of that sum. It is generous to A-SBL (the rest of its
+query counted as free). It is a figure of today's exact checker. A checker k times faster on
+every proof shrinks SBL's audit and A-SBL's proof by the same factor, and the ceiling then moves
+monotonically, as k grows, towards the *limit*: SBL's median query without its audit divided by
+A-SBL's median milestone time. While the trees grow as they do and the static milestone check
+(which SBL's discrete edge checks run on too) costs what it costs, no such checker makes
+SBL/A-SBL exceed the larger of the two.
 """
 
 from __future__ import annotations
@@ -25,7 +39,8 @@ from . import report
 
 __all__ = ["measure", "format_markdown"]
 
-_FIELDS = ("seconds", "checker_seconds", "milestone_seconds", "audit_seconds", "milestones", "pair_queries")
+_FIELDS = ("seconds", "checker_seconds", "milestone_seconds", "audit_seconds", "milestones", "pair_queries",
+           "proof_seconds")
 
 
 def _query(scene, kind: str, resolution: float, clearance: float, seed: int, time_limit: float) -> dict:
@@ -39,10 +54,16 @@ def _query(scene, kind: str, resolution: float, clearance: float, seed: int, tim
     ss.setPlanner(planner)
     ss.solve(time_limit)
     s = planner.last_stats
+    solved = s.path_vertices > 0
+    # A fresh exact proof of the returned path, after the query (module docstring: the ceiling).
+    # SBL's audit_seconds is already that for its path.
+    proof = s.audit_seconds
+    if kind == "ASBL" and solved:
+        proof = planners.audit(scene.world, planner.last_path, **planners.audit_settings(planner.checker)).seconds
     return {"seconds": s.seconds, "checker_seconds": s.checker_seconds,
             "milestone_seconds": s.milestone_seconds, "audit_seconds": s.audit_seconds,
             "milestones": s.milestones_start + s.milestones_goal, "pair_queries": s.pair_queries,
-            "solved": s.path_vertices > 0}
+            "proof_seconds": proof, "solved": solved}
 
 
 def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, seeds=range(5),
@@ -59,7 +80,9 @@ def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, see
         progress: optional callable(str) for a line per query.
 
     Returns:
-        {scene: {"ASBL": {field: median}, "SBL": {...}, "bound": max A-SBL speed-up with free edge checks}}.
+        {scene: {"ASBL": {field: median}, "SBL": {...}, "bound": max A-SBL speed-up with free edge
+        checks, "ceiling": max SBL/A-SBL of an A-SBL that pays only its milestones and the proof
+        of its returned path, "limit": the same with a proof that costs nothing (module docstring)}}.
     """
     import scenes  # noqa: PLC0415
 
@@ -80,9 +103,13 @@ def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, see
             row[kind]["other_seconds"] = float(np.median([r["seconds"] - r["checker_seconds"] - r["milestone_seconds"]
                                                           - r["audit_seconds"] for r in runs]))
             row[kind]["solved"] = f"{sum(r['solved'] for r in runs)}/{len(runs)}"
+            row[kind]["floor_seconds"] = float(np.median([r["milestone_seconds"] + r["proof_seconds"] for r in runs]))
+            row[kind]["unaudited_seconds"] = float(np.median([r["seconds"] - r["audit_seconds"] for r in runs]))
         sbl = row["SBL"]
         row["bound"] = report.ratio(sbl["seconds"], sbl["seconds"] - sbl["checker_seconds"])
         row["sbl_over_asbl"] = report.ratio(sbl["seconds"], row["ASBL"]["seconds"])
+        row["ceiling"] = report.ratio(sbl["seconds"], row["ASBL"]["floor_seconds"])
+        row["limit"] = report.ratio(sbl["unaudited_seconds"], row["ASBL"]["milestone_seconds"])
         out[name] = row
     return out
 
@@ -99,7 +126,9 @@ def format_markdown(result: dict, resolution, clearance: float, n_seeds: int) ->
                          x["milestone_seconds"], x["audit_seconds"],
                          report.fmt(report.ratio(x["audit_seconds"], x["seconds"]), pct=True),
                          x.get("other_seconds"), x["milestones"], x["pair_queries"],
+                         x.get("proof_seconds") if kind == "ASBL" else None,
                          r.get("sbl_over_asbl") if kind == "SBL" else None, r["bound"] if kind == "SBL" else None,
+                         r.get("ceiling") if kind == "SBL" else None, r.get("limit") if kind == "SBL" else None,
                          f"{r.get('eps', resolution):g}" if kind == "SBL" else "–"])
     eps = ("per scene (column SBL ε)" if isinstance(resolution, Mapping) else f"ε = {resolution:g}")
     return "\n".join([
@@ -107,7 +136,10 @@ def format_markdown(result: dict, resolution, clearance: float, n_seeds: int) ->
         f"Medians over {n_seeds} seeds per planner and scene (query s also as mean); SBL at {eps}, both with "
         f"δ = {clearance:g} m. Times in s from the planners' counters; \"other\" = the rest of the query "
         "(sampling, trees, nearest neighbours). \"bound\" = SBL time / (SBL time − its edge-check time): the most "
-        "any edge checker could speed SBL up (Amdahl).", "",
+        "any edge checker could speed SBL up (Amdahl). \"proof s\" = a fresh exact checker proving A-SBL's returned "
+        "path after the query (A-SBL's settings). \"ceiling\" = SBL query / (A-SBL milestones + proof), medians: "
+        "the most SBL/A-SBL an A-SBL could reach whose failing path tests and bookkeeping cost nothing; \"limit\" = "
+        "SBL query without its audit / A-SBL milestones: the same with an exact checker infinitely fast.", "",
         report.md_table(["scene", "planner", "solved", "query s", "query s (mean)", "edge checks s", "edge share",
                          "milestones s", "audit s", "audit share", "other s", "milestones", "pair queries",
-                         "SBL/A-SBL", "bound", "SBL ε"], rows)]) + "\n"
+                         "proof s", "SBL/A-SBL", "bound", "ceiling", "limit", "SBL ε"], rows)]) + "\n"
