@@ -21,12 +21,20 @@ path is proven again by a fresh exact checker with A-SBL's settings (``proof_sec
 of the query). An A-SBL whose failing path tests, bookkeeping and sampling cost nothing, and whose
 trees grew as they did, would take ``milestone_seconds + proof_seconds``; the ceiling is SBL's
 median query time divided by the median of that sum. It is generous to A-SBL (the rest of its
-query counted as free). It is a figure of today's exact checker. A checker k times faster on
-every proof shrinks SBL's audit and A-SBL's proof by the same factor, and the ceiling then moves
-monotonically, as k grows, towards the *limit*: SBL's median query without its audit divided by
-A-SBL's median milestone time. While the trees grow as they do and the static milestone check
-(which SBL's discrete edge checks run on too) costs what it costs, no such checker makes
-SBL/A-SBL exceed the larger of the two.
+query counted as free). It is a figure of today's costs.
+
+The *limit* holds for any speed of the three parts both planners share: the static check (SBL's
+milestones and the samples of its discrete edge checks; A-SBL's milestones), the exact checker
+(SBL's audit; the proof of A-SBL's path) and the bookkeeping. A-SBL's side counts only what it
+cannot avoid (its failing path tests count as free). Whatever factor each part is sped up by (the
+same in both planners), a ratio of two sums is never above the largest ratio of their terms
+(mediant inequality), so, with the trees growing as they do, SBL/A-SBL stays at most
+
+    max((SBL milestones + discrete edge checks) / A-SBL milestones,
+        SBL's audit / A-SBL's proof,  SBL's rest / A-SBL's rest)
+
+(medians of each part). The last two are near 1: the same exact checker proves paths of the same
+queries, and the bookkeeping is the same code.
 """
 
 from __future__ import annotations
@@ -82,7 +90,8 @@ def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, see
     Returns:
         {scene: {"ASBL": {field: median}, "SBL": {...}, "bound": max A-SBL speed-up with free edge
         checks, "ceiling": max SBL/A-SBL of an A-SBL that pays only its milestones and the proof
-        of its returned path, "limit": the same with a proof that costs nothing (module docstring)}}.
+        of its returned path, "limit": the most any speed of the shared parts allows (module
+        docstring)}}.
     """
     import scenes  # noqa: PLC0415
 
@@ -104,12 +113,15 @@ def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, see
                                                           - r["audit_seconds"] for r in runs]))
             row[kind]["solved"] = f"{sum(r['solved'] for r in runs)}/{len(runs)}"
             row[kind]["floor_seconds"] = float(np.median([r["milestone_seconds"] + r["proof_seconds"] for r in runs]))
-            row[kind]["unaudited_seconds"] = float(np.median([r["seconds"] - r["audit_seconds"] for r in runs]))
+            row[kind]["static_seconds"] = float(np.median([r["milestone_seconds"] + r["checker_seconds"] for r in runs]))
         sbl = row["SBL"]
         row["bound"] = report.ratio(sbl["seconds"], sbl["seconds"] - sbl["checker_seconds"])
         row["sbl_over_asbl"] = report.ratio(sbl["seconds"], row["ASBL"]["seconds"])
         row["ceiling"] = report.ratio(sbl["seconds"], row["ASBL"]["floor_seconds"])
-        row["limit"] = report.ratio(sbl["unaudited_seconds"], row["ASBL"]["milestone_seconds"])
+        asbl = row["ASBL"]
+        row["limit"] = max(report.ratio(sbl["static_seconds"], asbl["milestone_seconds"]),
+                           report.ratio(sbl["audit_seconds"], asbl["proof_seconds"]),
+                           report.ratio(sbl["other_seconds"], asbl["other_seconds"]))
         out[name] = row
     return out
 
@@ -139,7 +151,8 @@ def format_markdown(result: dict, resolution, clearance: float, n_seeds: int) ->
         "any edge checker could speed SBL up (Amdahl). \"proof s\" = a fresh exact checker proving A-SBL's returned "
         "path after the query (A-SBL's settings). \"ceiling\" = SBL query / (A-SBL milestones + proof), medians: "
         "the most SBL/A-SBL an A-SBL could reach whose failing path tests and bookkeeping cost nothing; \"limit\" = "
-        "SBL query without its audit / A-SBL milestones: the same with an exact checker infinitely fast.", "",
+        "the largest of (SBL milestones + edge checks) / A-SBL milestones, SBL audit / A-SBL proof and SBL other / "
+        "A-SBL other: the most SBL/A-SBL any speed of the parts both planners share allows (bench.time_split).", "",
         report.md_table(["scene", "planner", "solved", "query s", "query s (mean)", "edge checks s", "edge share",
                          "milestones s", "audit s", "audit share", "other s", "milestones", "pair queries",
                          "proof s", "SBL/A-SBL", "bound", "ceiling", "limit", "SBL ε"], rows)]) + "\n"

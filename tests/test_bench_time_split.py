@@ -18,6 +18,8 @@ def test_split_on_cage_is_consistent():
     a = r["ASBL"]
     assert a["proof_seconds"] > 0 and a["floor_seconds"] == a["milestone_seconds"] + a["proof_seconds"]
     assert r["ceiling"] == r["SBL"]["seconds"] / a["floor_seconds"]
-    assert r["limit"] == r["SBL"]["unaudited_seconds"] / a["milestone_seconds"]
+    b = r["SBL"]
+    assert r["limit"] == max(b["static_seconds"] / a["milestone_seconds"], b["audit_seconds"] / a["proof_seconds"],
+                             b["other_seconds"] / a["other_seconds"])
     text = time_split.format_markdown({"cage": r}, 0.005, 1e-3, 1)
     assert "| cage | SBL | 1/1 |" in text and "Amdahl" in text and "ceiling" in text
