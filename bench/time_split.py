@@ -119,9 +119,11 @@ def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, see
         row["sbl_over_asbl"] = report.ratio(sbl["seconds"], row["ASBL"]["seconds"])
         row["ceiling"] = report.ratio(sbl["seconds"], row["ASBL"]["floor_seconds"])
         asbl = row["ASBL"]
-        row["limit"] = max(report.ratio(sbl["static_seconds"], asbl["milestone_seconds"]),
-                           report.ratio(sbl["audit_seconds"], asbl["proof_seconds"]),
-                           report.ratio(sbl["other_seconds"], asbl["other_seconds"]))
+        parts = [report.ratio(sbl["static_seconds"], asbl["milestone_seconds"]),
+                 report.ratio(sbl["audit_seconds"], asbl["proof_seconds"]),
+                 report.ratio(sbl["other_seconds"], asbl["other_seconds"])]
+        # A part A-SBL never paid (median 0 s) bounds nothing: no limit then (None, printed "–").
+        row["limit"] = None if None in parts else max(parts)
         out[name] = row
     return out
 
