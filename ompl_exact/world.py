@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import math
 import threading
-import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from os import PathLike
@@ -607,14 +606,16 @@ class CollisionWorld:
         """
         gd = pin.GeometryData(self._collision_model)
         for k in range(len(self._collision_model.collisionPairs)):
+            # A fresh coal request instead of the one Pinocchio's constructor made: that one has
+            # the deprecated cached-guess switch on, which overrides gjk_initial_guess, and turning
+            # it off means assigning a deprecated attribute, which warns. (A catch_warnings block
+            # around the assignment leaked the warning when checkers were built on several threads:
+            # warning filters are process-wide.) The two requests differ in nothing else but
+            # enable_contact, set below (coal 3.0.3, Pinocchio 4.1.0).
+            gd.collisionRequests[k] = coal.CollisionRequest()
             req = gd.collisionRequests[k]
             req.security_margin = max(float(margin), MIN_MARGIN)
             req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
-            # Pinocchio's GeometryData constructor turns on the deprecated cached-guess switch,
-            # which overrides gjk_initial_guess; turn it off (assigning it warns, hence the filter).
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", DeprecationWarning)
-                req.enable_cached_gjk_guess = False
             req.enable_contact = False
             req.num_max_contacts = 1
         return gd

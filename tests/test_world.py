@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import sys
+import threading
+import warnings
 
 import coal
 import numpy as np
@@ -163,6 +166,35 @@ def test_static_checker_made_before_the_pairs_exist():
     static = w.static_checker(0.0)  # first thing: the pairs are built on demand, not missed
     up = np.array([0.0, -math.pi / 2, 0.0, -math.pi / 2, 0.0, 0.0])
     assert not static(up) and not w.is_valid(up)
+
+
+def test_python_static_checkers_built_on_threads_warn_nothing():
+    """Pinocchio's GeometryData comes with coal's deprecated cached-GJK-guess switch on; the
+    world replaces those requests rather than assigning the deprecated attribute under a
+    catch_warnings block, whose process-wide filters leaked the warning across threads."""
+    w = oe.CollisionWorld.from_robot("ur5")
+    w.add_obstacle("slab", coal.Box(2.0, 2.0, 0.02), [0.0, 0.0, 0.5])
+    up = np.array([0.0, -math.pi / 2, 0.0, -math.pi / 2, 0.0, 0.0])
+    verdicts = []
+
+    def build() -> None:
+        for _ in range(20):
+            verdicts.append(oe.StaticChecker(w, 0.0, backend="python")(up))
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)              # switch threads often: the old code's leak showed then
+    try:
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            threads = [threading.Thread(target=build) for _ in range(4)]
+            for t in threads:
+                t.start()
+            for t in threads:
+                t.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert verdicts == [False] * 80          # every checker built, and each finds the slab
+    assert [str(x.message) for x in seen if issubclass(x.category, DeprecationWarning)] == []
 
 
 def test_world_change_invalidates_checkers():
