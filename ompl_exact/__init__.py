@@ -28,6 +28,8 @@ from .errors import (
     PathTooShortError,
     CertificateFormatError,
     PathFileError,
+    StaticOverlapError,
+    StaticOverlapWarning,
 )
 from .geometry import as_placement, load_mesh, mesh
 from .judge import Judge, Judgement
@@ -36,7 +38,7 @@ from .motion import MotionBounds
 from .path import PathChecker
 from .robots import robot_names
 from .validator import ExactMotionValidator, make_setup, make_space
-from .world import Body, CollisionWorld, DistanceReport, StaticChecker
+from .world import Body, CollisionWorld, DistanceReport, StaticChecker, StaticOverlap
 from .certify import PathCertificate, Witness, certify
 from .verify import VerifyResult, verify, world_fingerprint
 
@@ -45,6 +47,7 @@ __all__ = [
     "Body",
     "DistanceReport",
     "StaticChecker",
+    "StaticOverlap",
     "mesh",
     "load_mesh",
     "as_placement",
@@ -82,6 +85,8 @@ __all__ = [
     "PathTooShortError",
     "CertificateFormatError",
     "PathFileError",
+    "StaticOverlapError",
+    "StaticOverlapWarning",
     "certify",
     "PathCertificate",
     "Witness",

@@ -56,6 +56,7 @@ def make_engine(world, settings: PairSettings, config: CheckerConfig, backend: s
     """The engine of ``backend`` for a world and its per-pair settings."""
     if backend not in BACKENDS:
         raise UnknownNameError("backend", backend, BACKENDS)
+    world.require_checkable()  # static parts in contact are no pair: refuse here (StaticOverlapError)
     if backend == "auto":
         forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"
         backend = "compiled" if _compiled.available() and not forced else "python"

@@ -26,6 +26,8 @@ __all__ = [
     "PathTooShortError",
     "CertificateFormatError",
     "PathFileError",
+    "StaticOverlapError",
+    "StaticOverlapWarning",
 ]
 
 
@@ -121,3 +123,28 @@ class CertificateFormatError(OmplExactError, ValueError):
 class PathFileError(OmplExactError, ValueError):
     """A path file (plan JSON, CSV, OMPL ``printAsMatrix`` text) cannot be read; the message names
     the file, the line or key, and the formats accepted."""
+
+
+class StaticOverlapError(OmplExactError, ValueError):
+    """Bodies that never move relative to each other are in contact: a robot's static part (a base
+    link, a body attached to it) against an obstacle or another robot. Every configuration would
+    collide, and no collision pair covers them, so checking refuses the world.
+
+    Attributes:
+        overlaps: the :class:`~ompl_exact.world.StaticOverlap` errors (names, distance [m]).
+    """
+
+    def __init__(self, overlaps):
+        self.overlaps = tuple(overlaps)
+        first = self.overlaps[0]
+        a, b = first.bodies
+        more = f" ({len(self.overlaps)} such pairs; world.static_overlaps() lists them)" if len(self.overlaps) > 1 else ""
+        super().__init__(
+            f"bodies {a!r} and {b!r} never move relative to each other and are in contact (distance "
+            f"{first.distance:.6g} m){more}: every configuration collides. Move one of them, or, if the contact is by "
+            f"design (a base bolted to a table), disable the pair knowingly: world.disable_pair({a!r}, {b!r})")
+
+
+class StaticOverlapWarning(UserWarning):
+    """Two obstacles are in contact (e.g. a box resting in a tray): no verdict changes, but it may
+    be a placement mistake."""

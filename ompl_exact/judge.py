@@ -5,7 +5,9 @@ The test-suite's oracle and every "really collision-free" / "in contact" figure 
 judge shares with the checker only the world's Pinocchio/coal objects; everything else is its own:
 
 * pair set: the world's pairs, or — for tests that must catch a pair the world drops — its own:
-  every pair of bodies on different joints minus an explicit list of excluded name pairs;
+  every pair of bodies on different joints, and of static bodies of different owners (an obstacle
+  and a robot's base link: they never move apart, so a contact there is one at every configuration),
+  minus an explicit list of excluded name pairs;
 * motion bound: the crude one of the paper's §2 joint by joint, ``|ṗ| ≤ Σ_k R_{b,k} |Δq_k|`` over
   the joints ``k`` of the body's chain, with ``R_{b,k}`` the distance from joint ``k``'s origin to
   the body bounded by the joint offsets below ``k`` plus the body's coal bounding sphere
@@ -67,8 +69,9 @@ class Judge:
         world: the :class:`~ompl_exact.CollisionWorld`.
         spacing: sample spacing near contact [m] (> 0).
         excluded: ``None`` to judge the world's pairs; otherwise the judge's own pair set is every
-            pair of bodies on different joints except these name pairs (explicit, e.g. a robot's
-            adjacent and SRDF-disabled links read from its files).
+            pair of bodies on different joints and of static bodies of different owners, except
+            these name pairs (explicit, e.g. a robot's adjacent and SRDF-disabled links read from
+            its files).
     """
 
     def __init__(self, world, spacing: float = 2.5e-4, excluded: Iterable[Iterable[str]] | None = None):
@@ -85,9 +88,14 @@ class Judge:
             self.pairs = list(world.pair_indices)
         else:
             skip = {frozenset(p) for p in excluded}
+            owner = {b.name: (b.owner, b.joint) for b in world.bodies}
+
+            def judged(a, b) -> bool:  # different joints, or static parts of different owners
+                (oa, ja), (ob, jb) = owner[a], owner[b]
+                return (ja != jb or (ja == 0 and oa != ob)) and frozenset((a, b)) not in skip
+
             self.pairs = [(i, j) for i in range(len(geoms)) for j in range(i + 1, len(geoms))
-                          if geoms[i].parentJoint != geoms[j].parentJoint
-                          and frozenset((geoms[i].name, geoms[j].name)) not in skip]
+                          if judged(geoms[i].name, geoms[j].name)]
         self.names = [(geoms[i].name, geoms[j].name) for i, j in self.pairs]
         self.chains = [self._chain(go) for go in geoms]
         self._request = coal.DistanceRequest()

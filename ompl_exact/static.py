@@ -43,6 +43,7 @@ class StaticChecker:
             from .errors import UnknownNameError
 
             raise UnknownNameError("static checker backend", backend, ["auto", "compiled", "python"])
+        world.require_checkable()  # a static part in contact: every state collides (StaticOverlapError)
         self.margin = max(float(clearance), MIN_MARGIN)
         self.calls = 0
         forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"

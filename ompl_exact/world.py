@@ -21,6 +21,16 @@ An attached body is therefore checked against its own arm's links too (a carried
 the forearm), whatever the arm's SRDF says about the link it hangs on; bodies of different
 robots are always checked against each other.
 
+What the world accepts is checked at the door (:mod:`ompl_exact.models`): joints whose motion the
+bounds describe exactly as Pinocchio computes it (supported kinds, finite limits, unit axes, rigid
+placements) and geometries that are solids or surfaces (finite, positive sizes; built, non-empty
+meshes; no swept-sphere inflation), else a typed error naming the joint or body and the field. The
+world keeps its own copy of every geometry: changing the caller's object afterwards changes nothing
+it checks. Bodies on one joint are no pair (their distance never changes); a contact between the
+static parts of different owners — a robot's base against an obstacle or another robot — refuses
+the world for checking (:meth:`CollisionWorld.static_overlaps`, :class:`~ompl_exact.errors.
+StaticOverlapError`) unless the pair is disabled knowingly.
+
 Static checks (:meth:`is_valid`) use a security margin of at least
 :data:`ompl_exact.distance.MIN_MARGIN` and no GJK warm start: with Pinocchio's defaults coal can
 report a penetrating pair as free (see ``distance`` module). :meth:`distance` is coal's exact
@@ -31,6 +41,7 @@ from __future__ import annotations
 
 import math
 import threading
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from os import PathLike
@@ -45,8 +56,12 @@ from .distance import MIN_MARGIN
 from .errors import (
     InvalidArgumentError,
     InvalidConfigurationError,
+    InvalidGeometryError,
     ModelFileError,
+    StaticOverlapError,
+    StaticOverlapWarning,
     UnknownNameError,
+    UnsupportedModelError,
 )
 from .geometry import as_placement, hull_points, triangle_count
 from .models import (
@@ -55,6 +70,8 @@ from .models import (
     adjacent_bodies,
     check_geometry,
     check_joints,
+    check_placement,
+    clone_geometry,
     first_line,
     lock_joints,
     parse_srdf,
@@ -62,7 +79,8 @@ from .models import (
 from ._compiled import within_limits
 from .static import StaticChecker
 
-__all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticChecker", "SUPPORTED_JOINTS", "SUPPORTED_GEOMETRIES"]
+__all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticOverlap", "StaticChecker", "SUPPORTED_JOINTS",
+           "SUPPORTED_GEOMETRIES"]
 
 #: Joint limits are compared with this slack [rad or m], so states sampled exactly on a bound
 #: by OMPL (or rounded by interpolation) are accepted.
@@ -109,6 +127,27 @@ class DistanceReport:
     pair: tuple[str, str] | None
 
 
+@dataclass(frozen=True)
+class StaticOverlap:
+    """Two bodies that can never move relative to each other and are in contact.
+
+    Attributes:
+        bodies: the two body names.
+        distance: coal's exact distance [m] (negative: penetration depth for primitives; meshes
+            that intersect report 0); contact means within :data:`~ompl_exact.distance.MIN_MARGIN`.
+        kind: ``"error"`` — a robot's static part (a base link, a body attached to it) against an
+            obstacle or another robot: checking refuses the world (:class:`StaticOverlapError`);
+            ``"warning"`` — two obstacles that penetrate each other by more than the margin (a box
+            sunk into its tray; flush contact is not listed, and intersecting meshes, whose coal
+            distance is 0, are not either): said once, checking goes on;
+            ``"disabled"`` — an error the user turned off with :meth:`CollisionWorld.disable_pair`.
+    """
+
+    bodies: tuple[str, str]
+    distance: float
+    kind: str
+
+
 @dataclass
 class _Robot:
     prefix: str
@@ -130,6 +169,7 @@ class CollisionWorld:
         self._collision_model = pin.GeometryModel()
         self._robots: list[_Robot] = []
         self._owner: dict[str, str | None] = {}     # geometry name -> robot prefix or None
+        self._frame_owner: dict[str, str] = {}      # frame name -> robot prefix
         self._attached: set[str] = set()            # names of bodies added with attach()
         self._user_disabled: set[frozenset[str]] = set()
         self._revision = 0
@@ -232,7 +272,7 @@ class CollisionWorld:
         """
         self._check_new_name(name)
         check_geometry(geometry, name)
-        go = pin.GeometryObject(name, 0, 0, as_placement(placement), geometry)
+        go = pin.GeometryObject(name, 0, 0, as_placement(placement), clone_geometry(geometry))
         self._collision_model.addGeometryObject(go)
         self._owner[name] = None
         self._touch()
@@ -251,14 +291,17 @@ class CollisionWorld:
         """
         self._check_new_name(name)
         check_geometry(geometry, name)
+        M = as_placement(placement)
         if not self._model.existFrame(link):
             links = [f.name for f in self._model.frames if f.type == pin.FrameType.BODY]
             raise UnknownNameError("link", link, links)
         fid = self._model.getFrameId(link)
         frame = self._model.frames[fid]
-        go = pin.GeometryObject(name, frame.parentJoint, fid, frame.placement * as_placement(placement), geometry)
+        go = pin.GeometryObject(name, frame.parentJoint, fid, frame.placement * M, clone_geometry(geometry))
         self._collision_model.addGeometryObject(go)
-        self._owner[name] = self._owner_of_joint(frame.parentJoint)
+        # The robot the link belongs to (a body on a base link hangs on the universe joint 0,
+        # which belongs to no robot: the frame says whose it is).
+        self._owner[name] = self._frame_owner.get(link)
         self._attached.add(name)
         self._touch()
         return self
@@ -338,6 +381,100 @@ class CollisionWorld:
         return list(self._build()["pairs"])
 
     @property
+    def disabled_pairs(self) -> list[tuple[str, str]]:
+        """Body pairs turned off with :meth:`disable_pair` (each as sorted names, sorted)."""
+        return sorted(tuple(sorted(p)) for p in self._user_disabled)
+
+    def static_overlaps(self) -> list[StaticOverlap]:
+        """Every two bodies that cannot move relative to each other and are in contact.
+
+        Bodies on the same Pinocchio joint never form a collision pair (no motion changes their
+        distance), so their contact is decided here, once per world revision, instead: pairs of
+        bodies of *different owners* on one joint — in practice static bodies: an obstacle, a
+        robot's base link or a body attached to it, another robot's base — whose world boxes come
+        within :data:`~ompl_exact.distance.MIN_MARGIN` and which coal's collision query (that margin,
+        no warm start) finds in contact. A robot's own rigid parts (links merged by fixed joints, a
+        tool and its link) are its design and are not listed. See :class:`StaticOverlap` for the
+        kinds; checking a world with an ``"error"`` raises :class:`StaticOverlapError`.
+        """
+        built = self._build()
+        if "overlaps" not in built:
+            built["overlaps"] = self._find_static_overlaps(built)
+        return list(built["overlaps"])
+
+    def require_checkable(self) -> None:
+        """Raise :class:`StaticOverlapError` when a robot's static part touches an obstacle or
+        another robot (not disabled); warn once (:class:`StaticOverlapWarning`) about obstacles
+        that touch each other. Called by every checker when it is built and by :meth:`is_valid`."""
+        built = self._build()
+        if built.get("checkable"):
+            return
+        overlaps = self.static_overlaps()
+        errors = [o for o in overlaps if o.kind == "error"]
+        if errors:
+            raise StaticOverlapError(errors)
+        touching = [o for o in overlaps if o.kind == "warning"]
+        if touching:
+            listed = "; ".join(f"{a} / {b} ({d:.3g} m)" for (a, b), d, _ in
+                               ((o.bodies, o.distance, o.kind) for o in touching[:5]))
+            warnings.warn(f"{len(touching)} pair(s) of obstacles are in contact ({listed}): obstacles never move, so "
+                          "this changes no verdict, but it may be a placement mistake", StaticOverlapWarning,
+                          stacklevel=3)
+        built["checkable"] = True
+
+    def _find_static_overlaps(self, built: dict) -> tuple[StaticOverlap, ...]:
+        bodies = built["bodies"]
+        by_joint: dict[int, list[Body]] = {}
+        for body in bodies:
+            by_joint.setdefault(body.joint, []).append(body)
+        # Different owners (None: obstacles), or two obstacles: a robot's own rigid parts are its design.
+        candidates = [(x, y) for group in by_joint.values() for i, x in enumerate(group) for y in group[i + 1:]
+                      if x.owner != y.owner or x.owner is None]
+        if not candidates:
+            return ()
+        # Their relative placement is the same at every configuration; the neutral one will do.
+        oMg = self._placements_at(self.neutral())
+        geoms = self._collision_model.geometryObjects
+        corners = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+
+        def world_box(i: int) -> tuple[np.ndarray, np.ndarray]:
+            g = geoms[i].geometry
+            lo, hi = np.asarray(g.aabb_local.min_), np.asarray(g.aabb_local.max_)
+            P = lo + corners * (hi - lo)
+            W = P @ np.asarray(oMg[i].rotation).T + np.asarray(oMg[i].translation)
+            return W.min(axis=0) - MIN_MARGIN, W.max(axis=0) + MIN_MARGIN
+
+        boxes = {i: world_box(i) for i in {b.index for pair in candidates for b in pair}}
+        request = coal.CollisionRequest()
+        request.security_margin = MIN_MARGIN   # contact = within the margin, as for every static check
+        request.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+        request.enable_contact = False
+        result = coal.CollisionResult()
+        dreq, dres = coal.DistanceRequest(), coal.DistanceResult()
+        out = []
+        for x, y in candidates:
+            (lx, hx), (ly, hy) = boxes[x.index], boxes[y.index]
+            if np.any(lx > hy) or np.any(ly > hx):
+                continue  # a separating axis of the boxes: farther apart than the margin
+            tx, ty = coal.Transform3s(oMg[x.index]), coal.Transform3s(oMg[y.index])
+            result.clear()
+            coal.collide(geoms[x.index].geometry, tx, geoms[y.index].geometry, ty, request, result)
+            if not result.isCollision():
+                continue
+            dres.clear()
+            coal.distance(geoms[x.index].geometry, tx, geoms[y.index].geometry, ty, dreq, dres)
+            d = float(dres.min_distance)
+            obstacles = x.owner is None and y.owner is None
+            if obstacles and not d < -MIN_MARGIN:
+                continue  # obstacles flush against each other (walls meeting at a corner) are normal
+            if frozenset((x.name, y.name)) in self._user_disabled:
+                kind = "disabled"
+            else:
+                kind = "warning" if obstacles else "error"
+            out.append(StaticOverlap((x.name, y.name), d, kind))
+        return tuple(out)
+
+    @property
     def obstacle_triangles(self) -> int:
         """Total triangle count of the static obstacles."""
         return sum(b.triangles for b in self.bodies if b.owner is None)
@@ -415,6 +552,7 @@ class CollisionWorld:
         One C++ call (``pin.computeCollisions``) over all pairs, stopping at the first collision.
         """
         a = self.validate(q)
+        self.require_checkable()
         checker = self._static(clearance)
         with self._data_lock:  # one cached checker per clearance, shared by the world's callers
             return checker(a)
@@ -511,12 +649,6 @@ class CollisionWorld:
         if name in self._owner or any(go.name == name for go in self._collision_model.geometryObjects):
             raise InvalidArgumentError(f"a body named {name!r} already exists")
 
-    def _owner_of_joint(self, joint: int) -> str | None:
-        for r in self._robots:
-            if joint in r.joint_ids:
-                return r.prefix
-        return None
-
     def _append(self, model: pin.Model, collision: pin.GeometryModel, prefix: str, base: object,
                 disabled_links: Iterable[tuple[str, str]],
                 adjacent: set[frozenset[str]] | None = None) -> None:
@@ -544,9 +676,16 @@ class CollisionWorld:
         for go in collision.geometryObjects:
             self._check_new_name(go.name)
             check_geometry(go.geometry, go.name)
-            # Pinocchio's URDF loader leaves coal's local AABB unset (radius -1): compute it so
-            # every geometry in the world is complete for any coal query.
-            go.geometry.computeLocalAABB()
+            try:
+                check_placement(go.placement, f"body {go.name!r} placement")
+            except UnsupportedModelError as exc:
+                raise InvalidGeometryError(str(exc)) from None
+            if not 0 <= int(go.parentJoint) < model.njoints:
+                raise InvalidGeometryError(f"body {go.name!r}: parent joint {int(go.parentJoint)} is not a joint of "
+                                           f"the model (0..{model.njoints - 1})")
+            # The world's own copy (GeometryModel.copy shares the geometries with the caller's
+            # model), with coal's local AABB computed: Pinocchio's URDF loader leaves it unset.
+            go.geometry = clone_geometry(go.geometry)
         n_before = self._model.njoints
         merged, merged_geom = pin.appendModel(self._model, model, self._collision_model, collision, 0,
                                               as_placement(base))
@@ -555,6 +694,9 @@ class CollisionWorld:
         # Base links of the new robot hang on the universe joint: remember them by name.
         for go in collision.geometryObjects:
             self._owner[go.name] = prefix
+        for f in model.frames:
+            if f.name != "universe":
+                self._frame_owner[f.name] = prefix
         disabled = {frozenset((prefix + a, prefix + b)) for a, b in disabled_links}
         adjacent = {frozenset(prefix + n for n in p) for p in adjacent}
         self._robots.append(_Robot(prefix, joint_ids, disabled, adjacent))
@@ -641,8 +783,8 @@ class CollisionWorld:
         """The pair rule of the module docstring — the only place a pair is ever left out.
 
         1. Same joint: rigidly fixed to each other (or both static), they cannot move relative
-           to each other, so no motion can bring them into contact that was not there at the
-           start (static checks of start and goal still see the world as a whole).
+           to each other, so their distance is the same at every configuration: it is decided
+           once, by :meth:`static_overlaps` (a contact there refuses the world for checking).
         2. ``disable_pair``: the user's explicit choice.
         3. Exclusions that describe a robot's own links — adjacency before locking and the
            SRDF — apply only when *both* bodies are links of that robot: never to an attached

@@ -62,7 +62,12 @@ def _default(builder, arg: str):
 
 
 def _floor(size: float = 6.0) -> dict:
-    """A 2 cm floor slab whose top is 1 mm below z = 0 (robot bases stand at z = 0)."""
+    """A 2 cm floor slab whose top is 1 mm below z = 0 (robot bases stand at z = 0).
+
+    The UR5's base mesh reaches 3 mm below its frame, so a UR5 standing on this floor (or on a
+    pedestal whose top is 1 mm below the base) cuts 2 mm into it: a scene that stands one there
+    lists the pair under ``disable``, the contact being the mounting itself.
+    """
     return {"name": "floor", "geometry": {"box": [size, size, 0.02]}, "placement": [0.0, 0.0, -0.011]}
 
 
@@ -122,6 +127,7 @@ def cage_gun(wire_radius: float = 0.003, spacing: float = 0.2, size: tuple = (1.
         "obstacles": [_floor(), {"name": "cage", "geometry": {
             "builtin": "cage", "size": size, "spacing": spacing, "wire_radius": wire_radius,
             "segments": segments, "roof": True}}],
+        "disable": [["base_link_0", "floor"]],   # the base stands on the floor (see _floor)
         "bounds": dict(_ARM_BOUNDS),
         "start": CAGE_GUN_START,
         "goal": CAGE_GUN_GOAL,
@@ -149,6 +155,8 @@ def thin_rod(rod_length: float = 1.0, rod_radius: float = 0.005) -> dict:
              "placement": {"xyz": [0.8, 0.0, 1.6], "rpy": [PI / 2, 0.0, 0.0]}},
             {"name": "post_back", "geometry": {"cylinder": [0.04, 1.8]}, "placement": [-0.7, 0.5, 0.9]},
         ],
+        # The crossbar's ends are set into the posts (a gate), a contact by design.
+        "disable": [["post_left", "crossbar"], ["post_right", "crossbar"]],
         "bounds": dict(_ARM_BOUNDS),
         "start": THIN_ROD_START,
         "goal": THIN_ROD_GOAL,
@@ -171,6 +179,7 @@ def machine_tool(segments: int | None = None) -> dict:
             {"name": "machine", "geometry": {"builtin": "machine_tool", "position": [0.45, 0.0, 0.0],
                                              "yaw": 0.0, "segments": segments}},
         ],
+        "disable": [["base_link_0", "pedestal"]],   # the base is bolted to the pedestal (see _floor)
         "bounds": dict(_ARM_BOUNDS),
         "start": MACHINE_TOOL_START,
         "goal": MACHINE_TOOL_GOAL,

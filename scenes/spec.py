@@ -614,6 +614,10 @@ def _build_world(ctx: _Ctx, top: dict, out: dict):
                                f"got [{lower[i]:.6g}, {upper[i]:.6g}]")
         lower, upper = np.maximum(lower, wl), np.minimum(upper, wu)
         out["bounds"] = b
+    try:  # a robot's base cut by an obstacle collides everywhere: the file is wrong, say where
+        world.require_checkable()
+    except OmplExactError as exc:
+        raise ctx.fail("obstacles / disable", str(exc)) from exc
     return world, lower, upper
 
 

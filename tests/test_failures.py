@@ -6,7 +6,7 @@
 * Threads: one checker per thread on a shared world gives the sequential verdicts; a second
   thread entering a busy checker gets ConcurrentUseError.
 * η hygiene: values that are no bound fall back to coal's exact distance (or raise
-  CertificationError), never certify; swept-sphere radii enter λ.
+  CertificationError), never certify.
 """
 
 from __future__ import annotations
@@ -272,21 +272,6 @@ def test_no_bound_at_all_raises_and_leaves_the_checker_sound(resumable, monkeypa
         with pytest.raises(oe.CertificationError, match="no usable distance bound.*ball"):
             pc.check([a, b])
     assert not pc.check([a, b]).free
-
-
-def test_swept_sphere_radius_enters_lambda():
-    box = coal.Box(0.4, 0.01, 0.01)
-    P, r = oe.geometry.hull_points(box)
-    box.setSweptSphereRadius(0.05)
-    P2, r2 = oe.geometry.hull_points(box)
-    assert np.array_equal(P, P2) and r2 == r + 0.05
-    model = pin.Model()
-    j = model.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "spin", np.array([1e3]), np.array([1e3]),
-                       np.array([-math.pi]), np.array([math.pi]))
-    gm = pin.GeometryModel()
-    gm.addGeometryObject(pin.GeometryObject("plank", j, 0, pin.SE3.Identity(), box))
-    w = oe.CollisionWorld.from_model(model, gm)
-    assert oe.MotionBounds.from_world(w).body[0][0] == pytest.approx(math.hypot(0.2, 0.005) + 0.05, rel=1e-12)
 
 
 def test_kernel_never_believes_a_half_finished_placement(ur5_thin):

@@ -101,7 +101,11 @@ def _oracle_pairs(world, robots) -> set:
     excluded = set()
     for robot, prefix in robots:
         excluded |= robot_exclusions(robot, prefix)
-    return {frozenset(p) for p in Oracle(world, excluded).names}
+    oracle = Oracle(world, excluded)
+    # The oracle also judges static bodies of different owners (two robots' bases): those never
+    # move apart, so the world decides them once (static_overlaps) instead of as pairs.
+    static = {b.name for b in world.bodies if b.is_static}
+    return {frozenset(p) for p in oracle.names if not set(p) <= static}
 
 
 def test_tool_on_a_link_the_srdf_names_meets_the_whole_arm():

@@ -206,6 +206,11 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
     const JointSpec& j = joints[i];
     if (j.parent < 0 || (size_t)j.parent > i) throw bad("joint " + j.name + ": parent must precede it");
     const pinocchio::SE3 M(j.R, j.t);
+    // Unaligned axes are used as given, the bits of the Python world's Pinocchio model, so both
+    // move the joint the same way; the Python face refuses a non-unit axis (models.check_joints),
+    // and λ (motion.cpp) measures distances to a unit axis.
+    if ((j.type == 3 || j.type == 7) && !(std::fabs(j.axis.norm() - 1.0) <= 1e-12))
+      throw bad("joint " + j.name + ": the axis of an unaligned joint must be a unit vector");
     const Eigen::VectorXd big = Eigen::VectorXd::Constant(1, 1e3);
     const Eigen::VectorXd lo = Eigen::VectorXd::Constant(1, j.lower), hi = Eigen::VectorXd::Constant(1, j.upper);
     JointInfo& info = w->joints[i + 1];
@@ -214,11 +219,11 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
       case 0: w->model.addJoint(j.parent, pinocchio::JointModelRX(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitX(); break;
       case 1: w->model.addJoint(j.parent, pinocchio::JointModelRY(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitY(); break;
       case 2: w->model.addJoint(j.parent, pinocchio::JointModelRZ(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitZ(); break;
-      case 3: info.axis = j.axis.normalized(); w->model.addJoint(j.parent, pinocchio::JointModelRevoluteUnaligned(info.axis), M, j.name, big, big, lo, hi); break;
+      case 3: info.axis = j.axis; w->model.addJoint(j.parent, pinocchio::JointModelRevoluteUnaligned(info.axis), M, j.name, big, big, lo, hi); break;
       case 4: w->model.addJoint(j.parent, pinocchio::JointModelPX(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitX(); break;
       case 5: w->model.addJoint(j.parent, pinocchio::JointModelPY(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitY(); break;
       case 6: w->model.addJoint(j.parent, pinocchio::JointModelPZ(), M, j.name, big, big, lo, hi); info.axis = Vec3s::UnitZ(); break;
-      case 7: info.axis = j.axis.normalized(); w->model.addJoint(j.parent, pinocchio::JointModelPrismaticUnaligned(info.axis), M, j.name, big, big, lo, hi); break;
+      case 7: info.axis = j.axis; w->model.addJoint(j.parent, pinocchio::JointModelPrismaticUnaligned(info.axis), M, j.name, big, big, lo, hi); break;
       default: throw bad("joint " + j.name + ": unknown joint type code");
     }
     if (!(j.lower <= j.upper) || !std::isfinite(j.lower) || !std::isfinite(j.upper)) throw bad("joint " + j.name + ": bad limits");
