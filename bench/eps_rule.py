@@ -10,8 +10,8 @@ alone at one resolution (``--param 'planners=["SBL"]' --param resolution=EPS``).
   finer resolutions are not consulted (the paper stops at the first one that works);
 * the ratio SBL/A-SBL is taken from a *comparison* document that ran both planners in one run with
   SBL at the rule ε (``--param 'planners=["ASBL", "SBL"]' --param resolution=RULE_EPS --scenes
-  ...``): on a shared machine only times from one run are comparable (measured here: the same
-  seeded A-SBL runs took 1.1–1.6× longer, mean per scene, in one run than in another). Without
+  ...``): on a shared machine only times from one run are comparable (the same seeded A-SBL
+  runs can differ by more than the SBL/A-SBL ratio between two runs). Without
   such a document the sweep's SBL mean is set against the comparison documents' A-SBL mean and
   flagged as "separate runs".
 """

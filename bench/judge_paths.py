@@ -1,5 +1,5 @@
-"""Planners' returned paths judged independently of the certificate (issue target: "no returned
-path that an independent dense check finds in collision").
+"""Planners' returned paths judged independently of the certificate: does an independent dense
+check find any returned path in collision? (results/judged-paths.md)
 
 Per scene, planner and seed, one query is solved with the scene's SimpleSetup; the path the
 planner returns (no smoothing, no simplification) is handed to :class:`ompl_exact.judge.Judge`,

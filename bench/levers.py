@@ -3,11 +3,10 @@
 A *lever* is a setting of the core (``ompl_exact/_core/core.hpp``, ``Config``) that changes how
 much work a proof takes, never what is proven: capsule bounds before coal, BVH fronts for large
 static meshes, λ re-derived per sub-segment, the broad phases (bodies' boxes swept and pruned, for
-segments grown by each body's λ; worlds of 64+ pairs), the probe depth. (Tried and removed because they did
-not pay, figures in results/levers.md: reusing the probes' bounds in the bisection, probes that
-refine each pair to what its bisection may need, BVH fronts in two levels, a descent of the static
-BVH by spheres before coal.) For every segment the variants run interleaved (so a burst of load on the shared machine
-hits them alike) and each time is the minimum of ``repeats`` runs (load only ever adds time).
+segments grown by each body's λ; worlds of 64+ pairs), the probe depth. Levers that did not pay
+were removed from the core; results/levers.md lists them with their figures. For every segment
+the variants run interleaved (so a burst of load on the shared machine hits them alike) and each
+time is the minimum of ``repeats`` runs (load only ever adds time).
 Every variant must reach the default's verdict on every segment, or the run stops.
 """
 

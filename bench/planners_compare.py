@@ -20,8 +20,8 @@ audit is not the fastest). Per configuration: certified runs k/n, mean and media
 [s]; the fastest configuration of a scene (lowest mean) is marked ★.
 
 SBL at the paper's ε rule: ``--param resolution=rule`` makes SBL (and the discrete validators)
-use :data:`RULE_EPS`, the coarsest ε with 10/10 contact-free SBL paths per scene from the
-sweep in ``results/supplementary/eps-rule.md`` (:mod:`bench.eps_rule`).
+use :data:`RULE_EPS`, the coarsest ε at which a fresh exact checker re-check accepted 10/10 of
+SBL's paths per scene (:mod:`bench.eps_rule`; the sweep: results/eps-rule.md).
 """
 
 from __future__ import annotations
@@ -34,8 +34,8 @@ from . import report
 
 __all__ = ["RULE_EPS", "certified_time", "scene_runs", "summarize", "markdown", "headline"]
 
-#: The paper's ε rule per scene (OMPL's fraction of the maximum extent), from the 15 Dec sweep
-#: 0.01 / 0.005 / 0.002 / 0.001 / 0.0005 / 0.0002 (results/supplementary/eps-rule.md).
+#: The paper's ε rule per scene (OMPL's fraction of the maximum extent), from a sweep over
+#: 0.01 / 0.005 / 0.002 / 0.001 / 0.0005 / 0.0002 (results/eps-rule.md).
 RULE_EPS = {"cage": 0.002, "cage-gun": 0.0005, "machine-tool": 0.01, "workshop": 0.002, "car-body": 0.002}
 
 _SELF_AUDITED = ("ASBL", "SBL")        # their solve() time includes the audit

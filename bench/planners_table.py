@@ -168,9 +168,9 @@ def trial_seeds(seed: int, experiment: str, scene: str) -> tuple[int, int]:
     """(OMPL seed, SBL planners' seed) of every configuration's trial on ``scene``.
 
     The same for every configuration, and independent of its place in the list: each planner's
-    runs start from the same seeds (before 21 Dec they were derived from the configuration's index
-    and name, so a planner's figures changed with the list it was run in; on cage-gun RRTConnect's
-    10-run mean was 1.19-1.25 s at one list position and 2.30-2.54 s at another)."""
+    runs start from the same seeds, so a planner's figures do not depend on the list it was run in
+    and two planners of one run answer the same queries (seeds derived from a configuration's
+    index would make the comparison one of queries as much as of planners)."""
     ss = item_seed(seed, experiment, scene, 0, "planner runs")
     s1, s2 = (int(x) for x in ss.generate_state(2, dtype=np.uint32))
     return 1 + s1 % (2**31 - 2), s2

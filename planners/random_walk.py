@@ -23,7 +23,7 @@ than the base plate, one group per chain.
 
 The default step, 1 rad: the distal joints of a 20-link chain accept nearly all small moves, so
 small steps mostly spend segments on joints that could move much further (the paper does not
-give its step). The measurements behind both choices: results/RESULTS.md, Table 5.
+give its step). The measurements behind both choices: results/planner-defaults.md.
 
 Every segment of the returned path was proven free by the checker (the rejected ones are only
 counted), so the path is certified under the checker's semantics.

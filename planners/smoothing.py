@@ -20,21 +20,23 @@ Guarantees:
 
 Lazy pieces (``defer``, default): a shortcut is taken when ``a → b`` is proven free; its two cut
 pieces lie on segments already proven free, and they are checked only if they are still in the
-path every :data:`DEFER_BATCH` steps and after the last one (most are cut away by later shortcuts:
-on tori the pieces took ~40 % of the smoothing time when checked at every step). The checker can
-still refuse a piece (seen on lattice-9; presumably a configuration on it closer than δ that the
-original segment's own test did not evaluate); then the run goes back to the last state whose pieces
-were all proven and does those steps again with the pieces checked at once. The returned path
+path every :data:`DEFER_BATCH` steps and after the last one (most are cut away by later
+shortcuts, so most are never checked). The checker can still refuse a piece of a segment it
+proved: with the default (non-strict) clearance a free verdict guarantees δ only at the
+configurations the checker evaluated, and the piece's own test evaluates others, which may be
+closer than δ. Then the run goes back to the last state whose pieces were all proven and does
+those steps again with the pieces checked at once. The returned path
 is therefore always certified segment by segment; with no refusal the result is the same as
 with ``defer=False``.
 
 Vertex shortcuts (``vertex_shortcuts``, default 0.8): with that probability a step joins the
 path *vertices* nearest (in arc length) to its two draws instead of the draws themselves. Such a
 shortcut removes the vertices between its ends and cuts no pieces (nothing is deferred); the
-others cut corners inside segments. On Table 5's walks, at the paper's step counts, the mix gave
-shorter paths than drawing anywhere on tori and paths 0.3-0.9 points of σ longer on the lattices,
-with 0.3-0.6x the pair queries on all three; given equal work, the two reach about the same σ on
-the lattices (``results/RESULTS.md``, Table 5 notes, 21 Dec). ``vertex_shortcuts=0`` is the
+others cut corners inside segments. Vertex shortcuts are cheaper steps: many snapped draws land
+on one vertex or one segment and cost nothing, and a vertex shortcut needs no piece checks. So at
+a given number of steps the mix does fewer checks; given equal work it is not a worse smoother
+than drawing anywhere. The measurements behind the default share (Table 5's walks, the paper's
+smoother beside it): results/smoothing.md and results/planner-defaults.md. ``vertex_shortcuts=0`` is the
 paper's smoother, step for step (no extra random draw). OMPL's ``PathSimplifier`` likewise has a
 vertex-to-vertex move (``reduceVertices``) besides shortcuts between points inside segments. When
 both draws snap to one vertex or to the two ends of one segment there is nothing to shortcut, and

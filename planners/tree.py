@@ -58,7 +58,7 @@ class _Bucket:
 
 
 #: Below this many coordinates (milestones × dimension) the nearest query is one vectorised scan
-#: of a contiguous array (measured faster than the pivot index there: no per-bucket Python work,
+#: of a contiguous array (faster than the pivot index at that size: no per-bucket Python work,
 #: and insertion is a row copy); above it the pivot index is built.
 BRUTE_LIMIT = 1 << 18
 

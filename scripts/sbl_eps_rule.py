@@ -5,8 +5,9 @@ Reads an SBL resolution sweep — ``ompl-exact bench planners --param 'planners=
 with SBL at the rule ε in the same run), and prints (or writes) the rule table beside the paper's
 ratios. Example::
 
-    python scripts/sbl_eps_rule.py results/supplementary/sbl-eps-* \\
-        --compare results/supplementary/rule-*/planners.json --out results/supplementary/eps-rule.md
+    python scripts/sbl_eps_rule.py DIR/sbl-eps-* --compare DIR/rule-*/planners.json --out eps-rule.md
+
+(results/eps-rule.md has the commands of the sweep and of the comparison runs.)
 """
 
 from __future__ import annotations
