@@ -15,7 +15,7 @@ Per scene (``tori`` = Fig. 1, ``lattice`` = Fig. 8, ``lattice-9`` = the 180-DOF 
    * ``"scene"`` — the scene's goal region (every link below the base plate, through its holes:
      our scenes hang each chain from a joint 0.35 m below the plate). On ``lattice-9`` this
      makes each of the nine chains thread back down a 12 cm plate hole, a passage the paper's
-     example does not have (the walk leaves the grids but not the plate; see RESULTS.md).
+     example does not have (the walk leaves the grids but not the plate; results/smoothing.md).
 
    ``freeze`` (default true, the walk's own default): the walk moves only the DOFs of chains not
    yet in the goal (:class:`planners.BodiesBelow`, :func:`planners.random_walk`'s ``active``
@@ -42,7 +42,7 @@ from . import paper, report
 from .executors import Task, item_rng
 from .experiments import Experiment, load_scene, records
 
-__all__ = ["EXPERIMENTS", "Smoothing", "run_trial", "SMOOTH_STEPS", "out_of_obstacles", "GOALS"]
+__all__ = ["EXPERIMENTS", "Smoothing", "run_trial", "walk_and_smooth", "SMOOTH_STEPS", "out_of_obstacles", "GOALS"]
 
 #: Values of the ``goal`` parameter (module docstring).
 GOALS = ("obstacles", "scene")
@@ -61,15 +61,26 @@ def out_of_obstacles(scene, below_z: float | None = None):
     return planners.out_of_obstacles(scene.world, scene.goal_region.bodies, below_z=below_z)
 
 
-def run_trial(task: Task) -> list[dict]:
+def walk_and_smooth(name: str, params, seed: int, item: int, experiment: str = "smoothing"):
+    """One run of the table: the walk of ``item`` and its smoothed path, from the trial's seeds.
+
+    Args:
+        name: a linkage scene's name (loaded with :func:`bench.experiments.load_scene`).
+        params: the experiment's resolved parameters (``Experiment.resolve_params``).
+        seed: the experiment's base seed; ``item``: the run's index.
+
+    Returns:
+        ``(walk, smoothed, in_goal)``: :class:`planners.RandomWalkResult`,
+        :class:`planners.SmoothResult` and the goal the walk was run to.
+    """
     import planners  # noqa: PLC0415
     from ompl_exact.path import PathChecker  # noqa: PLC0415
 
-    p = task.params
-    scene = load_scene(task.scene)
+    p = params
+    scene = load_scene(name)
     world = scene.world
     clearance = float(p["clearance"])
-    steps = int(p["smooth_steps"] if p["smooth_steps"] is not None else SMOOTH_STEPS.get(task.scene, 2000))
+    steps = int(p["smooth_steps"] if p["smooth_steps"] is not None else SMOOTH_STEPS.get(name, 2000))
     if p["goal"] == "obstacles":
         in_goal = out_of_obstacles(scene)
     else:   # the scene's region (below the plate), per chain so that "freeze" can apply
@@ -77,15 +88,26 @@ def run_trial(task: Task) -> list[dict]:
     walk_args = {k: v for k, v in (("max_steps", p["max_segments"]), ("step", p["step"])) if v is not None}
     if not p["freeze"]:                 # the walk's default takes ``active`` from the goal
         walk_args["active"] = None
+    walk = planners.random_walk(world, scene.start, in_goal, PathChecker(world, clearance),
+                                rng=item_rng(seed, experiment, name, item, "walk"),
+                                time_limit=p["time_limit"], **walk_args)
+    smooth_args = {} if p.get("vertex_shortcuts") is None else {"vertex_shortcuts": p["vertex_shortcuts"]}
+    sm = planners.smooth(walk.path, PathChecker(world, clearance), steps,
+                         rng=item_rng(seed, experiment, name, item, "smooth"),
+                         patience=max(1, steps), time_limit=p["time_limit"], **smooth_args)
+    return walk, sm, in_goal
+
+
+def run_trial(task: Task) -> list[dict]:
+    import planners  # noqa: PLC0415
+
+    p = task.params
+    scene = load_scene(task.scene)
+    world = scene.world
+    clearance = float(p["clearance"])
     out = []
     for i in range(*task.items):
-        walk = planners.random_walk(world, scene.start, in_goal, PathChecker(world, clearance),
-                                    rng=item_rng(task.seed, task.experiment, task.scene, i, "walk"),
-                                    time_limit=p["time_limit"], **walk_args)
-        smooth_args = {} if p.get("vertex_shortcuts") is None else {"vertex_shortcuts": p["vertex_shortcuts"]}
-        sm = planners.smooth(walk.path, PathChecker(world, clearance), steps,
-                             rng=item_rng(task.seed, task.experiment, task.scene, i, "smooth"),
-                             patience=max(1, steps), time_limit=p["time_limit"], **smooth_args)
+        walk, sm, in_goal = walk_and_smooth(task.scene, p, task.seed, i, task.experiment)
         audit = None
         if p["audit"] and len(sm.path) > 1:
             a = planners.audit(world, sm.path, clearance=clearance)
