@@ -149,10 +149,17 @@ def audit(world, path: Sequence[object], clearance: float = 1e-3, *, strict: boo
     Args:
         world: the :class:`~ompl_exact.CollisionWorld`.
         path: configurations (at least one).
-        clearance, strict, pair_clearance, break_distance, probe_depth, probe_resolution: exact
-            checker settings
-            (use :func:`audit_settings` to copy a planner checker's; None = the checker's default).
-            A segment's verdict is a function of its endpoints and these settings only.
+        clearance: δ [m] of the fresh checker.
+        strict: strict clearance (paper eq. 3).
+        pair_clearance: per-pair δ overrides {(body_a, body_b): δ [m]}.
+        break_distance: coal traversal break distance [m].
+        probe_depth: probe levels before the bisection (None = the checker's default).
+        probe_resolution: smallest probe spacing, a fraction of the joint-limit box's diagonal
+            (None = the checker's default).
+
+    These are the exact checker's settings (:class:`~ompl_exact.CheckerConfig`; use
+    :func:`audit_settings` to copy a planner checker's). A segment's verdict is a function of its
+    endpoints and these settings only.
 
     Raises:
         EmptyPathError: no configuration.

@@ -150,7 +150,8 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
         rng: ``numpy.random.Generator`` or a seed (None = seed 0, deterministic).
         window: initial window as a fraction of the path length, in (0, 1].
         min_window: smallest window fraction, in (0, window].
-        grow, shrink: window factors after a success (>= 1) / a rejection (in (0, 1]).
+        grow: window factor after a successful shortcut, >= 1.
+        shrink: window factor after a rejected one, in (0, 1].
         patience: stop when the last ``patience`` steps improved the length by less than
             ``tolerance`` relative (None = max(50, steps // 5)); >= 1.
         tolerance: relative improvement threshold for convergence, >= 0.
