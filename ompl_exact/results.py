@@ -2,6 +2,14 @@
 
 Shared by both backends (the compiled core and the Python reference), so a result says the same
 thing whichever computed it. Distances in [m]; ``t`` is the segment parameter in [0, 1].
+
+A verdict is one of three (:attr:`SegmentResult.verdict`, :attr:`PathResult.verdict`):
+``"free"`` (proven), ``"collision"`` (a witness), or ``"inconclusive"`` — the checker's work
+budget (:class:`~ompl_exact.settings.CheckerConfig`, ``max_pair_queries`` / ``max_seconds``) ran
+out first. ``bool(result)`` is True only for ``"free"``. An inconclusive result reports the
+proven-free prefix: on ``[0, t_free]`` (segment parameter, the segment's own orientation) every
+pair's certificate (★) holds on every sub-segment — the same proof a free verdict gives for the
+whole segment, with the checker's clearance semantics — and nothing is claimed beyond it.
 """
 
 from __future__ import annotations
@@ -50,6 +58,10 @@ class SegmentResult:
 
     Attributes:
         free: True = proven collision-free (with the checker's clearance semantics).
+        inconclusive: True = the work budget ran out before a proof or a witness (``free`` is
+            then False and there is no witness: ``t``, ``q``, ``pair`` are None).
+        t_free: when inconclusive, the largest ``t`` such that ``[0, t]`` is proven free for every
+            pair (module docstring); 0.0 when nothing is proven. None otherwise.
         t: on collision, the segment parameter of the witness in [0, 1] (0 = ``qa``).
         q: on collision, the witness configuration.
         pair: on collision, the two body names.
@@ -67,9 +79,16 @@ class SegmentResult:
     distance_bound: float | None = None
     clearance_bound: float | None = None
     stats: CheckStats = field(default_factory=CheckStats)
+    inconclusive: bool = False
+    t_free: float | None = None
 
     def __bool__(self) -> bool:
         return self.free
+
+    @property
+    def verdict(self) -> str:
+        """``"free"``, ``"collision"`` or ``"inconclusive"``."""
+        return "free" if self.free else ("inconclusive" if self.inconclusive else "collision")
 
 
 @dataclass(frozen=True)
@@ -96,13 +115,23 @@ class PathResult:
 
     Attributes:
         free: True = every segment proven free.
+        inconclusive: True = the work budget ran out before every segment was proven free and
+            before any collision was found (``free`` False, no witness: ``t``, ``q``, ``pair``
+            None).
         segment: on collision, index of the colliding segment (segment ``i`` joins vertices
             ``i`` and ``i+1``); a colliding vertex ``i > 0`` is reported as segment ``i−1`` at t = 1.
+            When inconclusive, the first segment not proven free: segments ``0 .. segment−1`` are
+            proven free.
+        t_free: when inconclusive, the proven-free prefix ``[0, t_free]`` of segment ``segment``
+            (its parameter in path orientation, 0 = vertex ``segment``; every pair covered on it,
+            module docstring); 0.0 when nothing of it is proven. None otherwise. So the path is
+            proven free from its start up to that point.
         t: on collision, parameter of the witness within that segment, in [0, 1].
         q: on collision, the witness configuration.
         pair: on collision, the two body names.
         distance_bound: on collision, upper bound [m] on the pair's distance at ``q`` (its margin).
-        segment_status: per segment, True (proven free), False (colliding) or None (undecided).
+        segment_status: per segment, True (proven free), False (colliding) or None (undecided;
+            when inconclusive every segment not proven free, ``segment`` the first of them).
         stats: work counters of this call.
         reused: number of segments whose verdict or partial queue came from the cache.
         clearance_bound: when free, a lower bound [m] on every pair's distance along the path.
@@ -118,6 +147,13 @@ class PathResult:
     stats: CheckStats = field(default_factory=CheckStats)
     reused: int = 0
     clearance_bound: float | None = None
+    inconclusive: bool = False
+    t_free: float | None = None
 
     def __bool__(self) -> bool:
         return self.free
+
+    @property
+    def verdict(self) -> str:
+        """``"free"``, ``"collision"`` or ``"inconclusive"``."""
+        return "free" if self.free else ("inconclusive" if self.inconclusive else "collision")

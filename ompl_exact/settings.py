@@ -48,6 +48,25 @@ class CheckerConfig:
             below this fraction of the joint-limit box's diagonal (the metric of OMPL's state
             validity checking resolution; 0 = always ``probe_depth`` levels). Short segments —
             a planner's edges — then get few or no probes.
+        max_pair_queries: work budget of one call, in coal pair queries (an integer >= 1;
+            ``None`` = unlimited). See "Work budget" below.
+        max_seconds: work budget of one call, in wall-clock time [s] (finite, > 0; ``None`` =
+            unlimited).
+
+    Work budget. With a budget a check may end *inconclusive*: neither proven free nor a
+    collision found, with the proven-free prefix (``SegmentResult.t_free``, ``PathResult.segment``
+    and ``t_free``). The budget is looked at between units of work — a bisection step, a probe
+    level of one segment, one segment's set-up (its endpoint bounds) — and the first unit of a
+    call always runs, so a call overshoots by at most one unit and every call makes progress: a
+    :class:`~ompl_exact.PathChecker` keeps the undecided queues in its cache, and calling it
+    again on the same path resumes the work (while the states stay in the cache) until the
+    verdict an unbudgeted check gives. A call does at most ``max_pair_queries − 1 + U`` pair
+    queries, ``U`` the largest unit it ran; with ``P`` pairs, ``U`` is: a bisection step 2 (coal
+    is retried once when GJK does not converge; the Python reference: 1), a probe level of ``m``
+    points 2·P·m (compiled core only; level ``l`` has ``m = 2**(l-1)`` <= 128 points), a segment
+    set-up 4·P (the Python reference: 2·P). A single configuration (a one-vertex path) is one
+    unit and always decided. ``None`` for both = no budget: the same verdicts and counters as
+    without these settings.
     """
 
     clearance: float = 1e-3
@@ -56,6 +75,8 @@ class CheckerConfig:
     break_distance: float = DEFAULT_BREAK_DISTANCE
     probe_depth: int = DEFAULT_PROBE_DEPTH
     probe_resolution: float = 0.01
+    max_pair_queries: int | None = None
+    max_seconds: float | None = None
 
     def __post_init__(self) -> None:
         for name, v in [("clearance", self.clearance), ("break_distance", self.break_distance)]:
@@ -73,6 +94,14 @@ class CheckerConfig:
                 raise InvalidArgumentError(f"pair_clearance keys must be (body_a, body_b) name pairs, got {key!r}")
             if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
                 raise InvalidArgumentError(f"pair_clearance[{key}] must be a finite number >= 0 [m], got {v!r}")
+        n = self.max_pair_queries
+        if n is not None and (not isinstance(n, int) or isinstance(n, bool) or n < 1):
+            raise InvalidArgumentError(f"max_pair_queries must be an integer >= 1 (pair queries per call) or None "
+                                       f"(unlimited), got {n!r}")
+        s = self.max_seconds
+        if s is not None and (not isinstance(s, (int, float)) or isinstance(s, bool) or not math.isfinite(s) or s <= 0):
+            raise InvalidArgumentError(f"max_seconds must be a finite number > 0 [s] (wall time per call) or None "
+                                       f"(unlimited), got {s!r}")
 
 
 @dataclass(frozen=True)
