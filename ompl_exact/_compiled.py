@@ -151,6 +151,9 @@ def core_config(margins, strict2, config, probe_spacing: float, cache_size: int)
     c.probe_depth = int(config.probe_depth)
     c.probe_spacing = float(probe_spacing) if math.isfinite(probe_spacing) else 0.0
     c.cache_size = int(cache_size)
+    # The work budget per call (0 = none, the core's convention for "unlimited").
+    c.max_pair_queries = 0 if config.max_pair_queries is None else int(config.max_pair_queries)
+    c.max_seconds = 0.0 if config.max_seconds is None else float(config.max_seconds)
     return c
 
 
@@ -195,6 +198,8 @@ class CompiledEngine:
         st = _stats(o.stats)
         if o.free:
             return SegmentResult(True, clearance_bound=float(o.clearance), stats=st)
+        if o.inconclusive:
+            return SegmentResult(False, stats=st, inconclusive=True, t_free=float(o.t_free))
         w = o.witness
         return SegmentResult(False, float(w.t), np.array(w.q), self.settings.names[w.pair], float(w.distance_bound),
                              None, st)
@@ -235,6 +240,9 @@ class CompiledEngine:
                 self.last_covers = [np.array(c, dtype=float).reshape(-1, 8) for c in o.covers]
             return PathResult(True, segment_status=status, stats=st, reused=int(o.reused),
                               clearance_bound=float(o.clearance) if status else None)
+        if o.inconclusive:
+            return PathResult(False, int(o.segment), segment_status=status, stats=st, reused=int(o.reused),
+                              inconclusive=True, t_free=float(o.t_free))
         w = o.witness
         seg = None if o.segment < 0 else int(o.segment)
         return PathResult(False, seg, None if seg is None else float(w.t), np.array(w.q), self.settings.names[w.pair],

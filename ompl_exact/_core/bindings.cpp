@@ -135,6 +135,8 @@ NB_MODULE(_core, m) {
       .def_rw("use_fronts", &oe::Config::use_fronts)
       .def_rw("use_sweep", &oe::Config::use_sweep)
       .def_rw("record", &oe::Config::record)
+      .def_rw("max_pair_queries", &oe::Config::max_pair_queries)
+      .def_rw("max_seconds", &oe::Config::max_seconds)
       .def_rw("segment_lambda", &oe::Config::segment_lambda);
 
   nb::class_<oe::Stats>(m, "Stats")
@@ -152,6 +154,8 @@ NB_MODULE(_core, m) {
       .def_ro("distance_bound", &oe::Witness::distance_bound);
   nb::class_<oe::SegmentOutcome>(m, "SegmentOutcome")
       .def_ro("free", &oe::SegmentOutcome::free)
+      .def_ro("inconclusive", &oe::SegmentOutcome::inconclusive)
+      .def_ro("t_free", &oe::SegmentOutcome::t_free)
       .def_ro("witness", &oe::SegmentOutcome::witness)
       .def_ro("clearance", &oe::SegmentOutcome::clearance)
       .def_ro("stats", &oe::SegmentOutcome::stats);
@@ -163,6 +167,8 @@ NB_MODULE(_core, m) {
       .def_ro("stats", &oe::LastFreeOutcome::stats);
   nb::class_<oe::PathOutcome>(m, "PathOutcome")
       .def_ro("free", &oe::PathOutcome::free)
+      .def_ro("inconclusive", &oe::PathOutcome::inconclusive)
+      .def_ro("t_free", &oe::PathOutcome::t_free)
       .def_ro("clearance", &oe::PathOutcome::clearance)
       .def_ro("segment", &oe::PathOutcome::segment)
       .def_ro("witness", &oe::PathOutcome::witness)

@@ -253,6 +253,10 @@ struct Config {
   bool use_fronts = true;           // start traversals of large static meshes at a BVH front
   bool use_sweep = true;            // static tests of many pairs: sweep-and-prune on body boxes
   bool record = false;              // keep every covered entry (certificates, ompl_exact.certify)
+  // Work budget of one check_path / check_segment call (0: none). Looked at between units of
+  // work; see Engine::check_path ("work budget") for what a call may overshoot by.
+  int64_t max_pair_queries = 0;     // coal pair queries (Stats::pair_queries)
+  double max_seconds = 0.0;         // wall time [s]
 };
 
 struct Stats {
@@ -347,7 +351,9 @@ struct Witness {
 
 struct SegmentOutcome {
   bool free = false;
-  Witness witness;                  // when !free
+  bool inconclusive = false;        // the work budget ran out first (no witness then)
+  double t_free = 0.0;              // when inconclusive: [0, t_free] proven free for every pair
+  Witness witness;                  // when !free && !inconclusive
   double clearance = 0.0;           // when free: lower bound on every pair's distance [m]
   Stats stats;
 };
@@ -371,8 +377,12 @@ struct Cover {
 
 struct PathOutcome {
   bool free = false;
+  // The work budget ran out before a proof or a witness: segments 0 .. segment−1 are proven
+  // free, and [0, t_free] of `segment` (path orientation) is covered for every pair.
+  bool inconclusive = false;
+  double t_free = 0.0;
   double clearance = 0.0;           // when free: lower bound on every pair's distance [m]
-  int segment = -1;                 // colliding segment (-1: a single configuration)
+  int segment = -1;                 // colliding (inconclusive: first undecided) segment; -1: a single configuration
   Witness witness;
   std::vector<int8_t> status;       // per segment: 1 free, 0 colliding, -1 undecided
   std::vector<std::vector<Cover>> covers;  // Config::record, free paths: per segment (path orientation)
@@ -453,6 +463,9 @@ class Engine {
   int step(Segment& s, Stats& st);
   PathOutcome collision(int i, const Segment& s, bool flip, std::vector<int8_t>& status,
                         const std::vector<SegmentPtr>& segs, int reused, Stats& st);
+  // The work budget ran out (paths.cpp): the proven part of the path, nothing else changed.
+  PathOutcome inconclusive(const std::vector<SegmentPtr>& segs, const std::vector<int>& alias,
+                           const std::vector<bool>& flipped, std::vector<int8_t>& status, int reused, Stats& st);
   double endpoint_eta(Vertex& v, int k, double need, Stats& st, bool& within);
   void poll_signals();
   std::string key(const double* q) const;

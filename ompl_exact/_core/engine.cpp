@@ -19,7 +19,8 @@
 // queue, so an exception (coal, the test hook, an interrupt raised at a signal poll between
 // steps) leaves the queue as it was; `busy` is set while the queue changes, and a cached state
 // found busy is dropped, never resumed. New states and vertex bounds enter the caches only once
-// complete. Termination: a free evaluated configuration has η >= margin − slack > 0 unless coal
+// complete. A work budget (Config::max_pair_queries, max_seconds) ends a check only between
+// units of work (paths.cpp), never inside a step, so it leaves no busy state either. Termination: a free evaluated configuration has η >= margin − slack > 0 unless coal
 // gave no bound there (η = 0); an entry deeper than kMaxDepth raises instead of looping.
 #include <algorithm>
 #include <cmath>

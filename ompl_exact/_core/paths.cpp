@@ -2,6 +2,7 @@
 // single segments, last_free, tools for tests, and batches on threads.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -80,6 +81,49 @@ PathOutcome Engine::collision(int i, const Segment& s, bool flip, std::vector<in
   return out;
 }
 
+// The budget ran out between two units of work (check_path), so every state is as a step left
+// it: none busy, undecided queues complete (and cached: the next call resumes them). Reports the
+// proven part of the path: segments proven free, the first one not proven, and its covered
+// prefix. In a segment's queue the open entries of each pair are the parts of [0, 1] not yet
+// covered for that pair; every t below the smallest open `ta` is covered for every pair (the
+// pairs settled at set-up are covered on all of [0, 1]), so [0, min ta] is proven free — in
+// canonical orientation. For a segment the path runs the other way the proven part next to the
+// path's earlier vertex is [max tb, 1] canonical, 1 − max tb in path orientation.
+PathOutcome Engine::inconclusive(const std::vector<SegmentPtr>& segs, const std::vector<int>& alias,
+                                 const std::vector<bool>& flipped, std::vector<int8_t>& status, int reused,
+                                 Stats& st) {
+  PathOutcome out;
+  const auto state = [&](size_t j) -> const Segment* {  // aliases may not be resolved yet
+    return segs[j] ? segs[j].get() : segs[(size_t)alias[j]].get();
+  };
+  int first = -1;
+  for (size_t j = 0; j < segs.size(); ++j) {
+    const Segment* s = state(j);
+    if (s != nullptr && s->status == 1) status[j] = 1;
+    else if (first < 0) first = (int)j;
+  }
+  double t_free = 0.0;
+  // (first >= 0 always: the budget is only looked at while some segment is undecided.)
+  const Segment* s = first < 0 ? nullptr : state((size_t)first);
+  if (s != nullptr && s->status == -1 && !s->heap.empty()) {
+    double lo = 1.0, hi = 0.0;
+    for (const Entry& e : s->heap) {
+      lo = std::min(lo, e.ta);
+      hi = std::max(hi, e.tb);
+    }
+    t_free = flipped[(size_t)first] ? 1.0 - hi : lo;
+  }
+  release_decided(segs);
+  out.inconclusive = true;
+  out.segment = first;
+  out.t_free = t_free;
+  out.status = status;
+  out.reused = reused;
+  out.stats = st;
+  totals_ += st;
+  return out;
+}
+
 PathOutcome Engine::check_path(const double* qs, int n_vertices) {
   Stats st;
   dist_.begin_check();
@@ -96,6 +140,24 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
     totals_ += st;
     return out;
   }
+  // Work budget (Config::max_pair_queries, max_seconds). It is looked at before each unit of
+  // work — a probe task (one probe level of one segment), a new segment's set-up (new_segment:
+  // its endpoint bounds), a bisection step — never inside one, so every state stays as a unit
+  // leaves it (complete, not busy) and the next call resumes from the cache. The first unit of
+  // a call always runs: each call gets further, so repeated calls on the same path end (while
+  // the states stay cached). Overshoot: a call does at most max_pair_queries − 1 + U pair
+  // queries, U the largest unit it ran; with P pairs (coal_eta retries once: <= 2 per query),
+  // a step <= 2, a probe task at level l (2^(l−1) points) <= 2·P·2^(l−1), a set-up <= 4·P (P
+  // pairs at two endpoints); in time, one such unit.
+  using Clock = std::chrono::steady_clock;
+  const bool budgeted = c_.max_pair_queries > 0 || c_.max_seconds > 0.0;
+  const Clock::time_point t0 = c_.max_seconds > 0.0 ? Clock::now() : Clock::time_point{};
+  int64_t units = 0;
+  const auto spent = [&]() {
+    if (!budgeted || units++ == 0) return false;
+    if (c_.max_pair_queries > 0 && st.pair_queries >= c_.max_pair_queries) return true;
+    return c_.max_seconds > 0.0 && std::chrono::duration<double>(Clock::now() - t0).count() >= c_.max_seconds;
+  };
   std::vector<int8_t> status((size_t)n_seg, -1);
   std::vector<SegmentPtr> segs((size_t)n_seg);
   std::vector<std::string> keys((size_t)n_seg);
@@ -154,6 +216,13 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
   // tree edges, and A-SBL on cage-gun grew 1.7× the milestones.) Probe points (path orientation)
   // are kept for the bisection.
   std::vector<std::unordered_map<double, PointPtr>> probed((size_t)n_seg);
+  std::vector<int> done((size_t)n_seg, 0);  // probe levels found free, this check or an earlier one
+  // Keeps the probe levels done on new segments that have no state yet (a check that ends early).
+  const auto keep_probed = [&](int except) {
+    for (int j : fresh)
+      if (j != except && !segs[(size_t)j] && done[(size_t)j] > 0)
+        probed_levels_.put(keys[(size_t)j], done[(size_t)j], segment_capacity_);
+  };
   {
     std::vector<double> length((size_t)n_seg, 0.0);
     std::vector<int> levels((size_t)n_seg, 0);
@@ -168,7 +237,6 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
       int level, seg;
     };
     std::vector<Task> tasks;
-    std::vector<int> done((size_t)n_seg, 0);  // levels found free, this check or an earlier one
     for (int i : fresh) {
       if (int* d = probed_levels_.get(keys[(size_t)i])) done[(size_t)i] = std::min(*d, levels[(size_t)i]);
       for (int level = done[(size_t)i]; level < levels[(size_t)i]; ++level)
@@ -182,6 +250,10 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
     const auto level_ts = probe_levels_ts(max_levels);
     std::vector<double> q((size_t)n);
     for (const Task& task : tasks) {
+      if (spent()) {  // tasks run whole levels: every segment's count is exact
+        keep_probed(-1);
+        return inconclusive(segs, alias, flipped, status, reused, st);
+      }
       const int level = task.level, i = task.seg;
       const double* a = qs + (size_t)i * n;
       const double* b = qs + (size_t)(i + 1) * n;
@@ -197,8 +269,7 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
           segments_.put(keys[(size_t)i], dead, segment_capacity_);
           segs[(size_t)i] = dead;
           probed_levels_.erase(keys[(size_t)i]);
-          for (int j : fresh)  // tasks run whole levels: every other segment's count is exact
-            if (j != i && done[(size_t)j] > 0) probed_levels_.put(keys[(size_t)j], done[(size_t)j], segment_capacity_);
+          keep_probed(i);  // tasks run whole levels: every other segment's count is exact
           return collision(i, *dead, flipped[(size_t)i], status, segs, reused, st);
         }
       }
@@ -207,6 +278,10 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
   }
   // New segments: vertex bounds and queues, stored in canonical orientation once complete.
   for (int i : fresh) {
+    if (spent()) {  // the segments set up so far are cached, the others keep their probe levels
+      keep_probed(-1);
+      return inconclusive(segs, alias, flipped, status, reused, st);
+    }
     const bool flip = flipped[(size_t)i];
     const double* a = qs + (size_t)(flip ? i + 1 : i) * n;
     const double* b = qs + (size_t)(flip ? i : i + 1) * n;
@@ -234,6 +309,7 @@ PathOutcome Engine::check_path(const double* qs, int n_vertices) {
     if (segs[(size_t)i]->status == -1 && alias[(size_t)i] == i) path_heap.emplace_back(segs[(size_t)i]->heap.front().key, i);
   std::make_heap(path_heap.begin(), path_heap.end(), pe_after);
   while (!path_heap.empty()) {
+    if (spent()) return inconclusive(segs, alias, flipped, status, reused, st);  // between steps
     std::pop_heap(path_heap.begin(), path_heap.end(), pe_after);
     const int i = path_heap.back().second;
     path_heap.pop_back();
@@ -278,6 +354,8 @@ SegmentOutcome Engine::check_segment(const double* qa, const double* qb) {
   const PathOutcome p = check_path(qs.data(), 2);
   SegmentOutcome out;
   out.free = p.free;
+  out.inconclusive = p.inconclusive;
+  out.t_free = p.t_free;
   out.witness = p.witness;
   out.clearance = p.clearance;
   out.stats = p.stats;
