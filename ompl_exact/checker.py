@@ -60,7 +60,8 @@ def make_engine(world, settings: PairSettings, config: CheckerConfig, backend: s
         forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"
         backend = "compiled" if _compiled.available() and not forced else "python"
     if backend == "python":
-        return ReferenceEngine(world, settings, config.break_distance, cache_size)
+        return ReferenceEngine(world, settings, config.break_distance, cache_size,
+                               max_pair_queries=config.max_pair_queries, max_seconds=config.max_seconds)
     if not _compiled.available():
         raise BackendUnavailableError(f"backend 'compiled' is unavailable: {_compiled.unavailable_reason()}; "
                                       "valid choices here: auto, python")
@@ -79,6 +80,16 @@ class SegmentChecker:
         probe_depth, probe_resolution: static all-pair probes before the bisection (see
             :class:`CheckerConfig`).
         backend: ``"auto"``, ``"compiled"`` or ``"python"`` (see :data:`BACKENDS`).
+        max_pair_queries: work budget per :meth:`check` (per segment in :meth:`check_many`): at
+            most this many coal pair queries, plus the overshoot of one unit of work (an integer
+            >= 1; None = unlimited). See :class:`CheckerConfig`, "Work budget".
+        max_seconds: work budget per :meth:`check` (per segment in :meth:`check_many`) in
+            wall-clock time [s] (finite, > 0; None = unlimited).
+
+    With a budget a check may return an *inconclusive* result (``verdict == "inconclusive"``,
+    ``t_free`` its proven-free prefix). This checker keeps nothing between calls, so asking
+    again repeats the same work; a :class:`~ompl_exact.PathChecker` resumes it from its cache.
+    :meth:`last_free` is not budgeted.
 
     Threads: a checker owns its mutable data and refuses a call while another thread's call is
     running (:class:`~ompl_exact.errors.ConcurrentUseError`); use one checker per thread —
@@ -88,9 +99,9 @@ class SegmentChecker:
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
                  break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH, probe_resolution: float = 0.01,
-                 backend: str = "auto"):
+                 backend: str = "auto", max_pair_queries: int | None = None, max_seconds: float | None = None):
         self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth,
-                                    probe_resolution)
+                                    probe_resolution, max_pair_queries, max_seconds)
         self.world = world
         self._revision = world.revision
         self._settings = pair_settings(world, self.config)
@@ -123,7 +134,8 @@ class SegmentChecker:
     # -------------------------------------------------------------- public API
     @exclusive
     def check(self, qa: object, qb: object) -> SegmentResult:
-        """Prove ``[qa, qb]`` free, or return the first collision witness found.
+        """Prove ``[qa, qb]`` free, or return the first collision witness found (or, with a work
+        budget, an inconclusive result when it runs out first).
 
         Raises:
             InvalidConfigurationError: wrong length, NaN/inf, or outside the joint limits.

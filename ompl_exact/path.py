@@ -41,6 +41,18 @@ class PathChecker:
         backend: ``"auto"``, ``"compiled"`` or ``"python"`` (see :data:`ompl_exact.checker.BACKENDS`).
         record: keep the entries (★) covered, for certificates: after a free :meth:`check`,
             :attr:`last_covers` (used by :func:`ompl_exact.certify`).
+        max_pair_queries: work budget per :meth:`check` (per path in :meth:`check_many`): at most
+            this many coal pair queries, plus the overshoot of one unit of work (an integer >= 1;
+            None = unlimited). See :class:`~ompl_exact.CheckerConfig`, "Work budget".
+        max_seconds: work budget per :meth:`check` (per path in :meth:`check_many`) in
+            wall-clock time [s] (finite, > 0; None = unlimited).
+
+    Work budget: when it runs out, :meth:`check` returns an inconclusive :class:`PathResult`
+    (``verdict == "inconclusive"``): segments ``0 .. segment−1`` proven free and ``[0, t_free]``
+    of ``segment``. The undecided segments' queues stay in the cache, so checking the same path
+    (or one sharing those segments) again resumes the work; every call makes progress, so
+    repeated calls reach the unbudgeted verdict as long as the states stay cached
+    (``cache_size`` large enough; with ``cache_size=0`` each call starts over).
 
     Threads: one call at a time; a concurrent call from another thread raises
     :class:`~ompl_exact.errors.ConcurrentUseError` (use one checker per thread).
@@ -49,11 +61,12 @@ class PathChecker:
     def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
                  break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH, probe_resolution: float = 0.01,
-                 cache_size: int = 1024, backend: str = "auto", record: bool = False):
+                 cache_size: int = 1024, backend: str = "auto", record: bool = False,
+                 max_pair_queries: int | None = None, max_seconds: float | None = None):
         if not isinstance(cache_size, int) or isinstance(cache_size, bool) or cache_size < 0:
             raise InvalidArgumentError(f"cache_size must be an integer >= 0, got {cache_size!r}")
         self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth,
-                                    probe_resolution)
+                                    probe_resolution, max_pair_queries, max_seconds)
         self.world = world
         self.cache_size = cache_size
         self._revision = world.revision
@@ -61,7 +74,8 @@ class PathChecker:
         self._engine = make_engine(world, self._settings, self.config, backend, cache_size)
         if record:  # the same backend, recording
             if isinstance(self._engine, ReferenceEngine):
-                self._engine = ReferenceEngine(world, self._settings, self.config.break_distance, cache_size, record=True)
+                self._engine = ReferenceEngine(world, self._settings, self.config.break_distance, cache_size, record=True,
+                                               max_pair_queries=max_pair_queries, max_seconds=max_seconds)
             else:
                 self._engine = type(self._engine)(world, self._settings, self.config, cache_size, {"record": True})
         self._exclusive = ExclusiveUse("PathChecker")
@@ -98,7 +112,8 @@ class PathChecker:
 
     @exclusive
     def check(self, path: Sequence[object]) -> PathResult:
-        """Prove every segment of ``path`` free, or return the first collision found.
+        """Prove every segment of ``path`` free, or return the first collision found (or, with a
+        work budget, an inconclusive result when it runs out first: see the class docstring).
 
         Args:
             path: sequence of configurations (at least one).

@@ -14,6 +14,13 @@ Read this to see what the compiled core (``ompl_exact/_core``) does, without its
   segments resume later; exact functions of the configurations, so caching never changes a
   verdict).
 * **last_free**: entries left to right; the leftmost open entry's start bounds the free prefix.
+* **work budget** (``max_pair_queries``, ``max_seconds``): looked at before each unit of work — a
+  new segment's set-up (its two vertices' bounds: at most 2·P pair queries for P pairs), a
+  bisection step (one query) — the first unit of a call always running. When spent, the check
+  is *inconclusive*: the segments proven free, the first one not proven, and its prefix
+  ``[0, min ta]`` over its open entries, covered for every pair (canonical orientation; for a
+  segment the path runs the other way, ``[max tb, 1]``, i.e. ``1 − max tb`` in path
+  orientation). The queues stay cached: the next call resumes them.
 
 λ comes from :class:`~ompl_exact.motion.MotionBounds`, η from coal's collision traversal with the
 settings of :mod:`ompl_exact.distance`. Where coal's value is no bound the kernel takes coal's exact
@@ -33,6 +40,7 @@ from __future__ import annotations
 
 import heapq
 import math
+import time
 from collections import OrderedDict
 
 import coal
@@ -258,6 +266,28 @@ class _Segment:
         return self.status
 
 
+class _Budget:
+    """The work budget of one call: :meth:`spent` is asked before each unit of work; the first
+    unit always runs (so every call gets further and repeated calls end)."""
+
+    __slots__ = ("kernel", "start", "max_queries", "deadline", "units")
+
+    def __init__(self, kernel: ReferenceKernel, max_queries: int | None, max_seconds: float | None):
+        self.kernel, self.start, self.max_queries = kernel, kernel.pair_queries, max_queries
+        self.deadline = None if max_seconds is None else time.perf_counter() + max_seconds
+        self.units = 0
+
+    def spent(self) -> bool:
+        if self.max_queries is None and self.deadline is None:
+            return False
+        self.units += 1
+        if self.units == 1:
+            return False
+        if self.max_queries is not None and self.kernel.pair_queries - self.start >= self.max_queries:
+            return True
+        return self.deadline is not None and time.perf_counter() >= self.deadline
+
+
 class _Vertex:
     __slots__ = ("point", "etas", "hit")
 
@@ -273,11 +303,15 @@ class ReferenceEngine:
         settings: per-pair margins (:func:`ompl_exact.settings.pair_settings`).
         break_distance: coal traversal break distance [m].
         cache_size: segment states kept between calls (vertices: twice as many; 0 = none).
+        record: keep the covered entries (certificates).
+        max_pair_queries, max_seconds: work budget per call (pair queries; wall time [s]; None =
+            unlimited), see the module docstring.
     """
 
     def __init__(self, world, settings: PairSettings, break_distance: float, cache_size: int = 0,
-                 record: bool = False):
+                 record: bool = False, max_pair_queries: int | None = None, max_seconds: float | None = None):
         self.settings = settings
+        self.max_pair_queries, self.max_seconds = max_pair_queries, max_seconds
         #: With ``record``: after a free ``check_path``, per segment (path orientation) an array
         #: (n, 8) of covered entries ``pair, ta, tb, λ, ref_t, ref_len, η_a, η_b`` (certificates).
         self.record = bool(record)
@@ -305,6 +339,8 @@ class ReferenceEngine:
         r = self.check_path([a, b])
         if r.free:
             return SegmentResult(True, clearance_bound=r.clearance_bound, stats=r.stats)
+        if r.inconclusive:
+            return SegmentResult(False, stats=r.stats, inconclusive=True, t_free=r.t_free)
         return SegmentResult(False, r.t, r.q, r.pair, r.distance_bound, None, r.stats)
 
     def check_path(self, qs: list[np.ndarray]) -> PathResult:
@@ -317,6 +353,7 @@ class ReferenceEngine:
                 return PathResult(True, stats=self._stats(start, 0))
             return PathResult(False, None, None, qs[0].copy(), names[k], self.kernel.margins[k], (),
                               self._stats(start, 0))
+        budget = _Budget(self.kernel, self.max_pair_queries, self.max_seconds)
         status: list[bool | None] = [None] * n_seg
         keys = [self._key(qs[i], qs[i + 1]) for i in range(n_seg)]
         segs: list[_Segment | None] = [None] * n_seg
@@ -339,6 +376,8 @@ class ReferenceEngine:
         alias = [first_of.setdefault(key, i) for i, (key, _) in enumerate(keys)]
         for i in range(n_seg):
             if segs[i] is None and alias[i] == i:
+                if budget.spent():
+                    return self._inconclusive(keys, segs, alias, status, start, reused)
                 key, flip = keys[i]
                 a, b = (qs[i + 1], qs[i]) if flip else (qs[i], qs[i + 1])  # canonical orientation
                 va, vb = self._vertex(a), self._vertex(b)
@@ -357,6 +396,8 @@ class ReferenceEngine:
         heap = [(-segs[i].top(), i) for i in range(n_seg) if segs[i].status is None and alias[i] == i]
         heapq.heapify(heap)
         while heap:
+            if budget.spent():
+                return self._inconclusive(keys, segs, alias, status, start, reused)
             _, i = heapq.heappop(heap)
             st = segs[i].step(self.kernel, self.settings.strict2)
             if st is False:
@@ -483,6 +524,24 @@ class ReferenceEngine:
             self._segments[key] = seg
             while len(self._segments) > self.cache_size:
                 self._segments.popitem(last=False)
+
+    def _inconclusive(self, keys, segs, alias, status, start, reused) -> PathResult:
+        """The budget ran out between two units: the proven part of the path (module docstring)."""
+        first = None
+        for j in range(len(segs)):
+            s = segs[j] if segs[j] is not None else segs[alias[j]]  # aliases may not be resolved yet
+            if s is not None and s.status is True:
+                status[j] = True
+            elif first is None:
+                first = j
+        s = segs[first] if segs[first] is not None else segs[alias[first]]
+        t_free = 0.0
+        if s is not None and s.status is None and s.heap:
+            # heap entries: (-deficit, pair, ta, tb, ...)
+            t_free = 1.0 - max(e[3] for e in s.heap) if keys[first][1] else min(e[2] for e in s.heap)
+        depth = max((x.max_depth for x in segs if x is not None), default=0)
+        return PathResult(False, first, segment_status=tuple(status), stats=self._stats(start, depth), reused=reused,
+                          inconclusive=True, t_free=t_free)
 
     def _collision(self, i, seg, flip, status, segs, start, reused) -> PathResult:
         for j, other in enumerate(segs):  # proven parts of the path, and every copy of this one
