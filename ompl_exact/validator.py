@@ -77,22 +77,32 @@ class ExactMotionValidator(ob.MotionValidator):
             (body, body) names to a δ in [m] for that pair; ``break_distance`` in [m] is coal's
             traversal break distance (larger = tighter bounds, slower on fine meshes);
             ``cache_size`` = segments whose partial work is kept (0 disables).
+        max_pair_queries, max_seconds: work budget of each ``checkMotion`` call, in coal pair
+            queries (an integer >= 1) and in wall time [s] (finite, > 0); None = unlimited (see
+            :class:`~ompl_exact.CheckerConfig`, "Work budget"). Ignored when a checker is given.
+            A motion whose check runs out of budget is *inconclusive* and is **rejected**
+            (``checkMotion`` returns False: only a proof accepts a motion); its partial work
+            stays in the checker's cache, so the same motion asked again resumes it.
 
     Attributes:
-        valid_count, invalid_count: motions accepted / rejected.
+        valid_count, invalid_count: motions accepted / rejected (rejected ones include the
+            inconclusive and the malformed ones).
+        inconclusive_count: motions rejected because the work budget ran out before a verdict.
         error_count: motions rejected because the states were malformed (logged).
         last_result: the :class:`PathResult` of the latest call.
     """
 
     def __init__(self, si, world, clearance: float = 1e-3, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024):
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024,
+                 max_pair_queries: int | None = None, max_seconds: float | None = None):
         super().__init__(si)
         if isinstance(world, PathChecker):
             self.checker = world
         else:
             self.checker = PathChecker(world, clearance, strict=strict, pair_clearance=pair_clearance,
-                                       break_distance=break_distance, cache_size=cache_size)
+                                       break_distance=break_distance, cache_size=cache_size,
+                                       max_pair_queries=max_pair_queries, max_seconds=max_seconds)
         self._n = self.checker.world.nq
         dim = si.getStateDimension()
         if dim != self._n:
@@ -101,6 +111,7 @@ class ExactMotionValidator(ob.MotionValidator):
                 f"({', '.join(self.checker.world.joint_names)})")
         self.valid_count = 0
         self.invalid_count = 0
+        self.inconclusive_count = 0
         self.error_count = 0
         self.last_result: PathResult | None = None
 
@@ -118,6 +129,8 @@ class ExactMotionValidator(ob.MotionValidator):
         if result.free:
             self.valid_count += 1
             return True
+        if result.inconclusive:  # not proven free: rejected (the cache keeps the work done)
+            self.inconclusive_count += 1
         self.invalid_count += 1
         return False
 
@@ -149,7 +162,8 @@ def make_space(world, lower=None, upper=None) -> ob.RealVectorStateSpace:
 
 def make_setup(world, validator: str = "exact", *, resolution: float = 0.01, clearance: float = 1e-3,
                lower=None, upper=None, strict: bool = False, pair_clearance: Mapping[tuple[str, str], float] | None = None,
-               break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024) -> og.SimpleSetup:
+               break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024,
+               max_pair_queries: int | None = None, max_seconds: float | None = None) -> og.SimpleSetup:
     """An ``og.SimpleSetup`` for ``world`` with the static checker and the chosen motion validator.
 
     Args:
@@ -164,6 +178,9 @@ def make_setup(world, validator: str = "exact", *, resolution: float = 0.01, cle
             and the exact validator's clearance.
         strict, pair_clearance, break_distance, cache_size: exact checker settings (see
             :class:`ExactMotionValidator`; distances in [m]).
+        max_pair_queries, max_seconds: the exact validator's work budget per motion (pair
+            queries; wall time [s]; None = unlimited): a motion not decided within it is rejected
+            (see :class:`ExactMotionValidator`).
     """
     if validator not in VALIDATORS:
         raise UnknownNameError("validator", validator, VALIDATORS)
@@ -184,5 +201,6 @@ def make_setup(world, validator: str = "exact", *, resolution: float = 0.01, cle
     if validator == "exact":
         si.setMotionValidator(ExactMotionValidator(si, world, clearance, strict=strict,
                                                    pair_clearance=pair_clearance,
-                                                   break_distance=break_distance, cache_size=cache_size))
+                                                   break_distance=break_distance, cache_size=cache_size,
+                                                   max_pair_queries=max_pair_queries, max_seconds=max_seconds))
     return ss
