@@ -62,6 +62,10 @@ class AuditResult:
             None when not classified.
         fresh: True for :func:`audit` (a fresh checker), False for :func:`recheck` (the
             planner's own checker and its cache).
+        inconclusive: the checker's work budget ran out before a verdict (:func:`recheck` with a
+            budgeted checker; :func:`audit` has no budget): ``valid`` is False — a path is valid
+            only when proven — and ``segment`` is the first segment not proven free (no ``t``,
+            ``q``, ``pair``; ``contact`` None).
     """
 
     valid: bool
@@ -76,6 +80,7 @@ class AuditResult:
     seconds: float = 0.0
     contact: bool | None = None
     fresh: bool = True
+    inconclusive: bool = False
 
     def __bool__(self) -> bool:
         return self.valid
@@ -83,6 +88,9 @@ class AuditResult:
     def summary(self) -> str:
         if self.valid:
             return f"certified: {self.n_segments} segments proven free (δ = {self.clearance:g} m)"
+        if self.inconclusive:
+            return (f"UNDECIDED: the checker's work budget ran out at segment {self.segment} of {self.n_segments} "
+                    f"(segments before it proven free); not certified")
         kind = {True: "in contact", False: f"closer than δ = {self.clearance:g} m but not touching",
                 None: f"in collision or closer than δ = {self.clearance:g} m"}[self.contact]
         return (f"REJECTED: segment {self.segment} at t = {self.t:.6g}"
@@ -100,13 +108,15 @@ class AuditResult:
             "strict": self.strict,
             "contact": self.contact,
             "fresh": self.fresh,
+            "inconclusive": self.inconclusive,
             "pair_queries": self.stats.pair_queries,
             "seconds": self.seconds,
         }
 
 
 def audit_settings(checker) -> dict:
-    """Keyword arguments reproducing an exact checker's settings (for :func:`audit`)."""
+    """Keyword arguments reproducing an exact checker's settings (for :func:`audit`) — not its
+    work budget (``max_pair_queries``, ``max_seconds``): an audit runs until it decides."""
     cfg = getattr(checker, "config", None)
     if cfg is None or not hasattr(cfg, "clearance"):
         return {}
@@ -179,6 +189,9 @@ def recheck(checker: PathChecker, path: Sequence[object], *, classify: bool = Tr
         path: configurations (at least one).
         classify: on failure with δ above the 10 µm floor, also test at δ = 0 (``contact``).
 
+    With a checker that has a work budget the re-check can be inconclusive (``valid`` False,
+    ``inconclusive`` True): only a segment whose proof left the cache is worked on again.
+
     Raises:
         EmptyPathError: no configuration.
         InvalidArgumentError: ``checker`` is not an exact PathChecker.
@@ -197,7 +210,7 @@ def _judge(world, checker: PathChecker, path, t0: float, classify: bool, *, fres
     clearance, strict = float(cfg.clearance), bool(cfg.strict)
     r: PathResult = checker.check([np.asarray(q, dtype=float) for q in path])
     contact = None
-    if not r.free:
+    if not r.free and not r.inconclusive:
         if clearance <= MIN_MARGIN and not strict and not cfg.pair_clearance:
             contact = True
         elif classify:
@@ -206,4 +219,4 @@ def _judge(world, checker: PathChecker, path, t0: float, classify: bool, *, fres
             contact = not bare.check([np.asarray(q, dtype=float) for q in path]).free
     seconds = time.perf_counter() - t0
     return AuditResult(r.free, r.segment, r.t, r.q, r.pair, max(len(path) - 1, 0), clearance,
-                       strict, r.stats, seconds, contact, fresh)
+                       strict, r.stats, seconds, contact, fresh, r.inconclusive)

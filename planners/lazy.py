@@ -10,7 +10,11 @@ path costs and what a collision changes (module docstring of :mod:`planners.sbl`
 * a colliding bridge changes nothing; a colliding tree edge is removed and the part cut off from
   its root — it holds the bridge end — is re-rooted there and transferred to the other tree
   through the bridge (SBL paper; OMPL's SBL.cpp deletes it instead), every edge keeping its flag;
-* in single-tree mode (unsampleable goal) the cut-off subtree is deleted.
+* in single-tree mode (unsampleable goal) the cut-off subtree is deleted;
+* an *inconclusive* test (the checker's work budget ran out, :class:`ompl_exact.PathResult`)
+  shows no collision, so it changes nothing but the flags of the edges it did prove free: no edge
+  is cut, no milestone dropped, and no path is reported this round. The checker keeps the
+  undecided queues in its cache, so the next test of those edges resumes the work.
 
 Costs: a test is linear in the candidate path; a transfer is linear in the moved subtree (each
 node leaves one tree's grid and nearest index and enters the other's, O(1) amortised each).
@@ -44,6 +48,9 @@ def check_bridge(planner, a: Node, b: Node, stats) -> list[np.ndarray] | None:
     r, first, window, bridge_safe = _test_span(planner, verts, edges, stats)
     if r.free:
         return [v.q for v in verts]
+    if r.inconclusive:  # not shown to collide: the trees stay as they are (module docstring)
+        stats.inconclusive += 1
+        return None
     bad = vertex_hit(r, window)
     if bad is not None:
         drop(planner, bad, stats)
@@ -85,6 +92,9 @@ def check_branch(planner, node: Node, stats) -> list[np.ndarray] | None:
     r, first, window, _ = _test_span(planner, chain, edges, stats)
     if r.free:
         return [v.q for v in chain]
+    if r.inconclusive:  # not shown to collide: the tree stays as it is (module docstring)
+        stats.inconclusive += 1
+        return None
     bad = vertex_hit(r, window)
     if bad is not None:
         drop(planner, bad, stats)
@@ -126,8 +136,8 @@ def _test_span(planner, verts: list[Node], edges: list[Node | None], stats):
 def vertex_hit(r, window: list[Node]) -> Node | None:
     """The milestone the checker rejected as a vertex (closer than its margin), if that is
     what ``r`` reports. Bisection and probe witnesses are interior (0 < t < 1); a vertex hit
-    is reported at t = 0 or 1 of an adjacent segment."""
-    if r.t not in (0.0, 1.0):
+    is reported at t = 0 or 1 of an adjacent segment; an inconclusive result reports none."""
+    if getattr(r, "inconclusive", False) or r.t not in (0.0, 1.0):
         return None
     node = window[r.segment + (1 if r.t == 1.0 else 0)]
     return node if np.array_equal(node.q, r.q) else None

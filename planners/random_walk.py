@@ -26,7 +26,9 @@ small steps mostly spend segments on joints that could move much further (the pa
 give its step). The measurements behind both choices: results/RESULTS.md, Table 5.
 
 Every segment of the returned path was proven free by the checker (the rejected ones are only
-counted), so the path is certified under the checker's semantics.
+counted), so the path is certified under the checker's semantics. A segment the checker's work
+budget leaves *inconclusive* is not a proof: the walk does not take that step (it is counted in
+``inconclusive_segments``).
 """
 
 from __future__ import annotations
@@ -53,8 +55,9 @@ class RandomWalkResult:
     Attributes:
         path: visited configurations (start first), each consecutive pair a certified segment.
         reached: True when the last configuration satisfies ``in_goal``.
-        segments: segments tested (free + colliding), the paper's "# segs.".
+        segments: segments tested (free + colliding + inconclusive), the paper's "# segs.".
         free_segments, colliding_segments: their split.
+        inconclusive_segments: segments the checker's work budget left undecided (not taken).
         seconds: wall time.
         pair_queries: checker work.
     """
@@ -66,6 +69,7 @@ class RandomWalkResult:
     colliding_segments: int
     seconds: float
     pair_queries: int
+    inconclusive_segments: int = 0
 
 
 #: [m] :class:`BodiesBelow` decides a group's side of the plane from its motion bound only when
@@ -143,17 +147,18 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
             if r0.pair else "start configuration is in collision")
     lo, hi = world.lower, world.upper
     path = [q]
-    free = colliding = queries = 0
+    free = colliding = undecided = queries = 0
     reached = bool(in_goal(q))
     n = len(q)
     dofs = None if active is None else _dofs(active(q), n)
     next_report = t0 + progress_interval
-    while not reached and free + colliding < max_steps and (dofs is None or len(dofs) > 0):
+    while not reached and free + colliding + undecided < max_steps and (dofs is None or len(dofs) > 0):
         now = time.perf_counter()
         if time_limit is not None and now - t0 > time_limit:
             break
         if progress is not None and now >= next_report:
-            progress({"segments": free + colliding, "free": free, "colliding": colliding, "seconds": now - t0})
+            progress({"segments": free + colliding + undecided, "free": free, "colliding": colliding,
+                      "seconds": now - t0})
             next_report = now + progress_interval
         k = int(rng.integers(n)) if dofs is None else int(dofs[rng.integers(len(dofs))])
         nxt = q.copy()
@@ -169,9 +174,12 @@ def random_walk(world, start, in_goal: Callable[[np.ndarray], bool], checker: Pa
             reached = bool(in_goal(q))
             if active is not None and not reached:
                 dofs = _dofs(active(q), n)
+        elif r.inconclusive:  # not proven free: the step is not taken
+            undecided += 1
         else:
             colliding += 1
-    return RandomWalkResult(path, reached, free + colliding, free, colliding, time.perf_counter() - t0, queries)
+    return RandomWalkResult(path, reached, free + colliding + undecided, free, colliding, time.perf_counter() - t0,
+                            queries, undecided)
 
 
 def _dofs(indices, n: int) -> np.ndarray:

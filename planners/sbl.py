@@ -30,7 +30,8 @@ Algorithm (one iteration, the two trees alternate):
    behaviour of the SBL paper (and of ``sbl.md``). OMPL's SBL.cpp does *not* do this: its
    ``removeMotion`` deletes the whole subtree below the colliding edge, and it bridges to a random
    milestone of the other tree in the same grid cell rather than to the nearest one within a
-   distance. We follow the paper on both points.
+   distance. We follow the paper on both points. An *inconclusive* test (the checker's work
+   budget ran out) removes nothing and reports no path this round (:mod:`planners.lazy`).
 
 Goals: ``ob.GoalState``/``ob.GoalStates``/any ``ob.GoalSampleableRegion`` give the goal tree its
 roots (``pis.nextGoal``; more goal milestones are sampled while the number drawn is below
@@ -50,7 +51,8 @@ t = 0/1 and the milestone is deleted with its subtree.
 
 Certification: every path found is re-checked before it is reported — :class:`ASBL` by default
 through its own exact checker (:func:`planners.recheck`: every segment asked again, the proofs of
-planning answered from the checker's cache; ``ASBLConfig.audit = "fresh"`` for a fresh checker),
+planning answered from the checker's cache; ``ASBLConfig.audit = "fresh"`` for a fresh checker;
+a re-check that the checker's work budget leaves inconclusive is decided by the fresh one),
 :class:`SBL` by a fresh exact checker (:func:`planners.audit`). For :class:`ASBL` a failing audit
 is a bug: it is logged as an error and the planner returns CRASH, never the path. :class:`SBL`
 returns the path (that is what the baseline does) and keeps the verdict in
@@ -479,6 +481,11 @@ class SBLCore(ob.Planner):
         reuse = self.exact and self.config.audit == "reuse" and isinstance(self.checker, PathChecker)
         if reuse:
             verdict = recheck(self.checker, path)
+            if verdict.inconclusive:
+                # The checker's work budget ran out on a segment whose proof left its cache: no
+                # verdict yet, not a failure. A fresh checker has no budget (audit_settings
+                # copies none) and decides.
+                verdict = audit(self.world, path, **(audit_settings(self.checker) or {}))
         else:
             settings = audit_settings(self.checker) or {"clearance": self.config.clearance}
             verdict = audit(self.world, path, **settings)

@@ -16,7 +16,9 @@ Guarantees:
   pass the checker's vertex test and a later independent re-check of the whole path gives the
   same verdict, segment by segment (a vertex shortcut, below, cuts no pieces). Only a free
   verdict from an exact :class:`~ompl_exact.PathChecker` is accepted; discrete checkers are
-  refused.
+  refused. An *inconclusive* verdict (the checker's work budget ran out) is not a proof: the
+  shortcut is not taken (counted as rejected, and in ``inconclusive``), and a deferred piece
+  left inconclusive is treated as refused (the replay below).
 
 Lazy pieces (``defer``, default): a shortcut is taken when ``a → b`` is proven free; its two cut
 pieces lie on segments already proven free, and they are checked only if they are still in the
@@ -96,6 +98,8 @@ class SmoothResult:
         pair_queries: checker work.
         pieces_checked: deferred cut pieces checked (``defer``).
         replayed: a deferred piece was refused and steps were done again (module docstring).
+        inconclusive: checks the checker's work budget left undecided (shortcuts not taken,
+            pieces treated as refused).
     """
 
     path: list
@@ -109,6 +113,7 @@ class SmoothResult:
     pair_queries: int
     pieces_checked: int = 0
     replayed: bool = False
+    inconclusive: int = 0
 
     @property
     def ratio(self) -> float:
@@ -204,7 +209,7 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
     proven = [True] * len(seg_len)      # segment k proven free (input segments: assumed, see Args)
     length = float(seg_len.sum())
     w = float(window)
-    shortcuts = rejected = queries = pieces_checked = done = step = 0
+    shortcuts = rejected = queries = pieces_checked = done = step = inconclusive = 0
     history = [length]                  # length after each step
     # Arc length at each vertex, for the segment lengths it was summed from: rebuilt only when a
     # shortcut (or a replay) replaced ``seg_len`` — never changed in place — not at every step
@@ -214,9 +219,17 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
     stopped = "steps"
     replayed = False
 
+    def check(qs: list):
+        """The checker's verdict on ``qs``, its work counted (``free`` only when proven)."""
+        nonlocal queries, inconclusive
+        r = checker.check(qs)
+        queries += r.stats.pair_queries
+        inconclusive += bool(r.inconclusive)
+        return r
+
     def attempt(lazy: bool) -> None:
         """One shortcut attempt (``lazy``: the cut pieces are left unproven)."""
-        nonlocal queries, done
+        nonlocal done
         done += 1
         if cum_of[0] is not seg_len:
             cum_of[:] = [seg_len, np.concatenate([[0.0], np.cumsum(seg_len)])]
@@ -234,8 +247,7 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
             if v - u < 2 or float(np.linalg.norm(P[v] - P[u])) >= (cum[v] - cum[u]) * (1.0 - 1e-9):
                 history.append(length)   # (or straight already: collinear vertices)
                 return
-            r = checker.check([P[u], P[v]])
-            queries += r.stats.pair_queries
+            r = check([P[u], P[v]])
             conclude(r.free, u, v, [P[u], P[v]], [True])
             return
         if i == j:                        # both on one segment: nothing to shortcut
@@ -256,11 +268,9 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
             # The shortcut first: it is the piece that can collide (the cut pieces lie on
             # segments already proven free); when free its verdict is in the checker's cache for
             # the chain test below (2-8 % less time on tori than the chain alone).
-            r = checker.check([a, b])
-            queries += r.stats.pair_queries
+            r = check([a, b])
         if not lazy and (r is None or r.free):
-            r = checker.check(chain)
-            queries += r.stats.pair_queries
+            r = check(chain)
         pieces = [not lazy or (np.array_equal(x, a) and np.array_equal(y, b))
                   for x, y in zip(chain[:-1], chain[1:])]
         conclude(r.free, i, j + 1, chain, pieces)
@@ -284,11 +294,10 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
 
     def certify_pending() -> bool:
         """Check the deferred pieces still in the path; True when every one is proven free."""
-        nonlocal proven, queries, pieces_checked
+        nonlocal proven, pieces_checked
         pending = [k for k, ok in enumerate(proven) if not ok]
         for k in pending:
-            r = checker.check([P[k], P[k + 1]])
-            queries += r.stats.pair_queries
+            r = check([P[k], P[k + 1]])
             pieces_checked += 1
             if not r.free:
                 return False
@@ -334,4 +343,4 @@ def smooth(path: Sequence[object], checker: PathChecker, steps: int = 200, *,
             step += 1
             attempt(False)
     return SmoothResult(P, before, length, done, shortcuts, rejected, stopped, time.perf_counter() - t0, queries,
-                        pieces_checked, replayed)
+                        pieces_checked, replayed, inconclusive)

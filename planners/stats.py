@@ -26,6 +26,8 @@ class SBLStats:
         nodes_deleted: milestones deleted (single-tree mode, or below a rejected milestone).
         vertex_rejections: milestones the static prefilter accepted but the checker's vertex
             test rejected (deleted with their subtree; rare, borderline margins).
+        inconclusive: path tests the checker's work budget left undecided (nothing removed, no
+            path reported; :mod:`planners.lazy`).
         pair_queries, checked_points, probes: checker work in path tests (see ``CheckStats``).
         checker_seconds: wall time inside path tests.
         milestone_seconds: wall time of milestone validity tests.
@@ -50,6 +52,7 @@ class SBLStats:
     nodes_transferred: int = 0
     nodes_deleted: int = 0
     vertex_rejections: int = 0
+    inconclusive: int = 0
     pair_queries: int = 0
     checked_points: int = 0
     probes: int = 0
