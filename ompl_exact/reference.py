@@ -30,7 +30,8 @@ assumes it (the compiled core checks every leaf).
 
 Failure atomicity: a step computes its entry's bound before taking the entry out of the queue and
 sets ``busy`` while it changes the queue; a state found busy is dropped, never resumed. The kernel
-records which point its placements hold only once they are complete.
+records which point its placements hold only once they are complete. A spent work budget ends a
+call only between units, where no state is busy.
 
 Threads: everything mutable belongs to this engine; the world's one Pinocchio ``Data`` is used
 only through its locked ``_place_into`` / ``_collide_all``.
