@@ -225,7 +225,7 @@ class CompiledEngine:
         if not o.has_free:
             return LastFreeResult(None, None, col, st)
         t = float(o.t_free)
-        return LastFreeResult(t, a + t * (b - a), col, st)
+        return LastFreeResult(t, a + t * (b - a), col, st, np.array(o.covers, dtype=float).reshape(-1, 8))
 
     def _path_result(self, o, record: bool):
         st = _stats(o.stats)

@@ -13,7 +13,8 @@ Read this to see what the compiled core (``ompl_exact/_core``) does, without its
   and vertex bounds are kept between calls in bounded LRU maps (a rejected path's undecided
   segments resume later; exact functions of the configurations, so caching never changes a
   verdict).
-* **last_free**: entries left to right; the leftmost open entry's start bounds the free prefix.
+* **last_free**: entries left to right; the leftmost open entry's start bounds the free prefix,
+  and the covered entries left of it prove that prefix (a certificate's witness carries them).
 
 λ comes from :class:`~ompl_exact.motion.MotionBounds`, η from coal's collision traversal with the
 settings of :mod:`ompl_exact.distance`. Where coal's value is no bound the kernel takes coal's exact
@@ -396,12 +397,15 @@ class ReferenceEngine:
         dq = b - a
         points = {0.0: pa, 1.0: pb}
         witness, t_hit, heap = None, math.inf, []
+        covers = []  # the covered entries (global λ), the material of a witness's free prefix
         for k in range(len(names)):
             if eb[k] is None:
                 t_hit, witness = 1.0, witness or (1.0, b, k)
                 heap.append((0.0, -math.inf, k, 1.0, ea[k], None, 0))
             elif non_covered_length(lam[k], ea[k], eb[k], 0.5 * strict2[k]) >= -COVER_SLACK:
                 heap.append((0.0, -non_covered_length(lam[k], ea[k], eb[k], 0.5 * strict2[k]), k, 1.0, ea[k], eb[k], 0))
+            else:
+                covers.append((k, 0.0, 1.0, lam[k], -1.0, 1.0, ea[k], eb[k]))
         heapq.heapify(heap)
         depth_max, t_free = 0, None
         while heap:
@@ -431,10 +435,14 @@ class ReferenceEngine:
             nc = non_covered_length(half, e_a, em, s)
             if nc >= -COVER_SLACK:
                 heapq.heappush(heap, (ta, -nc, k, tm, e_a, em, depth + 1))
+            else:
+                covers.append((k, ta, tm, half, -1.0, 1.0, e_a, em))
             if tm < t_hit:
                 nc = math.inf if e_b is None else non_covered_length(half, em, e_b, s)
                 if nc >= -COVER_SLACK:
                     heapq.heappush(heap, (tm, -nc, k, tb, em, e_b, depth + 1))
+                else:
+                    covers.append((k, tm, tb, half, -1.0, 1.0, em, e_b))
         if t_free is None:
             # The entry ending at a witness is never covered, so with a witness the loop ends at
             # the tolerance test; 0.0 is the safe answer should that ever not hold.
@@ -444,7 +452,8 @@ class ReferenceEngine:
         if witness is not None:
             t, q, k = witness
             col = SegmentResult(False, t, np.array(q), names[k], k_.margins[k], None, stats)
-        return LastFreeResult(t_free, a + t_free * dq, col, stats)
+            covers = [c for c in covers if c[1] < t_free]  # the rest proves nothing claimed here
+        return LastFreeResult(t_free, a + t_free * dq, col, stats, np.array(covers, dtype=float).reshape(-1, 8))
 
     def clear_cache(self) -> None:
         self._segments.clear()

@@ -82,12 +82,17 @@ class LastFreeResult:
         q_free: configuration at ``t_free``.
         collision: the witness found beyond ``t_free`` (``None`` when the segment is free).
         stats: work counters.
+        covers: the covered entries that prove ``[0, t_free]`` free for every pair, an (n, 8)
+            array ``pair, t_a, t_b, λ, ref_t, ref_len, η_a, η_b`` (λ [m] the global motion bound:
+            ``ref_t = −1``, ``ref_len = 1``; η [m]); with a collision only the entries starting
+            before ``t_free``; empty when ``t_free`` is ``None``.
     """
 
     t_free: float | None
     q_free: np.ndarray | None
     collision: SegmentResult | None
     stats: CheckStats
+    covers: np.ndarray = field(default_factory=lambda: np.zeros((0, 8)))
 
 
 @dataclass(frozen=True)

@@ -178,10 +178,12 @@ def test_last_free(SC, ur5_thin):
         full = chk.check(qa, qb)
         if full.free:
             assert r.t_free == 1.0 and r.collision is None
+            _assert_covers_prefix(ur5_thin, oracle, qa, qb, r, rng)
             continue
         seen += 1
         assert r.collision is not None and r.t_free is not None
         assert r.t_free < r.collision.t
+        _assert_covers_prefix(ur5_thin, oracle, qa, qb, r, rng)
         assert ur5_thin.distance(r.collision.q).distance <= 1e-3 + 1e-6
         # [0, t_free] is free: the checker agrees and so does the oracle.
         q_free = qa + r.t_free * (qb - qa)
@@ -190,6 +192,29 @@ def test_last_free(SC, ur5_thin):
             assert chk.check(qa, q_free).free
             assert not oracle.check(qa, q_free).collides
     assert seen > 5
+
+
+def _assert_covers_prefix(world, oracle, qa, qb, r, rng):
+    """``r.covers`` prove ``[0, t_free]``: per pair, intervals from 0 without a gap to at least
+    ``t_free`` (none starting at or past it when there is a witness), each closing (★) with its
+    own numbers, global λ (ref_t −1), and a sample of its η at most the oracle's exact distance."""
+    c = r.covers
+    assert c.shape[1] == 8 and (c[:, 4] == -1.0).all() and (c[:, 5] == 1.0).all()
+    assert (c[:, 3] < c[:, 6] + c[:, 7]).all()  # (★), s = 0
+    for k in range(len(world.pairs)):
+        rows = c[c[:, 0] == k]
+        rows = rows[np.argsort(rows[:, 1])]
+        end = 0.0
+        for ta, tb in rows[:, 1:3]:
+            assert ta == end, (world.pairs[k], ta, end)
+            end = tb
+        assert end >= r.t_free, (world.pairs[k], end, r.t_free)
+        if r.collision is not None:
+            assert (rows[:, 1] < r.t_free).all()
+    index = {p: i for i, p in enumerate(oracle.names)}
+    for row in c[rng.choice(len(c), size=min(6, len(c)), replace=False)]:
+        k, t, eta = int(row[0]), row[1], row[6]
+        assert eta <= oracle.pair_distance(index[world.pairs[k]], qa + t * (qb - qa)) + 1e-12
 
 
 # ------------------------------------------------------------------ determinism and bad input

@@ -160,6 +160,12 @@ NB_MODULE(_core, m) {
       .def_ro("t_free", &oe::LastFreeOutcome::t_free)
       .def_ro("has_collision", &oe::LastFreeOutcome::has_collision)
       .def_ro("witness", &oe::LastFreeOutcome::witness)
+      .def_prop_ro("covers", [](const oe::LastFreeOutcome& o) {
+        // (n, 8) float64 rows: pair, ta, tb, lam, ref_t, ref_len, eta_a, eta_b
+        std::vector<std::array<double, 8>> rows;
+        for (const oe::Cover& c : o.covers) rows.push_back({(double)c.k, c.ta, c.tb, c.lam, c.ref_t, c.ref_len, c.eta_a, c.eta_b});
+        return rows;
+      })
       .def_ro("stats", &oe::LastFreeOutcome::stats);
   nb::class_<oe::PathOutcome>(m, "PathOutcome")
       .def_ro("free", &oe::PathOutcome::free)

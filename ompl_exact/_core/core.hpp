@@ -352,14 +352,6 @@ struct SegmentOutcome {
   Stats stats;
 };
 
-struct LastFreeOutcome {
-  bool has_free = false;            // false when qa itself is within a margin
-  double t_free = 0.0;
-  bool has_collision = false;
-  Witness witness;
-  Stats stats;
-};
-
 // One covered entry: (★) held for pair k on [ta, tb] with these numbers. λ = L·(tb − ta)/ref_len
 // where L is the local bound (motion.cpp, local_lambda) at configuration ref_t for a sub-segment
 // of length ref_len (every t of [ta, tb] within ref_len of ref_t), or the global bound when
@@ -367,6 +359,17 @@ struct LastFreeOutcome {
 struct Cover {
   int k;
   double ta, tb, lam, ref_t, ref_len, eta_a, eta_b;
+};
+
+struct LastFreeOutcome {
+  bool has_free = false;            // false when qa itself is within a margin
+  double t_free = 0.0;
+  bool has_collision = false;
+  Witness witness;
+  // The covered entries that prove [0, t_free] free for every pair (global λ: ref_t = −1,
+  // ref_len = 1); with a witness only those starting before t_free, else all (they cover [0, 1]).
+  std::vector<Cover> covers;
+  Stats stats;
 };
 
 struct PathOutcome {

@@ -287,6 +287,8 @@ SegmentOutcome Engine::check_segment(const double* qa, const double* qb) {
 // ---------------------------------------------------------------------- last_free
 // Entries processed left to right (smallest ta first): when the leftmost open entry starts at ta,
 // [0, ta] is covered for every pair. Stops once a witness lies within `tol` of that point.
+// The covered entries are kept (LastFreeOutcome::covers): a certificate's witness carries those
+// of [0, t_free] so that a verifier can replay the free prefix (ompl_exact/verify.py).
 LastFreeOutcome Engine::last_free(const double* qa, const double* qb, double tol) {
   Stats st;
   dist_.begin_check();
@@ -338,6 +340,7 @@ LastFreeOutcome Engine::last_free(const double* qa, const double* qb, double tol
     }
     const double nc = deficit(lam[k], ea[k], eb[k], c_.strict2[k]);
     if (nc >= -kCoverSlack) heap.push_back(LF{0.0, -nc, (int)k, 1.0, ea[k], eb[k], 0, 1, 0});
+    else out.covers.push_back(Cover{(int)k, 0.0, 1.0, lam[k], -1.0, 1.0, ea[k], eb[k]});
   }
   std::make_heap(heap.begin(), heap.end(), after);
   double t_free = 1.0;
@@ -392,18 +395,25 @@ LastFreeOutcome Engine::last_free(const double* qa, const double* qb, double tol
     if (left >= -kCoverSlack) {
       heap.push_back(LF{e.ta, -left, e.k, tm, e.ea, em, e.pa, im, depth});
       std::push_heap(heap.begin(), heap.end(), after);
+    } else {
+      out.covers.push_back(Cover{e.k, e.ta, tm, half, -1.0, 1.0, e.ea, em});
     }
     if (tm < t_hit) {
       nc = e.eb < 0.0 ? kInf : deficit(half, em, e.eb, c_.strict2[K]);
       if (nc >= -kCoverSlack) {
         heap.push_back(LF{tm, -nc, e.k, e.tb, em, e.eb, im, e.pb, depth});
         std::push_heap(heap.begin(), heap.end(), after);
+      } else {
+        out.covers.push_back(Cover{e.k, tm, e.tb, half, -1.0, 1.0, em, e.eb});
       }
     }
   }
   // The entry ending at a witness is never covered, so with a witness the loop ends at the
   // tolerance test; 0 is the safe answer should that ever not hold.
   if (!done) t_free = out.has_collision ? 0.0 : 1.0;
+  if (out.has_collision)  // entries right of t_free prove nothing the outcome claims
+    out.covers.erase(std::remove_if(out.covers.begin(), out.covers.end(), [t_free](const Cover& c) { return c.ta >= t_free; }),
+                     out.covers.end());
   out.has_free = true;
   out.t_free = t_free;
   out.stats = st;
