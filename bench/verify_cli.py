@@ -4,8 +4,9 @@
 
 Checks ``cert.json`` (written by ``ompl-exact certify --certificate`` or ``ompl-exact plan
 --certificate``) against the scene with :func:`ompl_exact.verify` — its own motion bounds and coal
-queries, no search — and, with ``--path``, that it is the certificate of that path (same
-configurations, bit for bit after reading).
+queries, no search, every claim of the certificate re-derived — and, with ``--path``, that it is
+the certificate of that path (same configurations, bit for bit after reading). What it prints is
+the verifier's, never copied from the file.
 
 Exit codes: 0 = the certificate verifies and proves the path collision-free; 1 = it does not
 verify (the first failing entry is printed), or it verifies a *collision* (the path is not
@@ -18,8 +19,6 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-
-import numpy as np
 
 from ompl_exact.errors import CertificateFormatError
 
@@ -48,26 +47,22 @@ def run(args: argparse.Namespace, out=None) -> int:
                                      f"{getattr(exc, 'strerror', None) or exc}") from None
     cert = oe.PathCertificate.from_json(text)
     world = scenes.load(args.scene).world
-    if args.path is not None:
-        path = read_path(args.path, args.format)
-        if path.shape != cert.path.shape or not np.array_equal(path, cert.path):
-            print(f"NOT VERIFIED: the certificate is for another path ({len(cert.path)} configurations; "
-                  f"{args.path} has {len(path)}" + (", different values" if path.shape == cert.path.shape else "")
-                  + ")", file=out)
-            return 1
-    v = oe.verify(world, cert, progress=Progress(args.quiet, "verify"))
+    path = None if args.path is None else read_path(args.path, args.format)
+    v = oe.verify(world, cert, path=path, progress=Progress(args.quiet, "verify"))
     where = "" if v.segment is None else f" (segment {v.segment}" + (
         f", pair {v.pair[0]} / {v.pair[1]}" if v.pair else "") + (
         f", t in [{v.interval[0]:.6g}, {v.interval[1]:.6g}]" if v.interval else "") + ")"
     if not v.ok:
         print(f"NOT VERIFIED: {v.reason}{where}", file=out)
         return 1
+    # Everything printed below is the verifier's (re-derived or checked by it), not the file's.
+    mode = f"{'strict ' if v.strict else ''}clearance {v.clearance:g} m"
     work = f"{v.segments} segments, {v.entries} entries, {v.distance_queries} coal queries, {v.seconds * 1e3:.1f} ms"
-    if cert.free:
-        print(f"VERIFIED collision-free ({work}); clearance lower bound {1e3 * v.clearance_bound:.3f} mm"
-              if v.clearance_bound is not None else f"VERIFIED collision-free ({work})", file=out)
+    if v.free:
+        print(f"VERIFIED collision-free, {mode} ({work}); clearance lower bound {1e3 * v.clearance_bound:.3f} mm"
+              if v.clearance_bound is not None else f"VERIFIED collision-free, {mode} ({work})", file=out)
         return 0
-    w = cert.witness
-    print(f"VERIFIED COLLISION: segment {w.segment} at t = {w.t:.6f}, {w.pair[0]} and {w.pair[1]} within "
-          f"{w.distance_bound:g} m; segments before it free ({work})", file=out)
+    prefix = "" if v.t_free is None else f"; [0, {v.t_free:.6f}] of it free"
+    print(f"VERIFIED COLLISION ({mode}): segment {v.witness_segment} at t = {v.witness_t:.6f}, {v.witness_pair[0]} and "
+          f"{v.witness_pair[1]} within {v.witness_distance_bound:g} m; segments before it free{prefix} ({work})", file=out)
     return 1

@@ -6,21 +6,51 @@ of a path and every collision pair ``k`` of a world entries ``(k, t_a, t_b, λ, 
 geometry model and pair list) with code of its own: it imports nothing of the checker (motion,
 distance, certificate, geometry, engines) and never searches — one pass over the entries.
 
-What ``ok`` proves for a *free* certificate (paper §2–3, eq. 2; §5, eq. 3 when ``s_k > 0``): for
-every segment and pair of the world given here, the entries' intervals cover ``[0, 1]`` and each
-entry satisfies
+What ``ok`` means: the certificate is about the path it states (and the one passed as ``path=``,
+if any) and the world given here, and *every* claim it states was re-derived here — none is
+copied into the result:
 
-    Λ < η_a + η_b − 2 s_k                                                            (★)
+* **settings**: ``pairs`` is this world's pair list, name for name; ``margins`` and
+  ``strict_clearance`` are, for every pair, what ``clearance`` = δ [m] and ``strict`` imply
+  (:data:`MARGIN_FLOOR` = 10 µm; not strict: margin ``max(δ, 10 µm)``, s = 0; strict: margin
+  ``δ + 10 µm``, s = δ), bit for bit.
+* **free** segments (and a witness's free prefix, below): per pair the entries' intervals cover
+  ``[0, 1]`` and each entry satisfies
 
-with ``Λ`` *this module's* bound on the length of the curve any point of either body traces
-relative to the other on ``[t_a, t_b]`` (1 below; a recorded ``λ`` below it is refused as
-inconsistent), and ``η_a``, ``η_b`` numbers this module proved, with its own coal query, to be
-lower bounds on the pair's distance at ``q(t_a)``, ``q(t_b)`` (2 below). Then the pair stays more
-than ``s_k`` apart on the interval: points closer than ``s_k`` at some ``t`` were ≥ ``η_a`` apart at
-``t_a`` and ≥ ``η_b`` at ``t_b``, so they traced together more than ``η_a + η_b − 2 s_k > Λ``.
-A *colliding* certificate is ok when its witness is a (pseudo-)collision: coal finds the pair
-within ``distance_bound`` (+1e-12 m) at the witness configuration, which lies on the named
-segment; and every segment before that one verifies as above (so it is the first colliding one).
+      Λ < η_a + η_b − 2 s_k                                                          (★)
+
+  with ``Λ`` *this module's* bound on the length of the curve any point of either body traces
+  relative to the other on ``[t_a, t_b]`` (1 below; a recorded ``λ`` below it is refused as
+  inconsistent), and ``η_a``, ``η_b`` numbers this module proved, with its own coal query, to be
+  lower bounds on the pair's distance at ``q(t_a)``, ``q(t_b)`` (2 below). Then the pair stays
+  more than ``s_k`` apart on the interval: points closer than ``s_k`` at some ``t`` were ≥ ``η_a``
+  apart at ``t_a`` and ≥ ``η_b`` at ``t_b``, so they traced together more than
+  ``η_a + η_b − 2 s_k > Λ``. Strict (s = δ): every pair more than δ apart all along. Not strict,
+  the checker's claim at the configurations it evaluated is checked too: every entry's
+  ``η_a, η_b ≥ m_k − ε(m_k)``, so the pair is at least ``m_k − ε(m_k)`` apart at ``q(t_a)`` and
+  ``q(t_b)`` (``m_k = max(δ, 10 µm)``; :func:`evaluated_slack`: ``ε(m) = 1e-6 (1 + m) + 1e-9 +
+  1e-12`` m, ≈ 1.002 µm at δ = 1 mm). Why that slack: the checker accepts a configuration when
+  coal reports the pair farther than its margin m — then every leaf's margin-relative distance
+  exceeds coal's threshold (1e-12) and every pruned volume pair's bound is ≥ 0, so ``lb ≥ 0`` and
+  ``D = lb + m ≥ m`` — and records ``η = D − τ(1 + D) − 1e-9`` (``ompl_exact/_core/distance.cpp``;
+  ``τ`` = coal's default GJK tolerance 1e-6, 1e-9 its rounding slack), increasing in D, so
+  ``η ≥ m − τ(1 + m) − 1e-9``; capsule and box-gap bounds settle a pair only above m; 1e-12 m is
+  for rounding. A certificate whose checker found no bound somewhere (η = 0) is refused: its
+  claim there is not established.
+* ``segment_clearance``: one number [m] per proven segment, each at most this module's bound
+  ``min (η_a + η_b − Λ) / 2`` over the segment's entries, plus ``1e-12 (1 + max Λ)`` m for the
+  rounding of the certifier's λ against Λ (a recorded λ is accepted down to ``Λ − 1e-12 (1 + Λ)``).
+* **colliding** certificates: every segment before the witness's verifies as a free one (so the
+  witness's segment is the first colliding one); the witness's ``pair`` is a world pair, its
+  ``q`` is the path's point at ``t`` of its segment (within 1e-9), ``0 ≤ distance_bound ≤`` the
+  pair's margin and coal finds the pair within ``distance_bound`` (+1e-12 m) at ``q(t)``. Its
+  ``t_free``: the witness's entries replay like a free segment's on ``[0, t_free]`` (coverage of
+  ``[0, t_free]`` instead of ``[0, 1]``) and ``0 ≤ t − t_free ≤``
+  :data:`FIRST_COLLISION_TOLERANCE`; with ``t_free = 0`` on the path's first segment the start
+  is checked here, pair by pair, to be at least ``m_k − ε(m_k)`` from contact (later segments'
+  starts are proven by the segment before). ``t_free = None`` (the segment's start is within a
+  margin) requires ``t = 0`` and no entries.
+
 The world fingerprint only names a mismatch early: the proof is the replay against *this* world.
 
 1. Motion bound Λ (paper §3.3). On ``q(t) = q_a + t Δq`` a point ``p`` of a body on joint ``J``
@@ -74,12 +104,21 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .errors import InvalidTypeError, UnsupportedModelError
+from .errors import InvalidArgumentError, InvalidTypeError, UnsupportedModelError
 
-__all__ = ["verify", "VerifyResult", "world_fingerprint", "LIMIT_SLACK"]
+__all__ = ["verify", "VerifyResult", "world_fingerprint", "evaluated_slack", "LIMIT_SLACK", "MARGIN_FLOOR",
+           "FIRST_COLLISION_TOLERANCE"]
 
 #: Configurations may lie this far outside their joint limits [rad | m] (the world's own slack).
 LIMIT_SLACK = 1e-9
+#: Smallest security margin a certificate's settings imply [m] (the checker's
+#: ``ompl_exact.MIN_MARGIN``, stated here again; a test compares them).
+MARGIN_FLOOR = 1e-5
+#: A witness lies at most this far (segment parameter) past its segment's proven-free prefix (the
+#: certifier's first-collision tolerance, stated here again; a test compares them).
+FIRST_COLLISION_TOLERANCE = 1e-3
+_CHECKER_GJK_TOL = 1e-6  # τ of the checker's η: coal's default GJK tolerance (docstring, "free")
+_CHECKER_ROUNDING = 1e-9  # [m] the checker's rounding slack in η
 _PARALLEL = 1e-12        # |a × b| below this: axes taken as parallel
 _MARGIN = 1e-5           # [m] security margin of our queries (docstring, 2)
 _GJK_TOL = 1e-11
@@ -89,18 +128,30 @@ _JOINTS = {"JointModelRX": "RX", "JointModelRY": "RY", "JointModelRZ": "RZ", "Jo
            "JointModelPX": "PX", "JointModelPY": "PY", "JointModelPZ": "PZ", "JointModelPrismaticUnaligned": "P"}
 
 
+def evaluated_slack(margin: float) -> float:
+    """ε(m) [m]: a non-strict certificate's η at an evaluated configuration is at least ``m − ε(m)``
+    for a pair of margin ``m`` [m] (module docstring, "free")."""
+    return _CHECKER_GJK_TOL * (1.0 + margin) + _CHECKER_ROUNDING + _ROUND
+
+
 @dataclass(frozen=True)
 class VerifyResult:
-    """Outcome of :func:`verify`.
+    """Outcome of :func:`verify`. Every number in it is this module's (re-derived or checked here).
 
     Attributes:
-        ok: every entry verified (and, for a collision certificate, its witness).
+        ok: every claim of the certificate verified (module docstring).
         free: the certificate's claim (True: the path is free).
-        reason: why the first failing entry failed (``None`` when ok); segment, pair, interval:
+        reason: why the first failing check failed (``None`` when ok); segment, pair, interval:
             where (segment index, body names, ``(t_a, t_b)``).
         segments, entries, distance_queries: work done.
         clearance_bound: ok and free: lower bound [m] on every pair's distance along the path
             from this module's Λ, ``min (η_a + η_b − Λ) / 2``.
+        segment_clearance: ok: per proven segment, that bound on the segment [m].
+        clearance, strict: ok: the settings the certificate was checked against (δ [m]).
+        witness_segment, witness_t, witness_pair, witness_distance_bound, t_free: ok and colliding:
+            the checked witness — pair ``witness_pair`` within ``witness_distance_bound`` [m] at
+            ``t`` of segment ``witness_segment``, ``[0, t_free]`` of it proven free (``None``:
+            its start is the witness).
         seconds: wall time [s].
     """
 
@@ -114,6 +165,14 @@ class VerifyResult:
     entries: int = 0
     distance_queries: int = 0
     clearance_bound: float | None = None
+    segment_clearance: tuple[float, ...] = ()
+    clearance: float | None = None
+    strict: bool | None = None
+    witness_segment: int | None = None
+    witness_t: float | None = None
+    witness_pair: tuple[str, str] | None = None
+    witness_distance_bound: float | None = None
+    t_free: float | None = None
     seconds: float = 0.0
 
     def __bool__(self) -> bool:
@@ -278,6 +337,7 @@ class _Segment:
 
     def __init__(self, world, qa, qb, tools):
         self.world, self.qa, self.dq, self.tools, self.placed, self.e = world, qa, qb - qa, tools, {}, {}
+        self.dq_abs = np.abs(self.dq)
 
     def at(self, t, q=None):
         """``((joint rotations, origins), (body rotations, origins), body transforms)`` at ``q(t)``."""
@@ -324,28 +384,57 @@ def _tools(world):
             coal.CollisionResult(), {}, [0])
 
 
-def verify(world, certificate, *, progress=None) -> VerifyResult:
-    """Check ``certificate`` against ``world`` entry by entry (module docstring); the first failing
-    entry is reported, never raised. ``progress(done, total)`` is called after every segment."""
+def verify(world, certificate, *, path=None, progress=None) -> VerifyResult:
+    """Check every claim of ``certificate`` against ``world`` (module docstring); the first failing
+    check is reported, never raised.
+
+    Args:
+        world: the :class:`~ompl_exact.CollisionWorld`.
+        certificate: a :class:`~ompl_exact.PathCertificate`.
+        path: optional (n, nq) configurations [rad | m]: the certificate must be of this path, bit
+            for bit, else it is refused.
+        progress: called as ``progress(done, total)`` after every segment.
+
+    Raises:
+        InvalidTypeError: ``certificate`` is not a certificate.
+        InvalidArgumentError: ``path`` is not an array of configurations.
+    """
     c, t0 = certificate, time.perf_counter()
-    missing = [a for a in ("free", "path", "entries", "witness", "fingerprint", "strict_clearance", "margins")
-               if not hasattr(c, a)]
+    missing = [a for a in ("free", "path", "pairs", "clearance", "strict", "margins", "strict_clearance", "entries",
+                           "segment_clearance", "witness", "fingerprint") if not hasattr(c, a)]
     if missing:
         raise InvalidTypeError(f"verify needs a PathCertificate, got {type(c).__name__} (no {', '.join(missing)})")
-    tools, counts = _tools(world), {"segments": 0, "entries": 0}
+    given = None
+    if path is not None:
+        try:
+            given = np.array([np.asarray(q, dtype=float) for q in path], dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise InvalidArgumentError(f"path must be a list of configurations of equal length (numbers), got "
+                                       f"{type(path).__name__} ({exc})") from None
+    tools, counts, own = _tools(world), {"segments": 0, "entries": 0}, []
 
-    def result(ok, reason=None, segment=None, pair=None, interval=None, clearance=None):
-        return VerifyResult(ok, bool(c.free), reason, segment, pair, interval, clearance_bound=clearance,
-                            seconds=time.perf_counter() - t0, distance_queries=tools[-1][0], **counts)
+    def result(ok, reason=None, segment=None, pair=None, interval=None, **claims):
+        return VerifyResult(ok, bool(c.free), reason, segment, pair, interval, seconds=time.perf_counter() - t0,
+                            distance_queries=tools[-1][0], **counts, **claims)
 
     names, model, n_pairs = world.pairs, world.model, len(world.pairs)
     try:
+        Q = np.asarray(c.path, float)
         why = _world_mismatch(c.fingerprint, world_fingerprint(world, c.margins, c.strict_clearance))
-        Q, s2 = np.asarray(c.path, float), 2.0 * np.asarray(c.strict_clearance, float)
+        margins, s = np.asarray(c.margins, float), np.asarray(c.strict_clearance, float)
+        pairs = [tuple(p) for p in c.pairs]
     except (TypeError, ValueError) as exc:
         return result(False, f"the certificate is malformed ({exc})")
+    if given is not None and not (given.shape == Q.shape and np.array_equal(given, Q)):
+        return result(False, f"the certificate is for another path ({len(Q)} configurations"
+                      + (", different values)" if given.shape == Q.shape else f"; the path given has {len(given)} of "
+                         f"{given.shape[1:] or 'no'} numbers)"))
     if why:
         return result(False, why)
+    why = _settings_mismatch(pairs, names, c.clearance, c.strict, margins, s)
+    if why:
+        return result(False, why)
+    delta, strict = float(c.clearance), bool(c.strict)
     lo, hi = np.asarray(model.lowerPositionLimit) - LIMIT_SLACK, np.asarray(model.upperPositionLimit) + LIMIT_SLACK
     if Q.ndim != 2 or Q.shape[1] != model.nq or len(Q) < 2:
         return result(False, f"path must be (n >= 2, {model.nq}) configurations, got shape {Q.shape}")
@@ -357,26 +446,38 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
     n_proven = len(Q) - 1 if c.free else getattr(w, "segment", None)
     if c.free and w is not None:
         return result(False, "a free certificate has no witness")
-    if not c.free and not (isinstance(n_proven, int) and 0 <= n_proven < len(Q) - 1):
+    if not c.free and not (isinstance(n_proven, int) and not isinstance(n_proven, bool)
+                           and 0 <= n_proven < len(Q) - 1):
         return result(False, f"the witness segment {n_proven!r} is not a segment of the path")
-    if len(c.entries) != n_proven:
-        return result(False, f"{len(c.entries)} segments of entries; the certificate's claim needs {n_proven}")
-    if s2.shape != (n_pairs,) or not (s2 >= 0).all():
-        return result(False, f"strict_clearance must be {n_pairs} numbers >= 0")
-    motion, clearance = _MOTION.get(world, (None, None)), math.inf
+    n_entries = len(c.entries) if isinstance(c.entries, (list, tuple)) else None
+    if n_entries != n_proven:
+        return result(False, f"{n_entries} segments of entries; the certificate's claim needs {n_proven}")
+    try:
+        claimed = np.asarray(c.segment_clearance, float)
+    except (TypeError, ValueError) as exc:
+        return result(False, f"segment_clearance is malformed ({exc})")
+    if claimed.shape != (n_proven,):
+        return result(False, f"segment_clearance must be one number per proven segment ({n_proven}), got "
+                      f"shape {claimed.shape}")
+    s2 = (2.0 * s).tolist()
+    # Not strict: the checker's claim at every configuration it evaluated (module docstring).
+    floor = [-math.inf if strict else m - evaluated_slack(m) for m in margins.tolist()]
+    motion = _MOTION.get(world, (None, None))
     if motion[0] != world.revision:
         _MOTION[world] = motion = (world.revision, _Motion(world))
     motion = motion[1]
-    for i, rows in enumerate(c.entries):
-        seg, dq = _Segment(world, Q[i], Q[i + 1], tools), np.abs(Q[i + 1] - Q[i])
+
+    def replay(seg, rows, upto):
+        """Entries of one segment covering ``[0, upto]`` for every pair: ``(failure, bound, Λ_max)``,
+        failure ``(reason, pair index, interval)`` or ``None``; bound = min (η_a + η_b − Λ)/2."""
         try:
             rows = np.asarray(rows, float).reshape(-1, 8)
         except (TypeError, ValueError):
-            return result(False, "entries must be rows of 8 numbers", i)
+            return ("entries must be rows of 8 numbers", None, None), None, None
         if not np.isfinite(rows).all() or not np.isin(rows[:, 0], np.arange(n_pairs)).all():
-            return result(False, f"entries must be finite and name pairs 0..{n_pairs - 1}", i)
+            return (f"entries must be finite and name pairs 0..{n_pairs - 1}", None, None), None, None
         rows = rows[np.lexsort((rows[:, 1], rows[:, 0]))]
-        starts, proven = np.searchsorted(rows[:, 0], np.arange(n_pairs + 1)), set()
+        starts, proven, bound, lmax = np.searchsorted(rows[:, 0], np.arange(n_pairs + 1)), set(), math.inf, 0.0
         for k, pair in enumerate(world.pair_indices):
             end = 0.0
             for _, ta, tb, lam, rt, rl, ea, eb in rows[starts[k]:starts[k + 1]].tolist():
@@ -387,40 +488,109 @@ def verify(world, certificate, *, progress=None) -> VerifyResult:
                 elif ta > end:
                     iv, why = (end, ta), f"[{end!r}, {ta!r}] is covered by no entry"
                 else:
-                    L = motion.bound(k, pair, dq, ta, tb)
+                    L = motion.bound(k, pair, seg.dq_abs, ta, tb)
                     if 0.0 <= rt <= 1.0 and L > 0.0:  # the local bound about q(ref_t)
                         e = [seg.e[rt, g] if (rt, g) in seg.e else seg.e.setdefault(
                             (rt, g), motion.axis_distances(g, seg.at(rt))) for g in pair]
-                        L = min(L, motion.bound(k, pair, dq, ta, tb, e, max(rl, abs(ta - rt), abs(tb - rt))))
+                        L = min(L, motion.bound(k, pair, seg.dq_abs, ta, tb, e, max(rl, abs(ta - rt), abs(tb - rt))))
                     if lam < L - _ROUND * (1.0 + L):
                         why = f"recorded λ = {lam!r} m is below the verifier's motion bound {L!r} m"
                     elif not L < ea + eb - s2[k]:
                         why = f"(★) fails: λ = {L!r} m is not below η_a + η_b − 2s = {ea + eb - s2[k]!r} m"
+                    elif not min(ea, eb) >= floor[k]:
+                        why = (f"η = {min(ea, eb)!r} m is below the margin less the slack, {floor[k]!r} m: the "
+                               f"non-strict claim (every evaluated configuration at least that far from contact) "
+                               f"fails there")
                     for t, eta in ((ta, ea), (tb, eb)):
                         if why is None and (k, t, eta) not in proven:  # neighbours share an end
                             if not seg.at_least(k, t, eta):
                                 why = f"η = {eta!r} m at t = {t!r} is not a lower bound: coal finds the pair closer"
                             proven.add((k, t, eta))
+                    lmax = max(lmax, float(L))
                 if why is not None:
-                    return result(False, why, i, names[k], iv)
-                end, clearance = max(end, tb), min(clearance, 0.5 * (ea + eb - L))
-            if end < 1.0:
-                return result(False, f"[{end!r}, 1] is covered by no entry", i, names[k], (end, 1.0))
+                    return (why, k, iv), None, None
+                end, bound = max(end, tb), min(bound, float(0.5 * (ea + eb - L)))
+            if end < upto:
+                return (f"[{end!r}, {upto!r}] is covered by no entry", k, (end, upto)), None, None
+        return None, bound, lmax
+
+    for i, rows in enumerate(c.entries):
+        seg = _Segment(world, Q[i], Q[i + 1], tools)
+        fail, bound, lmax = replay(seg, rows, 1.0)
+        if fail is not None:
+            return result(False, fail[0], i, None if fail[1] is None else names[fail[1]], fail[2])
+        if not claimed[i] <= bound + _ROUND * (1.0 + lmax):
+            return result(False, f"segment_clearance {float(claimed[i])!r} m is above this verifier's bound {bound!r} m "
+                          "for the segment", i)
+        own.append(bound)
         counts["segments"] = i + 1
         if progress is not None:
             progress(i + 1, len(c.entries))
-    if not c.free:  # the claim is the witness: its pair is within distance_bound there
-        try:
-            k, q, t, bound = names.index(tuple(w.pair)), np.asarray(w.q, float), float(w.t), float(w.distance_bound)
-        except (ValueError, TypeError, AttributeError) as exc:
-            return result(False, f"the witness is malformed ({exc})", n_proven)
-        seg = _Segment(world, Q[n_proven], Q[n_proven + 1], tools)
-        on_segment = q.shape == (model.nq,) and 0.0 <= t <= 1.0 and np.allclose(q, seg.qa + t * seg.dq, 0, 1e-9)
-        if not (on_segment and math.isfinite(bound) and bound >= 0.0):
-            return result(False, "the witness is not the point t of its segment with a distance bound >= 0",
-                          n_proven, names[k])
-        if not seg.query(k, seg.at(t, q), bound + _ROUND, 0.0)[0]:
-            return result(False, f"the witness is no collision: coal finds the pair farther than {bound!r} m",
-                          n_proven, names[k], (t, t))
-        return result(True)
-    return result(True, clearance=clearance if math.isfinite(clearance) else None)
+    settings = {"clearance": delta, "strict": strict, "segment_clearance": tuple(own)}
+    if c.free:
+        low = min(own, default=math.inf)
+        return result(True, clearance_bound=low if math.isfinite(low) else None, **settings)
+    # The witness: a (pseudo-)collision at the point of the path it names, past a proven-free prefix.
+    i = n_proven
+    try:
+        k, q, t = names.index(tuple(w.pair)), np.asarray(w.q, float), float(w.t)
+        bound, t_free = float(w.distance_bound), None if w.t_free is None else float(w.t_free)
+        rows = np.asarray(getattr(w, "entries", ()), float).reshape(-1, 8)
+    except (ValueError, TypeError, AttributeError) as exc:
+        return result(False, f"the witness is malformed ({exc})", i)
+    seg = _Segment(world, Q[i], Q[i + 1], tools)
+    on_segment = q.shape == (model.nq,) and 0.0 <= t <= 1.0 and np.allclose(q, seg.qa + t * seg.dq, 0, 1e-9)
+    if not on_segment:
+        return result(False, f"the witness q is not the point t = {t!r} of its segment", i, names[k])
+    if not (math.isfinite(bound) and 0.0 <= bound <= margins[k]):
+        return result(False, f"the witness's distance_bound {bound!r} m is not in [0, the pair's margin "
+                      f"{float(margins[k])!r} m]", i, names[k])
+    if not seg.query(k, seg.at(t), bound + _ROUND, 0.0)[0]:
+        return result(False, f"the witness is no collision: coal finds the pair farther than {bound!r} m",
+                      i, names[k], (t, t))
+    if t_free is None:
+        if t != 0.0 or len(rows):
+            return result(False, "a witness without a proven-free prefix (t_free null) must be its segment's start "
+                          f"(t = 0) and carry no entries; got t = {t!r}, {len(rows)} entries", i, names[k])
+    else:
+        if not (0.0 <= t_free <= t and t - t_free <= FIRST_COLLISION_TOLERANCE):
+            return result(False, f"t_free = {t_free!r} must satisfy 0 <= t_free <= t = {t!r} <= t_free + "
+                          f"{FIRST_COLLISION_TOLERANCE!r}", i, names[k])
+        fail, _, _ = replay(seg, rows, t_free)
+        if fail is not None:
+            return result(False, "the witness's free prefix: " + fail[0], i,
+                          None if fail[1] is None else names[fail[1]], fail[2])
+        if t_free == 0.0 and i == 0:  # [0, 0]: the path's start, proven by no earlier segment
+            start = margins - np.array([evaluated_slack(m) for m in margins])
+            for kk in range(n_pairs):
+                if not seg.at_least(kk, 0.0, start[kk]):
+                    return result(False, f"t_free = 0 claims the path's start free, but coal does not find the pair "
+                                  f"{float(start[kk])!r} m apart there", i, names[kk], (0.0, 0.0))
+    return result(True, witness_segment=i, witness_t=t, witness_pair=names[k], witness_distance_bound=bound,
+                  t_free=t_free, **settings)
+
+
+def _settings_mismatch(pairs, names, clearance, strict, margins, s) -> str | None:
+    """Why the certificate's pair list and per-pair settings are not what its ``clearance`` and
+    ``strict`` imply on this world (``None``: they are)."""
+    if pairs != list(names):
+        k = next((k for k, (a, b) in enumerate(zip(pairs, names)) if a != b), min(len(pairs), len(names)))
+        return (f"pairs differ from this world's: {len(pairs)} pairs, this world has {len(names)}" if k == min(
+            len(pairs), len(names)) else f"pairs differ from this world's: pair {k} is {pairs[k]!r}, here {names[k]!r}")
+    if not isinstance(strict, (bool, np.bool_)):
+        return f"strict must be true or false, got {strict!r}"
+    if isinstance(clearance, (bool, np.bool_)) or not isinstance(clearance, (int, float, np.floating)) or not (
+            math.isfinite(clearance) and clearance >= 0.0):
+        return f"clearance must be a finite number >= 0 [m], got {clearance!r}"
+    d = float(clearance)
+    m, sk = (d + MARGIN_FLOOR, d) if strict else (max(d, MARGIN_FLOOR), 0.0)
+    rule = "δ + 10 µm" if strict else "max(δ, 10 µm)"
+    for what, have, want, how in (("margins", margins, m, rule), ("strict_clearance", s, sk, "δ" if strict else "0")):
+        if have.shape != (len(names),):
+            return f"{what} must be {len(names)} numbers (one per pair), got shape {have.shape}"
+        off = np.flatnonzero(have != want)
+        if len(off):
+            k = int(off[0])
+            return (f"{what} must be what clearance = {d!r} m, strict = {bool(strict)} imply for every pair: {how} = "
+                    f"{want!r} m; pair {k} {names[k]} has {float(have[k])!r}")
+    return None

@@ -103,7 +103,9 @@ def test_json_round_trip(backend, gadget):
     assert {c.free for c in certs} == {True, False}
     for c in certs:
         text = c.to_json()
-        assert json.loads(text)["schema"] == "ompl-exact/certificate/1"
+        doc = json.loads(text)
+        assert doc["schema"] == "ompl-exact/certificate/2"
+        assert "seconds" not in doc and "backend" not in doc  # about the run, not claims
         d = oe.PathCertificate.from_json(text)
         assert d.to_json() == text
         assert np.array_equal(d.path, c.path) and d.pairs == c.pairs and d.margins == c.margins
@@ -112,6 +114,7 @@ def test_json_round_trip(backend, gadget):
         assert all(np.array_equal(a, b) for a, b in zip(d.entries, c.entries))  # bit for bit
         if not c.free:
             assert d.witness.pair == c.witness.pair and np.array_equal(d.witness.q, c.witness.q)
+            assert np.array_equal(d.witness.entries, c.witness.entries) and d.witness.t_free == c.witness.t_free
 
 
 def test_bad_input(gadget):
@@ -133,6 +136,25 @@ def test_bad_input(gadget):
         oe.certify(gadget, [q, q], -1.0)
     with pytest.raises(oe.UnknownNameError, match="backend"):
         oe.certify(gadget, [q, q], backend="gpu")
-    for text in ("", "{", "[1, 2]", '{"schema": "other"}', '{"schema": "ompl-exact/certificate/1"}'):
+    for text in ("", "{", "[1, 2]", '{"schema": "other"}', '{"schema": "ompl-exact/certificate/2"}'):
         with pytest.raises(oe.CertificateFormatError):
             oe.PathCertificate.from_json(text)
+
+
+def test_json_is_strict(gadget):
+    """The JSON form holds claims only, each field typed: an earlier schema asks to certify
+    again, unknown or missing fields and numbers written as strings or booleans are refused."""
+    c = next(c for c in (oe.certify(gadget, p, 1e-3) for p in walk_paths(gadget, np.random.default_rng(9), 10, 4, 0.2))
+             if not c.free)
+    doc = json.loads(c.to_json())
+    with pytest.raises(oe.CertificateFormatError, match="certify the path again"):
+        oe.PathCertificate.from_json(json.dumps(dict(doc, schema="ompl-exact/certificate/1", seconds=0.1)))
+    bad = [dict(doc, seconds=0.1), dict(doc, backend="compiled"), dict(doc, witness=dict(doc["witness"], note="x")),
+           {k: v for k, v in doc.items() if k != "segment_clearance"},
+           dict(doc, witness={k: v for k, v in doc["witness"].items() if k != "entries"}),
+           dict(doc, clearance="0.001"), dict(doc, clearance=True), dict(doc, path=[[str(x) for x in q] for q in doc["path"]]),
+           dict(doc, witness=dict(doc["witness"], segment=0.5)), dict(doc, witness=dict(doc["witness"], segment=False)),
+           dict(doc, pairs="body0"), dict(doc, margins=[10 ** 400] * len(doc["margins"]))]
+    for b in bad:
+        with pytest.raises(oe.CertificateFormatError):
+            oe.PathCertificate.from_json(json.dumps(b))

@@ -2,12 +2,17 @@
 and not, free and colliding) and rejects every tampered one in a fuzz test — an interval removed
 or shrunk, an η raised above coal's exact distance (the oracle's), a λ lowered, entries missing,
 a different world (and a forged fingerprint over a world the path collides in), a moved witness,
-truncated JSON. Bad input gives typed errors. The verifier imports nothing of the checker."""
+truncated JSON — and every claim it cannot re-derive: edited settings, a raised segment clearance,
+a forged collision, another path, another pair list, a witness's free prefix (the field-by-field
+fuzz is tests/test_verify_fuzz.py). Bad input gives typed errors. The verifier imports nothing of
+the checker, and its constants restate the checker's."""
 
 from __future__ import annotations
 
 import ast
 import dataclasses
+import importlib
+import json
 from pathlib import Path
 
 import coal
@@ -20,6 +25,7 @@ from oracle import Oracle
 from test_adversarial import slider_graze
 
 BACKENDS = ["python", "compiled"]
+V = importlib.import_module("ompl_exact.verify")  # the module (the package exports the function)
 
 
 
@@ -42,11 +48,19 @@ def genuine(gadget, ur5_thin):
 def test_accepts_every_genuine_certificate(genuine):
     for world, c in genuine:
         for cert in (c, oe.PathCertificate.from_json(c.to_json())):
-            v = oe.verify(world, cert)
+            v = oe.verify(world, cert, path=c.path)
             assert v.ok, v.reason
             assert v.free == c.free and v.segments == len(c.entries)
+            assert v.clearance == c.clearance and v.strict == c.strict
+            assert len(v.segment_clearance) == len(c.entries)
+            assert all(o >= sc - 1e-11 for o, sc in zip(v.segment_clearance, c.segment_clearance))
             if c.free:
                 assert v.entries == sum(len(e) for e in c.entries) and v.clearance_bound > 0.0
+                assert v.clearance_bound == min(v.segment_clearance)
+            else:
+                w = c.witness
+                assert (v.witness_segment, v.witness_t, v.witness_pair, v.t_free) == (w.segment, w.t, w.pair, w.t_free)
+                assert v.entries == sum(len(e) for e in c.entries) + len(w.entries)
 
 
 def _with(c, **kw):
@@ -186,11 +200,7 @@ def test_motion_bound_covers_the_real_motion(world_name, request):
     common ancestor joint — its soundness does not rest on the checker's λ."""
     import pinocchio as pin
 
-    import importlib
-
     from ompl_exact.viewer import tessellate
-
-    V = importlib.import_module("ompl_exact.verify")  # the module (the package exports the function)
 
     world = request.getfixturevalue(world_name)
     model, gm = world.model, world.collision_model
@@ -261,9 +271,7 @@ def test_malformed_certificate_objects_fail_without_crashing(genuine):
 def test_json_with_junk_values_never_crashes_nor_verifies(genuine):
     """Fuzz the JSON form: any field replaced by junk gives a typed error, or a certificate that
     fails verification — unless the field is one verify does not use."""
-    import json
-
-    unused = {"seconds", "backend", "segment_clearance", "clearance", "strict", "pairs"}
+    unused = set()  # every field is a claim verify re-derives
     junk = [None, "x", [], {}, -1, 1e308, [[1, 2]], True, [None]]
     rng = np.random.default_rng(8)
     for world, c in genuine[::3]:
@@ -283,11 +291,8 @@ def test_json_with_junk_values_never_crashes_nor_verifies(genuine):
 def test_distance_check_is_sound_against_exact_distances(world_name, request):
     """The verifier's η check never accepts an η above coal's exact distance (the judge's), and
     accepts one 1 µm below it: meshes (wires, torus, UR5 links) and every primitive kind."""
-    import importlib
-
     from ompl_exact.judge import Judge
 
-    V = importlib.import_module("ompl_exact.verify")
     world = request.getfixturevalue(world_name)
     judge, tools = Judge(world), V._tools(world)
     assert list(judge.names) == list(world.pairs)
@@ -341,3 +346,185 @@ def test_broad_phase_entries_verify_and_tampering_them_is_refused():
         d = world.pair_distances(path[i + 1])[k]
         bad = _mutate_entries(c, i, lambda a: (a.__setitem__((r, 7), d + 1e-6), a)[1])
         assert not oe.verify(world, bad).ok
+
+
+# ------------------------------------------------------------------ every claim re-derived
+def _free_and_colliding(genuine, strict=False):
+    return (next((w, c) for w, c in genuine if c.free and c.strict == strict and w.nq == 8),
+            next((w, c) for w, c in genuine if not c.free and c.strict == strict and w.nq == 8))
+
+
+def _forged(world, c, **kw):
+    """``c`` edited, its fingerprint recomputed for the edit (anyone can: it is a hash)."""
+    bad = _with(c, **kw)
+    return _with(bad, fingerprint=oe.world_fingerprint(world, bad.margins, bad.strict_clearance))
+
+
+def test_edited_settings_are_refused(genuine):
+    """A genuine free certificate's header edited to ``strict=True, clearance=0.05``: refused by
+    name; with margins, strict clearances and fingerprint edited to match, (★) with s = 5 cm fails."""
+    world, c = _free_and_colliding(genuine)[0]
+    v = oe.verify(world, _with(c, strict=True, clearance=0.05))
+    assert not v.ok and "margins" in v.reason and "clearance = 0.05" in v.reason
+    n = len(c.pairs)
+    v = oe.verify(world, _forged(world, c, strict=True, clearance=0.05, margins=(0.05 + 1e-5,) * n,
+                                 strict_clearance=(0.05,) * n))
+    assert not v.ok and "(★) fails" in v.reason
+    for kw in ({"clearance": 2 * c.clearance}, {"strict": True}, {"clearance": -1.0}, {"clearance": float("nan")},
+               {"margins": (c.margins[0] * 2,) + c.margins[1:]}, {"strict_clearance": (1e-3,) * n},
+               {"margins": c.margins[:-1]}):
+        v = oe.verify(world, _forged(world, c, **kw))
+        assert not v.ok and v.reason, kw
+    # A weaker claim in the same words is still refused unless it is what the settings imply.
+    assert not oe.verify(world, _forged(world, c, clearance=5e-4)).ok
+    assert oe.verify(world, _forged(world, c, clearance=5e-4, margins=(5e-4,) * n)).ok  # harmless: weaker
+
+
+def test_raised_segment_clearance_is_refused(genuine):
+    """Every ``segment_clearance`` set to 5 cm: above the verifier's own bound, refused. The
+    verifier's own numbers are accepted, a micrometre above them is not."""
+    world, c = _free_and_colliding(genuine)[0]
+    v = oe.verify(world, c)
+    assert v.ok and max(v.segment_clearance) < 0.05
+    bad = oe.verify(world, _with(c, segment_clearance=(0.05,) * len(c.segment_clearance)))
+    assert not bad.ok and "segment_clearance" in bad.reason and bad.segment == 0
+    assert oe.verify(world, _with(c, segment_clearance=v.segment_clearance)).ok
+    for i in range(len(c.segment_clearance)):
+        raised = list(v.segment_clearance)
+        raised[i] += 1e-6
+        bad = oe.verify(world, _with(c, segment_clearance=tuple(raised)))
+        assert not bad.ok and bad.segment == i
+    for wrong in ((), c.segment_clearance + (0.0,), (float("nan"),) * len(c.segment_clearance)):
+        assert not oe.verify(world, _with(c, segment_clearance=wrong)).ok
+    assert oe.verify(world, _with(c, segment_clearance=(-1.0,) * len(c.segment_clearance))).ok  # weaker: harmless
+
+
+def test_forged_collision_is_refused(genuine):
+    """A free path's certificate replaced by a "collision" with a forged witness (distance bound
+    10 m, no entries): refused — as is every other forged witness on that free path."""
+    world, c = _free_and_colliding(genuine)[0]
+    i = len(c.path) - 2
+    qa, qb = c.path[i], c.path[i + 1]
+    w = oe.Witness(i, 0.5, qa + 0.5 * (qb - qa), world.pairs[0], 10.0, None)
+    kw = dict(free=False, entries=c.entries[:i], segment_clearance=c.segment_clearance[:i])
+    v = oe.verify(world, _with(c, witness=w, **kw))
+    assert not v.ok and "distance_bound" in v.reason
+    witnesses = [dataclasses.replace(w, distance_bound=c.margins[0]),  # no collision there
+                 dataclasses.replace(w, distance_bound=c.margins[0], t_free=0.4995)]
+    for k in range(len(world.pairs)):
+        witnesses.append(oe.Witness(i, 0.0, qa.copy(), world.pairs[k], c.margins[k], None))  # the free start
+    for bad in witnesses:
+        v = oe.verify(world, _with(c, witness=bad, **kw))
+        assert not v.ok and v.reason, bad
+
+
+def test_the_witness_prefix_is_replayed(genuine):
+    """A colliding certificate's ``t_free`` is re-derived: its entries must cover ``[0, t_free]``
+    for every pair and the witness lie at most the tolerance past it."""
+    world, c = _free_and_colliding(genuine)[1]
+    w = c.witness
+    assert w.t_free is not None and len(w.entries) and oe.verify(world, c).ok
+    tol = V.FIRST_COLLISION_TOLERANCE
+    bad = [dataclasses.replace(w, t_free=w.t - 2 * tol),                     # the witness too far past it
+           dataclasses.replace(w, t_free=w.t),                                # more claimed than covered
+           dataclasses.replace(w, t_free=w.t + 1e-6),                          # past the witness
+           dataclasses.replace(w, t_free=None),                               # the start is no witness (t > 0)
+           dataclasses.replace(w, entries=w.entries[1:]),
+           dataclasses.replace(w, entries=np.zeros((0, 8))),
+           dataclasses.replace(w, entries=w.entries[w.entries[:, 0] != w.entries[0, 0]])]  # a pair missing
+    raised = w.entries.copy()
+    raised[0, 6] = 1.0
+    bad.append(dataclasses.replace(w, entries=raised))                          # an η no lower bound
+    lowered = w.entries.copy()
+    lowered[:, 3] = 0.0
+    bad.append(dataclasses.replace(w, entries=lowered))                         # λ below the verifier's
+    for b in bad:
+        v = oe.verify(world, _with(c, witness=b))
+        assert not v.ok and v.reason
+    halved = dataclasses.replace(w, t_free=0.5 * w.t_free)  # less claimed, but then too far from the witness
+    assert not oe.verify(world, _with(c, witness=halved)).ok
+
+
+def test_witness_at_the_start_of_the_path():
+    """``t_free = None`` (the path's start within a margin) needs ``t = 0``; ``t_free = 0`` on the
+    first segment makes the verifier check the start itself."""
+    world = slider_graze(-5e-3)  # the sphere meets the wire at |x| < 8.94 mm
+    inside = oe.certify(world, [np.array([-0.0089]), np.array([0.5])], 0.0)
+    assert not inside.free and inside.witness.t_free is None and inside.witness.t == 0.0
+    assert oe.verify(world, inside).ok
+    v = oe.verify(world, _with(inside, witness=dataclasses.replace(inside.witness, t_free=0.0)))
+    assert not v.ok and "start" in v.reason  # [0, 0] claimed free: it is not
+    near = oe.certify(world, [np.array([-0.0094]), np.array([0.5])], 0.0)  # 0.39 mm away, contact at t ≈ 9e-4
+    assert not near.free and near.witness.t_free == 0.0 and len(near.witness.entries) == 0
+    v = oe.verify(world, near)
+    assert v.ok and v.t_free == 0.0
+    assert not oe.verify(world, _with(near, witness=dataclasses.replace(near.witness, t_free=None))).ok
+
+
+def test_path_argument(genuine):
+    world, c = _free_and_colliding(genuine)[0]
+    assert oe.verify(world, c, path=list(c.path)).ok
+    other = c.path.copy()
+    other[1, 0] += 1e-12
+    for p in (other, c.path[:-1], c.path[:, :3]):
+        v = oe.verify(world, c, path=p)
+        assert not v.ok and "another path" in v.reason
+    with pytest.raises(oe.InvalidArgumentError, match="path"):
+        oe.verify(world, c, path=[[0.0, 1.0], [0.0]])
+
+
+def test_pairs_are_the_worlds(genuine):
+    """The pair list is compared name for name (its fingerprint digest is the world's, not the
+    certificate's: a forger keeps it)."""
+    world, c = _free_and_colliding(genuine)[0]
+    p = list(c.pairs)
+    swapped = tuple([p[1], p[0]] + p[2:])
+    flipped = tuple([(p[0][1], p[0][0])] + p[1:])
+    for pairs in (swapped, flipped, tuple(p[:-1]), tuple(p + [("body0", "ball")]), ()):
+        v = oe.verify(world, _with(c, pairs=pairs))
+        assert not v.ok and "pairs" in v.reason
+
+
+def test_a_larger_clearance_claimed_on_smaller_bounds_is_refused(gadget):
+    """A certificate made with δ = 10 µm relabelled with a δ above the smallest exact distance
+    (the oracle's) at its evaluated configurations, margins and fingerprint to match: (★) and
+    every η still hold, but the non-strict claim — every evaluated configuration at least δ − ε
+    from contact — is false, and refused."""
+    oracle = Oracle(gadget)
+    tried = 0
+    for path in walk_paths(gadget, np.random.default_rng(4), 6, 3, 0.2):
+        c = oe.certify(gadget, path, 0.0)
+        if not c.free:
+            continue
+        d = min(oracle.pair_distance(oracle.names.index(gadget.pairs[int(r[0])]),
+                                     c.path[i] + t * (c.path[i + 1] - c.path[i]))
+                for i, e in enumerate(c.entries) for r in e for t in r[1:3])
+        n, delta = len(c.pairs), d + 1e-4
+        assert oe.verify(gadget, _forged(gadget, c, clearance=1e-6)).ok  # weaker, and what the margins say
+        v = oe.verify(gadget, _forged(gadget, c, clearance=delta, margins=(delta,) * n))
+        assert not v.ok and "non-strict claim" in v.reason
+        tried += 1
+    assert tried >= 2
+
+
+def test_constants_restate_the_checkers():
+    import coal as coal_
+
+    certify_module = importlib.import_module("ompl_exact.certify")  # the package exports the function
+    distance = importlib.import_module("ompl_exact.distance")
+
+    assert V.MARGIN_FLOOR == oe.MIN_MARGIN
+    assert V.FIRST_COLLISION_TOLERANCE == certify_module.FIRST_COLLISION_TOLERANCE
+    assert V._CHECKER_GJK_TOL == coal_.CollisionRequest().gjk_tolerance
+    assert V._CHECKER_ROUNDING == distance.ROUNDING_SLACK
+    assert V.evaluated_slack(1e-3) == pytest.approx(1.001e-6 + 1e-9 + 1e-12, rel=1e-12)
+
+
+def test_results_are_the_verifiers_own_numbers(genuine):
+    """Nothing in the result is copied from the certificate: a harmless edit of a claim (a lower
+    segment clearance) leaves the result's numbers unchanged."""
+    world, c = _free_and_colliding(genuine)[0]
+    v = oe.verify(world, c)
+    low = oe.verify(world, _with(c, segment_clearance=tuple(x / 2 for x in c.segment_clearance)))
+    assert low.ok and low.segment_clearance == v.segment_clearance and low.clearance_bound == v.clearance_bound
+    assert json.loads(c.to_json())["segment_clearance"] == list(c.segment_clearance)
