@@ -242,9 +242,10 @@ def world_fingerprint(world, margins=(), strict_clearance=()) -> dict:
 
 
 def _world_mismatch(claimed, actual) -> str | None:
-    """Which part of the fingerprint differs (``None``: none)."""
+    """Which part of the fingerprint differs (``None``: none). Every part is compared, not only
+    the digest: each is a statement of the certificate."""
     claimed = claimed if isinstance(claimed, dict) else {}
-    if claimed.get("digest") == actual["digest"]:
+    if claimed == actual:
         return None
     theirs, mine = claimed.get("bodies") if isinstance(claimed.get("bodies"), dict) else {}, actual["bodies"]
     for names, what in ((set(theirs) - set(mine), "missing from this world"),
@@ -253,8 +254,9 @@ def _world_mismatch(claimed, actual) -> str | None:
         if names:
             return f"different world: bodies {sorted(names)} are {what}"
     what = [w for k, w in (("model", "kinematic model"), ("pairs", "pair list"), ("settings", "margins / strict "
-            "clearances")) if claimed.get(k) != actual[k]]
-    return f"different world: the {what[0] if what else 'fingerprint'} differs"
+            "clearances"), ("digest", "digest")) if claimed.get(k) != actual[k]]
+    extra = sorted(set(claimed) - set(actual))
+    return f"different world: the {what[0] if what else f'fingerprint (unknown parts {extra})'} differs"
 
 
 class _Motion:
