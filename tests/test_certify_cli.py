@@ -132,6 +132,16 @@ def test_tampered_and_foreign_certificates(planned, tmp_path, capsys):
     assert "NOT VERIFIED" in capsys.readouterr().out
     assert main(["verify", "--scene", "cage-gun", str(cert)]) == 1
     assert "different world" in capsys.readouterr().out
+    doc = json.loads(cert.read_text())
+    other = np.array(doc["path"])
+    other[1, 0] += 1e-9
+    f = _write(tmp_path / "other.csv", other, "csv")
+    assert main(["verify", "--scene", "cage", str(cert), "--path", str(f)]) == 1  # another path
+    assert "NOT VERIFIED: the certificate is for another path" in capsys.readouterr().out
+    doc["segment_clearance"] = [0.05] * len(doc["segment_clearance"])  # more than the verifier can prove
+    bad.write_text(json.dumps(doc))
+    assert main(["verify", "--scene", "cage", str(bad)]) == 1
+    assert "segment_clearance" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("rows, match", [
