@@ -64,5 +64,6 @@ def run(args: argparse.Namespace, out=None) -> int:
         return 0
     prefix = "" if v.t_free is None else f"; [0, {v.t_free:.6f}] of it free"
     print(f"VERIFIED COLLISION ({mode}): segment {v.witness_segment} at t = {v.witness_t:.6f}, {v.witness_pair[0]} and "
-          f"{v.witness_pair[1]} within {v.witness_distance_bound:g} m; segments before it free{prefix} ({work})", file=out)
+          f"{v.witness_pair[1]} within {v.witness_distance_bound:g} m; segments before it free{prefix} ({work})",
+          file=out)
     return 1

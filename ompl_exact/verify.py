@@ -428,9 +428,8 @@ def verify(world, certificate, *, path=None, progress=None) -> VerifyResult:
     except (TypeError, ValueError) as exc:
         return result(False, f"the certificate is malformed ({exc})")
     if given is not None and not (given.shape == Q.shape and np.array_equal(given, Q)):
-        return result(False, f"the certificate is for another path ({len(Q)} configurations"
-                      + (", different values)" if given.shape == Q.shape else f"; the path given has {len(given)} of "
-                         f"{given.shape[1:] or 'no'} numbers)"))
+        return result(False, f"the certificate is for another path (shape {Q.shape}"
+                      + (", different values)" if given.shape == Q.shape else f"; the path given: {given.shape})"))
     if why:
         return result(False, why)
     why = _settings_mismatch(pairs, names, c.clearance, c.strict, margins, s)
@@ -444,6 +443,8 @@ def verify(world, certificate, *, path=None, progress=None) -> VerifyResult:
     if len(bad):
         i, j = bad[0]
         return result(False, f"path[{i}][{j}] = {Q[i, j]!r} is outside its limits [{lo[j]!r}, {hi[j]!r}]", int(i))
+    if not isinstance(c.free, (bool, np.bool_)):
+        return result(False, f"free must be true or false, got {c.free!r}")
     w = c.witness
     n_proven = len(Q) - 1 if c.free else getattr(w, "segment", None)
     if c.free and w is not None:
@@ -522,8 +523,8 @@ def verify(world, certificate, *, path=None, progress=None) -> VerifyResult:
         if fail is not None:
             return result(False, fail[0], i, None if fail[1] is None else names[fail[1]], fail[2])
         if not claimed[i] <= bound + _ROUND * (1.0 + lmax):
-            return result(False, f"segment_clearance {float(claimed[i])!r} m is above this verifier's bound {bound!r} m "
-                          "for the segment", i)
+            return result(False, f"segment_clearance {float(claimed[i])!r} m is above this verifier's bound "
+                          f"{bound!r} m for the segment", i)
         own.append(bound)
         counts["segments"] = i + 1
         if progress is not None:

@@ -152,7 +152,8 @@ def test_json_is_strict(gadget):
     bad = [dict(doc, seconds=0.1), dict(doc, backend="compiled"), dict(doc, witness=dict(doc["witness"], note="x")),
            {k: v for k, v in doc.items() if k != "segment_clearance"},
            dict(doc, witness={k: v for k, v in doc["witness"].items() if k != "entries"}),
-           dict(doc, clearance="0.001"), dict(doc, clearance=True), dict(doc, path=[[str(x) for x in q] for q in doc["path"]]),
+           dict(doc, clearance="0.001"), dict(doc, clearance=True),
+           dict(doc, path=[[str(x) for x in q] for q in doc["path"]]),
            dict(doc, witness=dict(doc["witness"], segment=0.5)), dict(doc, witness=dict(doc["witness"], segment=False)),
            dict(doc, pairs="body0"), dict(doc, margins=[10 ** 400] * len(doc["margins"]))]
     for b in bad:

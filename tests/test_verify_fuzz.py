@@ -201,7 +201,8 @@ def edits(doc, judge, rng):
     for v in (not doc["strict"], 1, None, _DELETE):
         add("strict", repr(v), setter("strict", value=v))
     add("strict", "flipped + its settings", lambda d: d.update(
-        strict=not doc["strict"], margins=list(pair_settings(judge.world, CheckerConfig(delta, not doc["strict"])).margins),
+        strict=not doc["strict"],
+        margins=list(pair_settings(judge.world, CheckerConfig(delta, not doc["strict"])).margins),
         strict_clearance=[0.0 if doc["strict"] else delta] * n_pairs))
     for label, v in (("digest", lambda f: dict(f, digest="0" * 32)), ("no bodies", lambda f: dict(f, bodies={})),
                      ("empty", {}), ("string", "x"), ("deleted", _DELETE)):
@@ -235,7 +236,8 @@ def edits(doc, judge, rng):
         i = int(rng.integers(len(sc)))
         for label, v in (("x2", 2 * sc[i]), ("+1e-6", sc[i] + 1e-6), ("/2", 0.5 * sc[i]), ("5 cm", 0.05),
                          ("NaN", math.nan), ("inf", math.inf), ("-1", -1.0),
-                         ("oracle min + 1 mm", judge.segment(np.array(Q[i]), np.array(Q[i + 1]), 0.0).min_distance + 1e-3)):
+                         ("oracle min + 1 mm",
+                          judge.segment(np.array(Q[i]), np.array(Q[i + 1]), 0.0).min_distance + 1e-3)):
             add("segment_clearance", f"[{i}] {label}", setter("segment_clearance", i, value=v))
         add("segment_clearance", "all 5 cm", setter("segment_clearance", value=[0.05] * len(sc)))
     for label, v in (("drop last", sc[:-1]), ("one more", sc + [0.0]), ("deleted", _DELETE)):
@@ -254,9 +256,11 @@ def edits(doc, judge, rng):
         for seg, t, bound, t_free in ((len(Q) - 2, 0.5, 10.0, None), (len(Q) - 2, 0.5, m[0], 0.4995),
                                       (0, 0.0, m[0], None), (0, 0.0, m[0], 0.0)):
             q = (Qn[seg] + t * (Qn[seg + 1] - Qn[seg])).tolist()
-            wit = {"segment": seg, "t": t, "q": q, "pair": p[0], "distance_bound": bound, "t_free": t_free, "entries": []}
-            add("witness", f"forged at segment {seg}, t {t}, bound {bound}, t_free {t_free}", lambda d, wit=wit, seg=seg:
-                d.update(free=False, witness=wit, entries=d["entries"][:seg], segment_clearance=d["segment_clearance"][:seg]))
+            wit = {"segment": seg, "t": t, "q": q, "pair": p[0], "distance_bound": bound, "t_free": t_free,
+                   "entries": []}
+            add("witness", f"forged at segment {seg}, t {t}, bound {bound}, t_free {t_free}",
+                lambda d, wit=wit, seg=seg: d.update(free=False, witness=wit, entries=d["entries"][:seg],
+                                                     segment_clearance=d["segment_clearance"][:seg]))
         add("witness", "an object on a free path", setter("witness", value={"segment": 0}))
         add("witness", "deleted", setter("witness", value=_DELETE))
         return out
@@ -267,7 +271,8 @@ def edits(doc, judge, rng):
         add("witness", f"segment {v!r}", setter("witness", "segment", value=v))
     for dt in (1e-4, -1e-4, -2e-3, 5e-3):
         t = w["t"] + dt
-        add("witness", f"t {dt:+g}, q moved along", lambda d, t=t: d["witness"].update(t=t, q=(qa + t * (qb - qa)).tolist()))
+        add("witness", f"t {dt:+g}, q moved along",
+            lambda d, t=t: d["witness"].update(t=t, q=(qa + t * (qb - qa)).tolist()))
         add("witness", f"t {dt:+g} alone", setter("witness", "t", value=t))
     for v in (math.nan, -1.0, 2.0):
         add("witness", f"t {v!r}", setter("witness", "t", value=v))
@@ -275,15 +280,16 @@ def edits(doc, judge, rng):
         add("witness", f"q[0] {label}", setter("witness", "q", 0, value=v))
     add("witness", "q short", setter("witness", "q", value=lambda q: q[:-1]))
     k = int(rng.integers(n_pairs))
-    for label, v in (("another pair", p[k] if p[k] != w["pair"] else p[(k + 1) % n_pairs]), ("flipped", w["pair"][::-1]),
-                     ("unknown", ["nobody", "else"])):
+    for label, v in (("another pair", p[k] if p[k] != w["pair"] else p[(k + 1) % n_pairs]),
+                     ("flipped", w["pair"][::-1]), ("unknown", ["nobody", "else"])):
         add("witness", f"pair {label}", setter("witness", "pair", value=v))
     for v in _numbers(w["distance_bound"]) + [10.0]:
         add("witness", f"distance_bound {v!r}", setter("witness", "distance_bound", value=v))
     for label, v in (("None", None), ("+1e-3", w["t_free"] and w["t_free"] + 1e-3),
                      ("-1e-3", w["t_free"] and w["t_free"] - 1e-3), ("= t", w["t"]), ("0", 0.0), ("NaN", math.nan)):
         add("witness", f"t_free {label}", setter("witness", "t_free", value=v))
-    out += [("witness", "entries: " + lab, d) for _, lab, d in _row_edits(doc, ("witness", "entries"), judge, rng, n_pairs)]
+    out += [("witness", "entries: " + lab, d)
+            for _, lab, d in _row_edits(doc, ("witness", "entries"), judge, rng, n_pairs)]
     add("witness", "entries dropped", setter("witness", "entries", value=[]))
     add("witness", "an extra key", setter("witness", "note", value="x"))
     for key in ("entries", "t_free", "q"):
@@ -313,7 +319,7 @@ def _row_edits(doc, keys, judge, rng, n_pairs):
     rows = rows_of(doc)
     for r in rng.choice(len(rows), size=min(3, len(rows)), replace=False).tolist():
         row = rows[r]
-        k, ta, tb = int(row[0]), row[1], row[2]
+        k, ta = int(row[0]), row[1]
         d_a = judge.distance(k, qa + ta * (qb - qa))
 
         def change(label, fn, r=r):
