@@ -14,6 +14,9 @@ copied into the result:
   ``strict_clearance`` are, for every pair, what ``clearance`` = δ [m] and ``strict`` imply
   (:data:`MARGIN_FLOOR` = 10 µm; not strict: margin ``max(δ, 10 µm)``, s = 0; strict: margin
   ``δ + 10 µm``, s = δ), bit for bit.
+* **the world's static parts**: bodies that never move (joint 0) of different owners — a robot's
+  base and an obstacle, two robots' bases — are no pair, so no entry covers them; this module's
+  own query finds them apart (margin ``_MARGIN``), unless the world disables the pair knowingly.
 * **free** segments (and a witness's free prefix, below): per pair the entries' intervals cover
   ``[0, 1]`` and each entry satisfies
 
@@ -386,6 +389,30 @@ def _tools(world):
             coal.CollisionResult(), {}, [0])
 
 
+def _static_contact(world, tools) -> str | None:
+    """The world's static parts of different owners (a robot's base and an obstacle, two robots'
+    bases) are no pair, so no entry covers them: they must be apart, checked here with this
+    module's own query (margin ``_MARGIN``), unless the user disabled the pair. (Two obstacles in
+    contact change nothing: neither moves nor is a robot.)"""
+    geoms, request, result, _, counter = tools[4:]
+    disabled = {frozenset(p) for p in world.disabled_pairs}
+    static = [b for b in world.bodies if b.joint == 0]
+    gos = world.collision_model.geometryObjects
+    for i, a in enumerate(static):
+        for b in static[i + 1:]:
+            if a.owner == b.owner or frozenset((a.name, b.name)) in disabled:
+                continue
+            request.security_margin, request.break_distance = _MARGIN, 0.0
+            result.clear()
+            coal.collide(geoms[a.index], coal.Transform3s(gos[a.index].placement), geoms[b.index],
+                         coal.Transform3s(gos[b.index].placement), request, result)
+            counter[0] += 1
+            if result.isCollision():
+                return (f"the world's static bodies {a.name!r} and {b.name!r} are in contact: they never move, no "
+                        "entry covers them, and every configuration collides")
+    return None
+
+
 def verify(world, certificate, *, path=None, progress=None) -> VerifyResult:
     """Check every claim of ``certificate`` against ``world`` (module docstring); the first failing
     check is reported, never raised.
@@ -432,7 +459,7 @@ def verify(world, certificate, *, path=None, progress=None) -> VerifyResult:
                       + (", different values)" if given.shape == Q.shape else f"; the path given: {given.shape})"))
     if why:
         return result(False, why)
-    why = _settings_mismatch(pairs, names, c.clearance, c.strict, margins, s)
+    why = _settings_mismatch(pairs, names, c.clearance, c.strict, margins, s) or _static_contact(world, tools)
     if why:
         return result(False, why)
     delta, strict = float(c.clearance), bool(c.strict)

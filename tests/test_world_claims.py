@@ -317,3 +317,18 @@ def test_builtin_scenes_disable_their_mountings_knowingly(name):
 
     kinds = [(set(o.bodies), o.kind) for o in scenes.load(name).world.static_overlaps()]
     assert kinds and all(k == "disabled" for _, k in kinds), kinds
+
+
+def test_verify_refuses_a_world_whose_static_parts_touch():
+    """A certificate of a world where the base–plate contact was disabled, replayed against the same
+    world without that choice: the pair list and fingerprint are the same (static pairs are never
+    pairs), so only verify's own look at the static parts can refuse it."""
+    knowing = _plate_through_base().disable_pair("base_link_0", "plate")
+    q = knowing.neutral()
+    qb = q.copy()
+    qb[0] += 0.3
+    cert = oe.certify(knowing, [q, qb])
+    assert cert.free and oe.verify(knowing, cert).ok
+    unaware = _plate_through_base()
+    r = oe.verify(unaware, cert)
+    assert not r.ok and "base_link_0" in r.reason and "plate" in r.reason
