@@ -12,7 +12,7 @@
 
 Both planners are ``ompl.base.Planner`` subclasses usable with ``og.SimpleSetup`` and
 ``ompl.tools.Benchmark``; see :mod:`planners.sbl` for the algorithm and the binding caveats.
-The ``ompl-exact plan`` command is in :mod:`bench.plan`.
+The ``ompl-exact plan`` command is in :mod:`ompl_exact_bench.plan`.
 """
 
 from .audit import AuditResult, audit, audit_settings, recheck

@@ -5,7 +5,7 @@
     ompl-exact scenes cage -o wire_radius=0.002         # with loading options (TOML values)
     ompl-exact scenes cage --export cage.toml           # write it as a scene file
 
-The main CLI (``bench.cli``) calls :func:`add_arguments` and :func:`run`. Exit codes: 0 ok,
+The main CLI (``ompl_exact_bench.cli``) calls :func:`add_arguments` and :func:`run`. Exit codes: 0 ok,
 2 bad input of any kind (unknown scene name or option, malformed scene file, missing mesh,
 unreadable file, unwritable ``--export`` path), with a one-line error naming it.
 """

@@ -1,6 +1,6 @@
 """Fresh interpreter to first exact verdict (import ompl_exact + UR5 world + checker + one
 segment), in new processes of the given interpreter (e.g. a just-installed venv's python):
-each phase in seconds, median over the runs (bench.first_check)."""
+each phase in seconds, median over the runs (ompl_exact_bench.first_check)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import argparse
 import statistics
 import sys
 
-from bench import first_check
+from ompl_exact_bench import first_check
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,5 +1,5 @@
 """Each speed lever of the compiled core switched off in turn, on the same segments in one run:
-medians and means of free and colliding segments, and the ratio to the default (bench.levers)."""
+medians and means of free and colliding segments, and the ratio to the default (ompl_exact_bench.levers)."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from bench import levers
-from bench import segments as seglib
-from bench.report import emit
+from ompl_exact_bench import levers
+from ompl_exact_bench import segments as seglib
+from ompl_exact_bench.report import emit
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -19,7 +19,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scene", default="ur5-cage",
                    help="'ur5-cage' (UR5 in a 3 mm wire cage) or a built-in scene name (default ur5-cage)")
     p.add_argument("--walk", action="store_true",
-                   help="segments of a one-joint random walk from the scene's start (bench.segments.walk_segments) "
+                   help="segments of a one-joint random walk from the scene's start (ompl_exact_bench.segments.walk_segments) "
                         "instead of random segments (for cluttered scenes such as car-body and lattice-9)")
     p.add_argument("--n", type=int, default=200, help="number of segments (default 200)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")

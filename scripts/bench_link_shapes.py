@@ -1,5 +1,5 @@
 """Smoothing speed with the linkage scenes' links as surface meshes vs convex solids, on the same
-walk path, in alternating rounds (bench.link_shapes). Example::
+walk path, in alternating rounds (ompl_exact_bench.link_shapes). Example::
 
     python scripts/bench_link_shapes.py --scene tori --steps 3000 --rounds 2
 """
@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bench import link_shapes
+from ompl_exact_bench import link_shapes
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from bench import cli as bench_cli
+from ompl_exact_bench import cli as bench_cli
 from ompl_exact.errors import OmplExactError
 
 

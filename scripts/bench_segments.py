@@ -10,9 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
-from bench import segments as bench
-from bench.report import emit
-from bench.segments import DEFAULT_BREAK_DISTANCE  # noqa: F401 (re-exported for --help)
+from ompl_exact_bench import segments as bench
+from ompl_exact_bench.report import emit
+from ompl_exact_bench.segments import DEFAULT_BREAK_DISTANCE  # noqa: F401 (re-exported for --help)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -2,7 +2,7 @@
 stop_at_first_collision=True) over the same pairs and requests, on configurations of built-in
 scenes — half uniform in the limits, half the scene's start or goal moved by N(0, σ²) per joint
 (σ = --sigma rad; uniform ones collide almost always in cluttered scenes) — valid and invalid
-reported apart: medians, means and ratios (bench.static)."""
+reported apart: medians, means and ratios (ompl_exact_bench.static)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import sys
 
 import numpy as np
 
-from bench import static
+from ompl_exact_bench import static
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,5 +1,5 @@
 """check_many on 1 and K threads, same batch, one run: throughput and the ratio to 1 thread, for
-segments (SegmentChecker) and paths (PathChecker) of the UR5 in a 3 mm wire cage (bench.threads)."""
+segments (SegmentChecker) and paths (PathChecker) of the UR5 in a 3 mm wire cage (ompl_exact_bench.threads)."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import sys
 
 import numpy as np
 
-from bench import segments as seglib
-from bench import threads
+from ompl_exact_bench import segments as seglib
+from ompl_exact_bench import threads
 
 
 def main(argv: list[str] | None = None) -> int:

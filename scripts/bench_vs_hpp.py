@@ -5,7 +5,7 @@ agreement (disagreements judged by an independent exact-distance judge) and ms p
 
 HPP runs in its own virtual environment (a subprocess: its Pinocchio build must not meet ours).
 Create it with `python3 -m venv DIR && DIR/bin/pip install hpp-core==9.0.2 hpp-python==9.0.2`,
-or pass --create-hpp-venv. Method and verdict semantics: bench/hpp/."""
+or pass --create-hpp-venv. Method and verdict semantics: ompl_exact_bench/hpp/."""
 
 from __future__ import annotations
 
@@ -15,8 +15,8 @@ import shlex
 import sys
 from pathlib import Path
 
-from bench import hpp
-from bench.report import emit, environment
+from ompl_exact_bench import hpp
+from ompl_exact_bench.report import emit, environment
 from ompl_exact.errors import OmplExactError
 
 

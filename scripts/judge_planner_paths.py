@@ -1,6 +1,6 @@
 """Judge planners' returned paths independently of the certificate (ompl_exact.judge: coal's exact
 distances, dense near contact): A-SBL, RRTConnect with the exact validator, and SBL at the
-paper's ε rule, per Table 4 scene and seed (bench.judge_paths). Example::
+paper's ε rule, per Table 4 scene and seed (ompl_exact_bench.judge_paths). Example::
 
     python scripts/judge_planner_paths.py --seeds 5 --out results/judged-paths.md
 """
@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from bench import judge_paths, report
+from ompl_exact_bench import judge_paths, report
 
 TABLE4 = ["cage", "cage-gun", "machine-tool", "workshop", "car-body"]
 

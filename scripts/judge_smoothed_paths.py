@@ -1,6 +1,6 @@
 """Judge Table 5's smoothed (and walk) paths independently of the certificate (ompl_exact.judge:
 coal's exact distances, dense near contact), regenerating each run from the smoothing
-experiment's seeds (bench.judge_smoothing). Examples::
+experiment's seeds (ompl_exact_bench.judge_smoothing). Examples::
 
     python scripts/judge_smoothed_paths.py tori --runs 3
     python scripts/judge_smoothed_paths.py lattice --runs 3 --walks
@@ -15,7 +15,7 @@ import json
 import sys
 from pathlib import Path
 
-from bench import judge_smoothing, report
+from ompl_exact_bench import judge_smoothing, report
 from ompl_exact.errors import InvalidArgumentError
 
 

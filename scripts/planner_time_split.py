@@ -12,7 +12,7 @@ import math
 import sys
 from pathlib import Path
 
-from bench import report, time_split
+from ompl_exact_bench import report, time_split
 from ompl_exact.errors import InvalidArgumentError
 
 
@@ -21,7 +21,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scenes", nargs="+", default=["cage", "workshop", "car-body"], help="built-in scenes")
     p.add_argument("--resolution", default="0.002",
                    help="SBL's ε, fraction of the maximum extent, or 'rule': the paper's ε rule per scene "
-                        "(bench.planners_compare.RULE_EPS)")
+                        "(ompl_exact_bench.planners_compare.RULE_EPS)")
     p.add_argument("--clearance", type=float, default=1e-3, help="δ [m] for both planners (default 1e-3)")
     p.add_argument("--seeds", type=int, default=5, help="queries per planner and scene (default 5)")
     p.add_argument("--time", type=float, default=60.0, help="time limit per query [s] (default 60)")
@@ -30,7 +30,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.seeds < 1:
         raise InvalidArgumentError(f"--seeds must be >= 1, got {args.seeds}")
     if args.resolution == "rule":
-        from bench.planners_compare import RULE_EPS
+        from ompl_exact_bench.planners_compare import RULE_EPS
 
         resolution = RULE_EPS
     else:

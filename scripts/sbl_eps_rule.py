@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from bench import eps_rule, report
+from ompl_exact_bench import eps_rule, report
 from ompl_exact.errors import InvalidArgumentError
 
 

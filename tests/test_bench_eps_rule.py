@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from bench import eps_rule
+from ompl_exact_bench import eps_rule
 
 
 def _doc(configs_per_scene: dict, resolution: float | None = None) -> dict:

@@ -8,8 +8,8 @@ import time
 import numpy as np
 import pytest
 
-from bench import executors as ee
-from bench import experiments as ex
+from ompl_exact_bench import executors as ee
+from ompl_exact_bench import experiments as ex
 from ompl_exact.errors import InvalidArgumentError, OmplExactError
 
 # A tiny mix: pure numerics + Pinocchio (bounds) and coal queries on meshes (greedy-dist).

@@ -13,10 +13,10 @@ import sys
 import numpy as np
 import pytest
 
-from bench import experiments as ex
-from bench import report
-from bench.planners_table import merge_logs, split_log
-from bench.cli import main
+from ompl_exact_bench import experiments as ex
+from ompl_exact_bench import report
+from ompl_exact_bench.planners_table import merge_logs, split_log
+from ompl_exact_bench.cli import main
 from ompl_exact.errors import InvalidArgumentError
 
 EXPERIMENTS = list(ex.ORDER)
@@ -102,7 +102,7 @@ def test_bounds_match_the_paper_formula_and_hold(tiny):
 def test_planar_curve_length_agrees_with_pinocchio_forward_kinematics():
     import pinocchio as pin
 
-    from bench.bounds import planar_length
+    from ompl_exact_bench.bounds import planar_length
     from ompl_exact.linkage import linkage
 
     rng = np.random.default_rng(1)
@@ -165,7 +165,7 @@ def test_planner_logs_build_a_planner_arena_database(tiny):
     assert exps == [("cage", doc["n"])]
     s = doc["summary"]["cage"]["configs"]
     assert s["ASBL"]["certified"] == s["ASBL"]["solved"]       # exact checking: every path certified
-    # Every configuration's runs started from the same seeds (bench.planners_table.trial_seeds).
+    # Every configuration's runs started from the same seeds (ompl_exact_bench.planners_table.trial_seeds).
     seeds = {(r["data"]["ompl_seed"], r["data"]["planner_seed"]) for r in ex.records(doc, "main", "cage")}
     assert len(seeds) == 1 and len({r["data"]["config"] for r in ex.records(doc, "main", "cage")}) == len(configs)
 
@@ -186,7 +186,7 @@ def test_smoothing_is_certified_and_never_longer(tiny):
 
 
 def test_smoothing_parameters_are_validated_with_their_names():
-    from bench.smoothing import EXPERIMENTS as SMOOTHING
+    from ompl_exact_bench.smoothing import EXPERIMENTS as SMOOTHING
 
     exp = SMOOTHING["smoothing"]
     exp.check_params(dict(exp.defaults))
@@ -197,7 +197,7 @@ def test_smoothing_parameters_are_validated_with_their_names():
 
 
 def test_every_planner_configuration_of_a_scene_starts_from_the_same_seeds():
-    from bench.planners_table import trial_seeds
+    from ompl_exact_bench.planners_table import trial_seeds
 
     a = trial_seeds(0, "planners", "cage-gun")
     assert a == trial_seeds(0, "planners", "cage-gun")          # stable, whatever the list of planners

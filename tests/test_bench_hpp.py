@@ -1,4 +1,4 @@
-"""The pure-Python parts of the HPP comparison (bench/hpp/): no HPP venv needed.
+"""The pure-Python parts of the HPP comparison (ompl_exact_bench/hpp/): no HPP venv needed.
 
 URDF generation (obstacles, tools, placements through rpy), STL and segment files, the world
 description handed to HPP, the placement comparison, error messages and the report formatter.
@@ -12,8 +12,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from bench import hpp
-from bench.segments import SegmentSet, cage_world
+from ompl_exact_bench import hpp
+from ompl_exact_bench.segments import SegmentSet, cage_world
 from ompl_exact.errors import InvalidArgumentError
 
 

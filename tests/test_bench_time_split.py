@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from bench import time_split
+from ompl_exact_bench import time_split
 
 
 def test_split_on_cage_is_consistent():

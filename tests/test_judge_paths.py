@@ -1,10 +1,10 @@
-"""bench.judge_paths: planners' returned paths judged by ompl_exact.judge (not the certificate)."""
+"""ompl_exact_bench.judge_paths: planners' returned paths judged by ompl_exact.judge (not the certificate)."""
 
 from __future__ import annotations
 
 import pytest
 
-from bench import judge_paths
+from ompl_exact_bench import judge_paths
 from ompl_exact.errors import UnknownNameError
 
 

@@ -1,14 +1,14 @@
 """Table 5's paths regenerated for the independent judge are the experiment's own paths, and the
-judge's verdict on them is reported (bench.judge_smoothing, scripts/judge_smoothed_paths.py)."""
+judge's verdict on them is reported (ompl_exact_bench.judge_smoothing, scripts/judge_smoothed_paths.py)."""
 
 from __future__ import annotations
 
 import pytest
 
-from bench import judge_smoothing
-from bench.executors import Task
-from bench.experiments import make_context
-from bench.smoothing import run_trial
+from ompl_exact_bench import judge_smoothing
+from ompl_exact_bench.executors import Task
+from ompl_exact_bench.experiments import make_context
+from ompl_exact_bench.smoothing import run_trial
 from ompl_exact.errors import InvalidArgumentError, UnknownNameError
 
 # A short walk and a short smoothing on lattice (the experiment's --tiny sizes): seconds, not minutes.

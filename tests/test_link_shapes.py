@@ -1,4 +1,4 @@
-"""The linkage scenes' ``link_shape`` option and the link-representation benchmark (bench.link_shapes)."""
+"""The linkage scenes' ``link_shape`` option and the link-representation benchmark (ompl_exact_bench.link_shapes)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import coal
 import pytest
 
 import scenes
-from bench import link_shapes
+from ompl_exact_bench import link_shapes
 from ompl_exact.errors import InvalidArgumentError
 
 

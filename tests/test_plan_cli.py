@@ -1,7 +1,7 @@
-"""End-to-end tests of ``ompl-exact plan`` (bench.plan) on the built-in scenes.
+"""End-to-end tests of ``ompl-exact plan`` (ompl_exact_bench.plan) on the built-in scenes.
 
 One run goes through a real subprocess (the console entry point); the others call
-``bench.cli.main`` in-process, which is the same code path minus interpreter start-up.
+``ompl_exact_bench.cli.main`` in-process, which is the same code path minus interpreter start-up.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ import pytest
 
 import planners
 import scenes
-from bench.cli import main
-from bench import plan as plan_cli
+from ompl_exact_bench.cli import main
+from ompl_exact_bench import plan as plan_cli
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,7 +49,7 @@ def _colliding(scene, rng) -> np.ndarray:
 def test_plan_end_to_end_subprocess(tmp_path, cage):
     out, html = tmp_path / "path.json", tmp_path / "view.html"
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    proc = subprocess.run([sys.executable, "-m", "bench.cli", "plan", "--scene", "cage", "--planner", "asbl",
+    proc = subprocess.run([sys.executable, "-m", "ompl_exact_bench.cli", "plan", "--scene", "cage", "--planner", "asbl",
                            "--time", "30", "--seed", "1", "--smooth", "50", "--out", str(out), "--html", str(html)],
                           capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
     assert proc.returncode == 0, proc.stdout + proc.stderr

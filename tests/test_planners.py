@@ -727,7 +727,7 @@ def test_bodies_below_caches_heights_and_freezes_chains_that_are_out():
     ``active``: chains that are out never move again; the path is certified and an independent
     dense check (tests/oracle.py) finds no collision on a sample of its segments."""
     import scenes
-    from bench.smoothing import out_of_obstacles
+    from ompl_exact_bench.smoothing import out_of_obstacles
     from oracle import Oracle, chain_exclusions
 
     scene = scenes.load("tori")
@@ -774,7 +774,7 @@ def test_bodies_below_motion_bound_is_a_bound_and_saves_placements():
     change between two configurations never exceeds the bound, and a one-DOF walk that crosses
     the plane gets the judge's verdicts while placing far fewer chains than it is asked about."""
     import scenes
-    from bench.smoothing import out_of_obstacles
+    from ompl_exact_bench.smoothing import out_of_obstacles
     from ompl_exact.geometry import hull_points
 
     scene = scenes.load("tori")

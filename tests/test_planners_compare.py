@@ -1,4 +1,4 @@
-"""Tests of bench.planners_compare: time to a certified path and the fastest planner per scene.
+"""Tests of ompl_exact_bench.planners_compare: time to a certified path and the fastest planner per scene.
 
 The table is computed from ``ompl-exact bench planners`` result documents; here from small
 hand-written documents with the same layout (the end-to-end run is in test_bench_experiments).
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pytest
 
-from bench import planners_compare as pc
+from ompl_exact_bench import planners_compare as pc
 
 
 def run(solved=True, certified=True, time_s=1.0, audit_s=0.5, **extra):
@@ -59,7 +59,7 @@ def test_no_certified_run_means_no_fastest():
 
 
 def test_rule_eps_covers_the_table_4_scenes():
-    from bench import paper
+    from ompl_exact_bench import paper
 
     assert set(pc.RULE_EPS) == {paper.SCENE_OF[k] for k in paper.TABLE4}
     assert all(0 < e <= 0.01 for e in pc.RULE_EPS.values())

@@ -1,6 +1,6 @@
 """Planner comparison where a user decides: time to a *certified* path, per scene, fastest marked.
 
-Part of ``ompl-exact bench planners`` (:mod:`bench.planners_table` runs the planners; this module
+Part of ``ompl-exact bench planners`` (:mod:`ompl_exact_bench.planners_table` runs the planners; this module
 turns its runs into the comparison table). A user who needs a path proven collision-free pays:
 
 * A-SBL and SBL: the ``solve`` time, which already contains their audit of the returned path
@@ -21,7 +21,7 @@ audit is not the fastest). Per configuration: certified runs k/n, mean and media
 
 SBL at the paper's ε rule: ``--param resolution=rule`` makes SBL (and the discrete validators)
 use :data:`RULE_EPS`, the coarsest ε at which a fresh exact checker re-check accepted 10/10 of
-SBL's paths per scene (:mod:`bench.eps_rule`; the sweep: results/eps-rule.md).
+SBL's paths per scene (:mod:`ompl_exact_bench.eps_rule`; the sweep: results/eps-rule.md).
 """
 
 from __future__ import annotations

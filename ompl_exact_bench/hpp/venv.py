@@ -78,7 +78,7 @@ def load_scene(name: str, wire_radius: float = 0.003):
     """``(world, robot name, label)`` of a scene of :data:`SCENES`.
 
     ``cage`` is the UR5 in a cage of ``wire_radius`` [m] wires (one mesh, no floor), as in
-    ``bench/segments.py``; the others are the built-in scenes of :mod:`scenes`.
+    ``ompl_exact_bench/segments.py``; the others are the built-in scenes of :mod:`scenes`.
 
     Raises:
         InvalidArgumentError: ``name`` not in :data:`SCENES` (the message lists them).

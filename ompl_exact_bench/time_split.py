@@ -81,7 +81,7 @@ def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, see
     Args:
         scene_names: built-in scene names (or scene files).
         resolution: SBL's ε, OMPL's fraction of the maximum extent, or ``{scene: ε}`` (e.g.
-            :data:`bench.planners_compare.RULE_EPS`, the paper's ε rule).
+            :data:`ompl_exact_bench.planners_compare.RULE_EPS`, the paper's ε rule).
         clearance: δ [m] for both planners.
         seeds: planner seeds (one query each per planner).
         time_limit: per query [s].
@@ -154,7 +154,7 @@ def format_markdown(result: dict, resolution, clearance: float, n_seeds: int) ->
         "path after the query (A-SBL's settings). \"ceiling\" = SBL query / (A-SBL milestones + proof), medians: "
         "the most SBL/A-SBL an A-SBL could reach whose failing path tests and bookkeeping cost nothing; \"limit\" = "
         "the largest of (SBL milestones + edge checks) / A-SBL milestones, SBL audit / A-SBL proof and SBL other / "
-        "A-SBL other: the most SBL/A-SBL any speed of the parts both planners share allows (bench.time_split).", "",
+        "A-SBL other: the most SBL/A-SBL any speed of the parts both planners share allows (ompl_exact_bench.time_split).", "",
         report.md_table(["scene", "planner", "solved", "query s", "query s (mean)", "edge checks s", "edge share",
                          "milestones s", "audit s", "audit share", "other s", "milestones", "pair queries",
                          "proof s", "SBL/A-SBL", "bound", "ceiling", "limit", "SBL ε"], rows)]) + "\n"

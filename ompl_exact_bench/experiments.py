@@ -3,16 +3,16 @@
 =====================  ======================================  =========================================
 experiment             module                                  paper
 =====================  ======================================  =========================================
-``greedy-dist``        :mod:`bench.greedy_dist`     Table 1 (§3.2)
-``bounds``             :mod:`bench.bounds`          Fig. 5 (§3.3)
-``colliding-segments`` :mod:`bench.segments_tables` Table 2 (§4.1)
-``free-segments``      :mod:`bench.segments_tables` Table 3 (§4.1)
-``planners``           :mod:`bench.planners_table`  Table 4 (§4.2)
-``smoothing``          :mod:`bench.smoothing`       Table 5 (§4.3)
+``greedy-dist``        :mod:`ompl_exact_bench.greedy_dist`     Table 1 (§3.2)
+``bounds``             :mod:`ompl_exact_bench.bounds`          Fig. 5 (§3.3)
+``colliding-segments`` :mod:`ompl_exact_bench.segments_tables` Table 2 (§4.1)
+``free-segments``      :mod:`ompl_exact_bench.segments_tables` Table 3 (§4.1)
+``planners``           :mod:`ompl_exact_bench.planners_table`  Table 4 (§4.2)
+``smoothing``          :mod:`ompl_exact_bench.smoothing`       Table 5 (§4.3)
 =====================  ======================================  =========================================
 
 Each experiment module defines an :class:`Experiment` object (what to run: scenes, item counts,
-parameters, how to cut the work into :class:`~bench.executors.Task` objects, how to
+parameters, how to cut the work into :class:`~ompl_exact_bench.executors.Task` objects, how to
 summarise and report) and a module-level ``run_trial(task) -> list[record]`` executed by the
 workers. A record is ``{"item": i, "data": {...}, "timing": {...}}``: ``data`` is a pure function
 of the task (identical on every executor), ``timing`` holds wall-clock measurements.
@@ -40,12 +40,12 @@ __all__ = ["EXPERIMENTS", "ORDER", "Experiment", "Context", "experiment", "trial
 
 #: experiment name -> module defining it (attribute ``EXPERIMENTS[name]`` of that module's registry).
 EXPERIMENTS = {
-    "greedy-dist": "bench.greedy_dist",
-    "bounds": "bench.bounds",
-    "colliding-segments": "bench.segments_tables",
-    "free-segments": "bench.segments_tables",
-    "planners": "bench.planners_table",
-    "smoothing": "bench.smoothing",
+    "greedy-dist": "ompl_exact_bench.greedy_dist",
+    "bounds": "ompl_exact_bench.bounds",
+    "colliding-segments": "ompl_exact_bench.segments_tables",
+    "free-segments": "ompl_exact_bench.segments_tables",
+    "planners": "ompl_exact_bench.planners_table",
+    "smoothing": "ompl_exact_bench.smoothing",
 }
 
 #: Order of ``ompl-exact bench all`` (free-segments before planners: planners reuse its ε).

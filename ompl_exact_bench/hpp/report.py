@@ -166,7 +166,7 @@ def semantics(progressive_tolerances: Iterable[float] = (0.01,)) -> str:
     """The "what the verdicts mean" paragraph of the report (tolerances [m] of the Progressive runs)."""
     tols = ", ".join(f"{t:g}" for t in sorted(set(progressive_tolerances))) or "tol"
     return f"""\
-What the verdicts mean (details and sources in `bench/hpp/`'s docstring):
+What the verdicts mean (details and sources in `ompl_exact_bench/hpp/`'s docstring):
 
 - **ours δ=0**: free = proof (every evaluated configuration > 10 µm from contact, no contact in between);
   colliding = a configuration with a pair within 10 µm (exact distance ≤ 1e-5 m).
@@ -185,7 +185,7 @@ on {WARMUP_SEGMENTS} segments, one process each, sequentially on the same machin
 
 def format_report(comparisons: Sequence[SceneComparison], environment: Mapping[str, object] | None = None,
                   hpp_version: str = HPP_VERSION) -> str:
-    """Markdown report of one or more scenes; ``environment`` as :func:`bench.report.environment`."""
+    """Markdown report of one or more scenes; ``environment`` as :func:`ompl_exact_bench.report.environment`."""
     env = dict(environment or {})
     lines = [f"# Exact segment checker vs HPP continuous validation (hpp-core {hpp_version})", ""]
     if env:

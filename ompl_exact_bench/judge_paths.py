@@ -9,7 +9,7 @@ near contact. A judgement of *contact* means some sample had exact distance 0 or
 smallest distance seen is reported too ("closer than δ" is that other, weaker claim).
 
 Planners: ``ASBL`` (exact checker), ``RRTConnect[exact]`` (OMPL's RRTConnect with the exact
-validator) and ``SBL`` at the paper's ε rule (:data:`bench.planners_compare.RULE_EPS`, discrete
+validator) and ``SBL`` at the paper's ε rule (:data:`ompl_exact_bench.planners_compare.RULE_EPS`, discrete
 checking: its paths are the ones that can be wrong).
 """
 

@@ -1,12 +1,12 @@
 """Experiments ``colliding-segments`` (paper Table 2) and ``free-segments`` (Table 3), §4.1.
 
-Segments are drawn as in :func:`bench.segments.random_segments` (``qa`` uniform within
+Segments are drawn as in :func:`ompl_exact_bench.segments.random_segments` (``qa`` uniform within
 the joint limits and ≥ 1 cm from collision, ``qb = qa + u (q_rand − qa)``, ``u ~ U(0.05, 1)``,
 ``qb`` ≥ 1 cm from collision), one item at a time from the item's own seed, and kept when they
 belong to the set:
 
 * **colliding** (Table 2): the ground-truth judge — the exact checker with the 10 µm margin, its
-  witness verified with coal's exact distance, as in :func:`~bench.segments.ground_truth`
+  witness verified with coal's exact distance, as in :func:`~ompl_exact_bench.segments.ground_truth`
   — finds a collision;
 * **free at δ** (Table 3): the exact checker with clearance δ proves the segment free (δ = 1 mm and,
   on a second set, δ = 1 cm, as the paper does).
@@ -22,7 +22,7 @@ obstacles) is valid, then the whole configuration (robot–robot pairs too) is t
 fails, every robot is drawn again. Accepted samples are uniform on the valid set because the
 per-robot draws are uniform on the product of the per-robot valid sets, which contains it.
 
-Timing (reusing :mod:`bench.segments`):
+Timing (reusing :mod:`ompl_exact_bench.segments`):
 
 * Table 2 — the exact checker with δ = 0 (``time_exact``), the simple bisection checker with ε = 0
   (:class:`ompl_exact.discrete.DiscretePathChecker` with ``resolution=0``: static checks in
@@ -122,7 +122,7 @@ class FreeSampler:
 def draw_segment(world, rng: np.random.Generator, sampler: FreeSampler | None) -> tuple[np.ndarray, np.ndarray]:
     """One segment with free endpoints (``random_segments``' distribution; see module docstring).
 
-    Without a sampler: :func:`~bench.segments.random_segments` itself (joint limits)."""
+    Without a sampler: :func:`~ompl_exact_bench.segments.random_segments` itself (joint limits)."""
     if sampler is None:
         s = seglib.random_segments(world, 1, rng, endpoint_clearance=ENDPOINT_CLEARANCE, scale=SCALE)
         return s.starts[0], s.ends[0]
@@ -187,7 +187,7 @@ def witness_distance(world, q: np.ndarray, pair: tuple[str, str]) -> float:
 
 def colliding_segment(sc: _Scene, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, int, float]:
     """(qa, qb, candidates drawn, witness distance): the first drawn segment the ground-truth judge
-    finds colliding — :func:`~bench.segments.ground_truth`'s rule (exact checker with the
+    finds colliding — :func:`~ompl_exact_bench.segments.ground_truth`'s rule (exact checker with the
     10 µm margin; witness verified by coal's exact distance), with one judge for all candidates and
     the exact distance of the witness pair only (the whole world's costs 0.44 s on car-body)."""
     for attempt in range(1, MAX_ATTEMPTS + 1):

@@ -65,7 +65,7 @@ def walk_and_smooth(name: str, params, seed: int, item: int, experiment: str = "
     """One run of the table: the walk of ``item`` and its smoothed path, from the trial's seeds.
 
     Args:
-        name: a linkage scene's name (loaded with :func:`bench.experiments.load_scene`).
+        name: a linkage scene's name (loaded with :func:`ompl_exact_bench.experiments.load_scene`).
         params: the experiment's resolved parameters (``Experiment.resolve_params``).
         seed: the experiment's base seed; ``item``: the run's index.
 

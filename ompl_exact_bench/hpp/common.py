@@ -8,7 +8,7 @@ from ompl_exact.errors import OmplExactError
 
 
 #: Scenes this benchmark can give to HPP: a single UR arm, obstacles that are meshes, boxes,
-#: cylinders or spheres, tools as meshes. ``cage`` is :func:`bench.segments.cage_world` (no floor).
+#: cylinders or spheres, tools as meshes. ``cage`` is :func:`ompl_exact_bench.segments.cage_world` (no floor).
 SCENES = ("cage", "machine-tool", "workshop")
 
 #: Where the HPP virtual environment is looked for when none is given.

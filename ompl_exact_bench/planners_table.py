@@ -12,14 +12,14 @@ Planner configurations (``planners`` parameter; names as they appear in the logs
 ε is the resolution a user would need on the scene: taken from ``free-segments.json`` in the
 output directory when it is there (Table 3's needed ε, same absolute step in radians), else OMPL's
 default 0.01 (``resolution`` parameter: ``"auto"``, ``"rule"`` — the paper's ε rule per scene,
-:data:`bench.planners_compare.RULE_EPS` — or a number, OMPL's fraction of the maximum extent of
-the planning space). The report's "time to a certified path" table (:mod:`bench.planners_compare`)
+:data:`ompl_exact_bench.planners_compare.RULE_EPS` — or a number, OMPL's fraction of the maximum extent of
+the planning space). The report's "time to a certified path" table (:mod:`ompl_exact_bench.planners_compare`)
 marks the fastest configuration per scene. Every planner stops at its first solution (path-length objective
 with an infinite cost threshold: BITstar and PRM would otherwise use the whole time limit), as SBL
 does; ``simplify`` is off (the returned path is the planner's).
 
 One trial = one (scene, planner configuration) with ``n`` runs of ``ompl.tools.Benchmark``, in a
-**fresh Python process** (``python -m bench.planners_table``) seeded with
+**fresh Python process** (``python -m ompl_exact_bench.planners_table``) seeded with
 ``ompl.util.RNG.setSeed`` (OMPL's seed can be set once per process only; every configuration of a
 scene gets the same seeds, :func:`trial_seeds`), so trials are isolated whatever the executor; a
 crash of a planner ends only its trial. After every run the returned path is re-checked by
@@ -194,7 +194,7 @@ def run_trial(task: Task) -> dict:
         inp, outp = Path(tmp) / "spec.json", Path(tmp) / "result.json"
         inp.write_text(json.dumps(spec))
         try:
-            proc = subprocess.run([sys.executable, "-m", "bench.planners_table", str(inp), str(outp)],
+            proc = subprocess.run([sys.executable, "-m", "ompl_exact_bench.planners_table", str(inp), str(outp)],
                                   env=env, capture_output=True, text=True, timeout=limit)
             code, err = proc.returncode, proc.stderr
         except subprocess.TimeoutExpired as exc:

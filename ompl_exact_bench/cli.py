@@ -23,12 +23,12 @@ __all__ = ["main", "COMMANDS"]
 
 #: name -> (module, one-line help)
 COMMANDS = {
-    "check": ("bench.check", "exact checker vs OMPL's discrete validator on random segments"),
+    "check": ("ompl_exact_bench.check", "exact checker vs OMPL's discrete validator on random segments"),
     "scenes": ("scenes.cli", "list, show or export the built-in scenes"),
-    "plan": ("bench.plan", "run one planning query on a scene"),
-    "bench": ("bench.run", "the paper's experiments (tables and plots)"),
-    "certify": ("bench.certify", "certify a path from any planner (exit 0 free, 1 colliding, 2 bad input)"),
-    "verify": ("bench.verify_cli", "replay a path certificate (exit 0 verified free, 1 not, 2 bad input)"),
+    "plan": ("ompl_exact_bench.plan", "run one planning query on a scene"),
+    "bench": ("ompl_exact_bench.run", "the paper's experiments (tables and plots)"),
+    "certify": ("ompl_exact_bench.certify", "certify a path from any planner (exit 0 free, 1 colliding, 2 bad input)"),
+    "verify": ("ompl_exact_bench.verify_cli", "replay a path certificate (exit 0 verified free, 1 not, 2 bad input)"),
 }
 
 

@@ -1,7 +1,7 @@
 """Table 5's paths judged independently of the certificate.
 
-Each run of the ``smoothing`` experiment (:mod:`bench.smoothing`) is regenerated from its seeds
-with the experiment's own code (:func:`bench.smoothing.walk_and_smooth`: the same walk and the
+Each run of the ``smoothing`` experiment (:mod:`ompl_exact_bench.smoothing`) is regenerated from its seeds
+with the experiment's own code (:func:`ompl_exact_bench.smoothing.walk_and_smooth`: the same walk and the
 same shortcuts, segment for segment), and its smoothed path — and, on request, its walk path — is
 handed to :class:`ompl_exact.judge.Judge`: the world's pairs, coal's exact distances,
 conservative advancement with its own motion bound, ``spacing`` [m] near contact; nothing of the

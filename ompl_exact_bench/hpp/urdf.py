@@ -50,7 +50,7 @@ def write_stl(path: Path | str, vertices: np.ndarray, triangles: np.ndarray) -> 
     rec["n"], rec["v"] = n, tri
     path = Path(path)
     with open(path, "wb") as f:
-        f.write(b"ompl-exact bench/hpp/".ljust(80, b" "))
+        f.write(b"ompl-exact ompl_exact_bench.hpp".ljust(80, b" "))
         f.write(struct.pack("<I", len(F)))
         f.write(rec.tobytes())
     return path
