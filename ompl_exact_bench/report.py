@@ -205,7 +205,7 @@ def _command_line() -> str:
     if not sys.argv:
         return ""
     prog = Path(sys.argv[0]).name
-    if prog in ("ompl-exact", "cli.py", "__main__.py") and "bench" in sys.argv[1:2]:
+    if prog in ("ompl-exact", "__main__.py") and "bench" in sys.argv[1:2]:
         prog = "ompl-exact"
     return " ".join([prog, *sys.argv[1:]])
 

@@ -1,4 +1,4 @@
-"""Re-run the paper's experiments: ``ompl-exact bench EXPERIMENT``.
+"""Re-run the paper's experiments: ``ompl-exact bench EXPERIMENT`` (through :mod:`ompl_exact.cli.bench`).
 
     ompl-exact bench EXPERIMENT [--scenes NAME ...] [--n N] [--seed S]
                      [--workers K | --dask tcp://host:port] [--out DIR]
@@ -33,7 +33,7 @@ from . import experiments as ex
 from . import report
 from .executors import DEFAULT_DASK_TIMEOUT, TrialError, make_executor
 
-__all__ = ["add_arguments", "run", "main"]
+__all__ = ["add_arguments", "run"]
 
 _SPECIAL = ("all", "report", "list")
 
@@ -164,14 +164,3 @@ def run(args) -> int:
 
 def _command(docs: list[dict]) -> str:
     return docs[0]["environment"].get("command", "ompl-exact bench") if docs else "ompl-exact bench"
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Standalone entry point (same as ``ompl-exact bench``)."""
-    from .cli import main as cli_main  # noqa: PLC0415
-
-    return cli_main(["bench", *(sys.argv[1:] if argv is None else argv)])
-
-
-if __name__ == "__main__":
-    sys.exit(main())

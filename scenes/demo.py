@@ -1,4 +1,4 @@
-"""Small built-in demo worlds for ``ompl-exact check``: an arm among thin obstacles.
+"""Small demo worlds (``ompl-exact check``): an example-robot-data arm among thin obstacles.
 
 Obstacle sets (combine with commas): ``cage`` (box cage of 3 mm wires around the arm, one BVH,
 paper Fig. 6), ``wires`` (1 mm horizontal and vertical wires), ``plate`` (2 mm plate), ``torus``

@@ -10,16 +10,16 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ompl_exact_bench import cli as bench_cli
 from ompl_exact.errors import OmplExactError
+from ompl_exact_bench import run as bench_run
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    bench_cli.add_arguments(parser)
+    bench_run.add_arguments(parser)
     args = parser.parse_args(argv)
     try:
-        return bench_cli.run(args)
+        return bench_run.run(args)
     except OmplExactError as exc:
         print(f"bench_paper: error: {exc}", file=sys.stderr)
         return 2

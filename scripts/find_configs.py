@@ -1,17 +1,19 @@
 """How the hard-coded start/goal configurations of scenes/builtin.py were found (run once).
 
-    PYTHONPATH=. python scenes/data/find_configs.py [scene ...]
+    python scripts/find_configs.py [scene ...] [--seed S]
 
 For every arm scene: seeded rejection sampling of configurations whose tool lies in a target
 region (e.g. outside the cage on the -x side), kept when collision-free with >= 5 mm clearance
 (exact static check with a margin); among the first candidates the one with the largest exact
 clearance is taken. A start/goal pair is accepted when the straight segment between them collides
 (exact SegmentChecker). The printed literals are pasted into scenes/builtin.py. Deterministic for
-a given seed, but it is not run at load time: loading uses the pasted values.
+a given seed, but it is not run at load time: loading uses the pasted values. A record of how
+they were found, not library code: nothing imports it, and it is not installed.
 """
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 
@@ -22,7 +24,10 @@ import scenes
 from ompl_exact import SegmentChecker
 from scenes.spec import build_world
 
+#: Clearance [m] every start/goal candidate keeps from everything (exact static check with a margin).
 CLEARANCE = 0.005
+#: Seed of the search that produced the literals in scenes/builtin.py.
+SEED = 20260512
 
 
 def world_of(name: str, drop_tools: bool = False, **opts):
@@ -262,9 +267,22 @@ def find_car_body(rng):
 FINDERS = {"cage": find_cage, "cage-gun": find_cage_gun, "thin-rod": find_thin_rod,
            "machine-tool": find_machine_tool, "workshop": find_workshop, "car-body": find_car_body}
 
-if __name__ == "__main__":
-    todo = sys.argv[1:] or list(FINDERS)
-    for name in todo:
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("scenes", nargs="*", metavar="SCENE", help=f"scenes to search (default: all of {', '.join(FINDERS)})")
+    p.add_argument("--seed", type=int, default=SEED, help=f"random seed (default {SEED}, the literals' seed)")
+    args = p.parse_args(argv)
+    unknown = [s for s in args.scenes if s not in FINDERS]
+    if unknown:
+        p.error(f"unknown scene {unknown[0]!r}; valid choices: {', '.join(FINDERS)}")
+    for name in args.scenes or list(FINDERS):
         t = time.perf_counter()
-        FINDERS[name](np.random.default_rng(20260512))
+        FINDERS[name](np.random.default_rng(args.seed))
         print(f"# {name}: {time.perf_counter() - t:.1f} s", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -15,7 +15,7 @@ import ompl_exact as oe
 from ompl_exact import robots as _robots
 from oracle import Oracle, urdf_exclusions
 
-# Subprocesses the tests start (`python -m ompl_exact_bench.cli ...`, `python -c ...`) run from the repository
+# Subprocesses the tests start (`python -m ompl_exact.cli ...`, `python -c ...`) run from the repository
 # root; without this they would import the source tree (cwd first on sys.path) instead of the
 # installed package — whose compiled core the source tree does not have. PYTHONPATH, if set
 # (a development checkout), still applies.

@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from ompl_exact_bench.cli import main
+from ompl_exact.cli import main
 
 
 def run(capsys, *argv) -> tuple[int, str]:

@@ -16,7 +16,7 @@ import pytest
 from ompl_exact_bench import experiments as ex
 from ompl_exact_bench import report
 from ompl_exact_bench.planners_table import merge_logs, split_log
-from ompl_exact_bench.cli import main
+from ompl_exact.cli import main
 from ompl_exact.errors import InvalidArgumentError
 
 EXPERIMENTS = list(ex.ORDER)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import scenes
-from ompl_exact_bench.cli import main
+from ompl_exact.cli import main
 from conftest import robot_oracle
 
 

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-from ompl_exact_bench import cli
+from ompl_exact import cli
 
 
 def test_check_runs_and_reports(capsys):
@@ -38,7 +38,7 @@ def test_bad_input_exit_code_and_message(capsys, argv, match):
 
 
 def test_console_script_help():
-    out = subprocess.run([sys.executable, "-m", "ompl_exact_bench.cli", "--help"], capture_output=True, text=True)
+    out = subprocess.run([sys.executable, "-m", "ompl_exact.cli", "--help"], capture_output=True, text=True)
     assert out.returncode == 0 and "check" in out.stdout
 
 
@@ -47,7 +47,7 @@ def test_random_segments_gives_up_instead_of_hanging():
     import numpy as np
 
     from ompl_exact_bench.segments import random_segments
-    from ompl_exact_bench.demo import demo_world
+    from scenes.demo import demo_world
     from ompl_exact.errors import InvalidArgumentError
 
     with pytest.raises(InvalidArgumentError, match="endpoint_clearance=0.5 m: only 0 of 2 segments"):

@@ -1,7 +1,7 @@
-"""End-to-end tests of ``ompl-exact plan`` (ompl_exact_bench.plan) on the built-in scenes.
+"""End-to-end tests of ``ompl-exact plan`` (ompl_exact.cli.plan, over planners.query) on the built-in scenes.
 
 One run goes through a real subprocess (the console entry point); the others call
-``ompl_exact_bench.cli.main`` in-process, which is the same code path minus interpreter start-up.
+``ompl_exact.cli.main`` in-process, which is the same code path minus interpreter start-up.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ import pytest
 
 import planners
 import scenes
-from ompl_exact_bench.cli import main
-from ompl_exact_bench import plan as plan_cli
+from ompl_exact.cli import EXIT_BAD_INPUT, main
+from planners import query as plan_query
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,14 +49,14 @@ def _colliding(scene, rng) -> np.ndarray:
 def test_plan_end_to_end_subprocess(tmp_path, cage):
     out, html = tmp_path / "path.json", tmp_path / "view.html"
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    proc = subprocess.run([sys.executable, "-m", "ompl_exact_bench.cli", "plan", "--scene", "cage", "--planner", "asbl",
+    proc = subprocess.run([sys.executable, "-m", "ompl_exact.cli", "plan", "--scene", "cage", "--planner", "asbl",
                            "--time", "30", "--seed", "1", "--smooth", "50", "--out", str(out), "--html", str(html)],
                           capture_output=True, text=True, timeout=300, env=env, cwd=tmp_path)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "CERTIFIED" in proc.stdout and "EXACT_SOLUTION" in proc.stdout
     assert "planning on scene 'cage'" in proc.stderr              # progress on stderr
     data = json.loads(out.read_text())
-    assert set(data) == KEYS and data["schema"] == plan_cli.SCHEMA
+    assert set(data) == KEYS and data["schema"] == plan_query.SCHEMA
     assert data["certified"] and data["exit_code"] == 0 and data["status"] == "EXACT_SOLUTION"
     path = [np.array(q) for q in data["path"]]
     assert np.allclose(path[0], cage.start) and np.allclose(path[-1], cage.goal)
@@ -105,7 +105,7 @@ def test_ompl_planner_with_exact_validator(tmp_path):
 
 def test_timeout_exit_code(tmp_path):
     code, data = _plan(tmp_path, "--scene", "tori", "--planner", "asbl", "--time", "0.5")
-    assert code == plan_cli.EXIT_NO_SOLUTION
+    assert code == plan_query.EXIT_NO_SOLUTION
     assert data["status"] == "TIMEOUT" and data["path"] is None and not data["certified"]
     assert data["times"]["solve"] < 0.5 * 1.1 + 0.05
 
@@ -114,20 +114,20 @@ def test_start_or_goal_in_collision(tmp_path, cage):
     rng = np.random.default_rng(0)
     bad = ",".join(f"{x:.9f}" for x in _colliding(cage, rng))
     code, data = _plan(tmp_path, "--scene", "cage", "--start", bad, "--time", "5")
-    assert code == plan_cli.EXIT_INVALID_STATE and data["status"] == "INVALID_START"
+    assert code == plan_query.EXIT_INVALID_STATE and data["status"] == "INVALID_START"
     assert "collision" in data["message"]
     code, data = _plan(tmp_path, "--scene", "cage", "--goal", bad, "--time", "5")
-    assert code == plan_cli.EXIT_INVALID_STATE and data["status"] == "INVALID_GOAL"
+    assert code == plan_query.EXIT_INVALID_STATE and data["status"] == "INVALID_GOAL"
     assert data["times"]["solve"] < 1.0                      # reported at once, not after the time limit
     code, data = _plan(tmp_path, "--scene", "cage", "--planner", "rrtconnect", "--start", bad, "--time", "2")
-    assert code == plan_cli.EXIT_INVALID_STATE and data["status"] == "INVALID_START"
+    assert code == plan_query.EXIT_INVALID_STATE and data["status"] == "INVALID_START"
 
 
 def test_start_out_of_bounds(tmp_path, cage):
     q = np.array(cage.start)
     q[0] = cage.upper[0] + 1.0
     code, data = _plan(tmp_path, "--scene", "cage", "--start", ",".join(map(str, q)))
-    assert code == plan_cli.EXIT_INVALID_STATE and data["status"] == "INVALID_START"
+    assert code == plan_query.EXIT_INVALID_STATE and data["status"] == "INVALID_START"
     assert "outside" in data["message"]
 
 
@@ -146,7 +146,7 @@ def test_start_out_of_bounds(tmp_path, cage):
 def test_bad_input_exit_2_with_clear_message(capsys, argv, needle):
     code = main(["plan", "--quiet", *argv])
     err = capsys.readouterr().err
-    assert code == plan_cli.EXIT_BAD_INPUT
+    assert code == EXIT_BAD_INPUT
     assert needle in err and "error" in err
 
 

@@ -19,7 +19,8 @@ import scenes
 from ompl_exact import SegmentChecker
 from ompl_exact.errors import InvalidArgumentError, UnknownNameError
 from ompl_exact.linkage import prism
-from scenes import cli, meshes
+from ompl_exact.cli import scenes as cli
+from scenes import meshes
 from scenes.spec import clear_cache
 
 ou.setLogLevel(ou.LogLevel.LOG_WARN)

@@ -2,7 +2,8 @@
 
 Prints verdict counts, the segments on which they disagree (with the exact checker's verified
 witness) and ms per segment for each. The world is a built-in scene (``--scene``) or an
-example-robot-data arm with demo obstacles (``--robot``, ``--obstacles``).
+example-robot-data arm with demo obstacles (``--robot``, ``--obstacles``; :mod:`scenes.demo`). The
+segments are drawn and timed by :mod:`ompl_exact_bench.segments`, the benchmark's own code.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import sys
 
 import numpy as np
 
-from . import segments as seg
+from ompl_exact.checker import SegmentChecker
 from ompl_exact.distance import DEFAULT_BREAK_DISTANCE
 from ompl_exact.errors import InvalidArgumentError
 
@@ -23,6 +24,7 @@ MAX_CLEARANCE = 1.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``ompl-exact check`` (module docstring)."""
     parser.add_argument("--robot", default="ur5", help="example-robot-data arm (default ur5)")
     parser.add_argument("--obstacles", default="cage",
                         help="comma-separated demo obstacle sets: cage, wires, plate, torus, none (default cage)")
@@ -38,13 +40,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _world(args):
     if args.scene:
-        import scenes
+        import scenes  # noqa: PLC0415 (the CLI imports the upper floors on use)
         return scenes.load(args.scene).world, f"scene {args.scene}"
-    from .demo import demo_world
+    from scenes.demo import demo_world  # noqa: PLC0415
     return demo_world(args.robot, args.obstacles), f"{args.robot} with {args.obstacles}"
 
 
 def run(args: argparse.Namespace, out=None) -> int:
+    """Run ``ompl-exact check``; returns the exit code (module docstring)."""
+    from ompl_exact_bench import segments as seg  # noqa: PLC0415 (the benchmark's segment sets and timers)
+
     out = out or sys.stdout
     if args.segments <= 0:
         raise InvalidArgumentError(f"--segments must be positive, got {args.segments}")
@@ -73,7 +78,6 @@ def run(args: argparse.Namespace, out=None) -> int:
     print(f"disagreements: {len(missed)} segment(s) the discrete validator accepts but the exact checker "
           f"rejects, {len(stricter)} the other way round", file=out)
     if len(missed):
-        from ompl_exact.checker import SegmentChecker
         chk = SegmentChecker(world, args.clearance, break_distance=args.break_distance)
         for i in missed[:10]:
             r = chk.check(segments.starts[i], segments.ends[i])

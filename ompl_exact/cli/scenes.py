@@ -5,7 +5,7 @@
     ompl-exact scenes cage -o wire_radius=0.002         # with loading options (TOML values)
     ompl-exact scenes cage --export cage.toml           # write it as a scene file
 
-The main CLI (``ompl_exact_bench.cli``) calls :func:`add_arguments` and :func:`run`. Exit codes: 0 ok,
+The scenes are :func:`scenes.load`'s; this module prints and exports them. Exit codes: 0 ok,
 2 bad input of any kind (unknown scene name or option, malformed scene file, missing mesh,
 unreadable file, unwritable ``--export`` path), with a one-line error naming it.
 """
@@ -21,7 +21,7 @@ import numpy as np
 
 from ompl_exact.errors import InvalidArgumentError, OmplExactError
 
-__all__ = ["add_arguments", "run", "main"]
+__all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -48,7 +48,7 @@ def _parse_options(items: list[str]) -> dict:
 
 
 def _table(out) -> None:
-    import scenes  # noqa: PLC0415
+    import scenes  # noqa: PLC0415 (the CLI imports the upper floors on use)
 
     rows = []
     for name in scenes.names():
@@ -106,7 +106,7 @@ def _details(scene, load_time: float, out) -> None:
 
 def run(args: argparse.Namespace, out=None, err=None) -> int:
     """Run the subcommand; returns the exit code."""
-    import scenes  # noqa: PLC0415
+    import scenes  # noqa: PLC0415 (the CLI imports the upper floors on use)
 
     out = out or sys.stdout
     err = err or sys.stderr
@@ -136,14 +136,3 @@ def run(args: argparse.Namespace, out=None, err=None) -> int:
         what = f"cannot write {args.export}" if args.export else f"cannot read {args.scene}"
         print(f"error: {what}: {exc.strerror or exc}", file=err)
         return 2
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Stand-alone entry point: ``python -m scenes.cli [scene] [--export FILE]``."""
-    parser = argparse.ArgumentParser(prog="ompl-exact scenes", description=__doc__.splitlines()[0])
-    add_arguments(parser)
-    return run(parser.parse_args(argv))
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -20,14 +20,19 @@ import argparse
 import sys
 from pathlib import Path
 
+from ompl_exact.certify import PathCertificate
 from ompl_exact.errors import CertificateFormatError
+from ompl_exact.verify import verify
 
-from .certify import FORMATS, Progress, read_path
+from ._output import Progress
 
 __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``ompl-exact verify`` (module docstring)."""
+    from planners.path_files import FORMATS  # noqa: PLC0415 (the CLI imports the upper floors on use)
+
     parser.add_argument("--scene", required=True, metavar="NAME|FILE.toml", help="built-in scene or scene file")
     parser.add_argument("certificate", metavar="CERT.json", help="the certificate")
     parser.add_argument("--path", default=None, metavar="PATH", help="also check it certifies this path")
@@ -36,8 +41,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace, out=None) -> int:
-    import scenes
-    import ompl_exact as oe
+    """Run ``ompl-exact verify``; returns the exit code (module docstring)."""
+    import scenes  # noqa: PLC0415 (the CLI imports the upper floors on use)
+    from planners.path_files import read_path  # noqa: PLC0415
 
     out = out or sys.stdout
     try:
@@ -45,10 +51,10 @@ def run(args: argparse.Namespace, out=None) -> int:
     except (OSError, UnicodeDecodeError) as exc:
         raise CertificateFormatError(f"certificate {args.certificate!r} cannot be read: "
                                      f"{getattr(exc, 'strerror', None) or exc}") from None
-    cert = oe.PathCertificate.from_json(text)
+    cert = PathCertificate.from_json(text)
     world = scenes.load(args.scene).world
     path = None if args.path is None else read_path(args.path, args.format)
-    v = oe.verify(world, cert, path=path, progress=Progress(args.quiet, "verify"))
+    v = verify(world, cert, path=path, progress=Progress(args.quiet, "verify"))
     where = "" if v.segment is None else f" (segment {v.segment}" + (
         f", pair {v.pair[0]} / {v.pair[1]}" if v.pair else "") + (
         f", t in [{v.interval[0]:.6g}, {v.interval[1]:.6g}]" if v.interval else "") + ")"
