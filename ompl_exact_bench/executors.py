@@ -40,6 +40,8 @@ import numpy as np
 
 from ompl_exact.errors import InvalidArgumentError, OmplExactError
 
+from .registry import trial_module
+
 __all__ = [
     "Task",
     "TrialError",
@@ -111,8 +113,6 @@ def item_rng(seed: int, experiment: str, scene: str, item: int, stream: str = ""
 
 
 def _trial_function(experiment: str) -> Callable:
-    from .experiments import trial_module  # noqa: PLC0415 (import in the worker)
-
     return importlib.import_module(trial_module(experiment)).run_trial
 
 

@@ -1,15 +1,6 @@
 """The paper's experiments as a registry, and the driver that runs one through an executor.
 
-=====================  ======================================  =========================================
-experiment             module                                  paper
-=====================  ======================================  =========================================
-``greedy-dist``        :mod:`ompl_exact_bench.greedy_dist`     Table 1 (§3.2)
-``bounds``             :mod:`ompl_exact_bench.bounds`          Fig. 5 (§3.3)
-``colliding-segments`` :mod:`ompl_exact_bench.segments_tables` Table 2 (§4.1)
-``free-segments``      :mod:`ompl_exact_bench.segments_tables` Table 3 (§4.1)
-``planners``           :mod:`ompl_exact_bench.planners_table`  Table 4 (§4.2)
-``smoothing``          :mod:`ompl_exact_bench.smoothing`       Table 5 (§4.3)
-=====================  ======================================  =========================================
+The experiments and their modules: :mod:`ompl_exact_bench.registry`.
 
 Each experiment module defines an :class:`Experiment` object (what to run: scenes, item counts,
 parameters, how to cut the work into :class:`~ompl_exact_bench.executors.Task` objects, how to
@@ -34,22 +25,10 @@ from pathlib import Path
 from ompl_exact.errors import InvalidArgumentError, UnknownNameError
 from . import report
 from .executors import SerialExecutor, Task, chunks, run_tasks
+from .registry import EXPERIMENTS, ORDER, trial_module
 
 __all__ = ["EXPERIMENTS", "ORDER", "Experiment", "Context", "experiment", "trial_module", "run_experiment",
            "render", "load_result", "deterministic", "load_scene", "results_page"]
-
-#: experiment name -> module defining it (attribute ``EXPERIMENTS[name]`` of that module's registry).
-EXPERIMENTS = {
-    "greedy-dist": "ompl_exact_bench.greedy_dist",
-    "bounds": "ompl_exact_bench.bounds",
-    "colliding-segments": "ompl_exact_bench.segments_tables",
-    "free-segments": "ompl_exact_bench.segments_tables",
-    "planners": "ompl_exact_bench.planners_table",
-    "smoothing": "ompl_exact_bench.smoothing",
-}
-
-#: Order of ``ompl-exact bench all`` (free-segments before planners: planners reuse its ε).
-ORDER = ("greedy-dist", "bounds", "colliding-segments", "free-segments", "planners", "smoothing")
 
 
 @dataclass
@@ -142,13 +121,6 @@ def experiment(name: str) -> Experiment:
         raise UnknownNameError("experiment", name, [*EXPERIMENTS, "all", "report", "list"])
     module = importlib.import_module(EXPERIMENTS[name])
     return module.EXPERIMENTS[name]
-
-
-def trial_module(name: str) -> str:
-    """Module whose ``run_trial`` runs tasks of experiment ``name``."""
-    if name not in EXPERIMENTS:
-        raise UnknownNameError("experiment", name, EXPERIMENTS)
-    return EXPERIMENTS[name]
 
 
 _SCENES: dict = {}
