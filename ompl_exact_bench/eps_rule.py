@@ -91,9 +91,10 @@ def write_markdown(result: dict, sweep_label: str, compare_label: str) -> str:
                      report.ratio(pr["sbl"], pr["asbl"]) if pr else None, ladder])
     lines = ["# SBL at the paper's ε rule vs A-SBL", "",
              "Rule ε: the coarsest resolution (OMPL's fraction of the maximum extent) at which SBL solved "
-             f"every run and every returned path was proven contact-free by a fresh exact checker (sweep: {sweep_label}). "
+             "every run and every returned path was proven contact-free by a fresh exact checker "
+             f"(sweep: {sweep_label}). "
              f"SBL and A-SBL times [s, mean over the runs] from {compare_label}; \"same run\" = both planners "
              "in one benchmark run with SBL at the rule ε (the only comparable times on a shared machine).", "",
-             report.md_table(["scene (paper)", "rule ε", "SBL s", "SBL free paths", "A-SBL s", "SBL/A-SBL", "times from",
-                              "paper SBL/A-SBL", "contact-free SBL paths per ε (sweep)"], rows)]
+             report.md_table(["scene (paper)", "rule ε", "SBL s", "SBL free paths", "A-SBL s", "SBL/A-SBL",
+                              "times from", "paper SBL/A-SBL", "contact-free SBL paths per ε (sweep)"], rows)]
     return "\n".join(lines) + "\n"

@@ -22,7 +22,6 @@ and writes a progress line on stderr.
 from __future__ import annotations
 
 import importlib
-import math
 import multiprocessing
 import os
 import re

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ompl_exact.errors import InvalidArgumentError, UnknownNameError
+
 from . import report
 from .executors import SerialExecutor, Task, chunks, run_tasks
 from .registry import EXPERIMENTS, ORDER, trial_module

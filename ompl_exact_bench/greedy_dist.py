@@ -43,6 +43,7 @@ import numpy as np
 import pinocchio as pin
 
 from ompl_exact.distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN, make_request
+
 from . import paper, report
 from .executors import item_rng
 from .experiments import Experiment, load_scene, records
@@ -240,8 +241,8 @@ class GreedyDist(Experiment):
         for scene in doc["scenes"]:
             recs = [r for r in records(doc, "main", scene)]
             n_q = sum(r["data"]["n_pairs"] for r in recs)
-            row = {"paper": load_scene(scene).paper, "configurations": len(recs), "pairs_per_configuration": recs[0]["data"]["n_pairs"] if recs else 0,
-                   "queries": n_q}
+            row = {"paper": load_scene(scene).paper, "configurations": len(recs),
+                   "pairs_per_configuration": recs[0]["data"]["n_pairs"] if recs else 0, "queries": n_q}
             for m in METHODS:
                 tot = sum(r["timing"].get(m, 0.0) for r in recs)
                 row[f"us_{m}"] = 1e6 * tot / n_q if n_q and tot > 0 else None
@@ -272,13 +273,13 @@ class GreedyDist(Experiment):
                  "counts to Python, so we compare *ratios to the collision check*: ours in time, the paper's in "
                  "BV pairs tested.", ""]
         heads = ["scene (paper)", "pairs", "coll µs", "new(0) µs", f"new({b:g}) µs", "dist µs",
-                 f"approx µs", "new(0)/coll", "paper new/coll", f"new({b:g})/coll", "dist/coll", "paper dist/coll",
+                 "approx µs", "new(0)/coll", "paper new/coll", f"new({b:g})/coll", "dist/coll", "paper dist/coll",
                  "approx/coll", "paper approx/coll"]
         rows = []
         for scene, row in s.items():
             key = row["paper"]
             pr = paper.row(paper.TABLE1, key)
-            pc = lambda m: report.ratio(pr[m][0], pr["coll"][0]) if pr else None  # noqa: E731
+            pc = lambda m, pr=pr: report.ratio(pr[m][0], pr["coll"][0]) if pr else None  # noqa: E731
             c = row["us_coll"]
             rows.append([f"{scene} ({key or '–'})", str(row["pairs_per_configuration"]), row["us_coll"], row["us_new0"],
                          row["us_new"], row["us_dist"], row["us_approx"],
@@ -286,7 +287,7 @@ class GreedyDist(Experiment):
                          report.ratio(row["us_dist"], c), pc("dist"), report.ratio(row["us_approx"], c), pc("approx")])
         lines += [report.md_table(heads, rows), ""]
         heads = ["scene (paper)", "free pairs", "free configs", "μ new(0)", f"μ new({b:g})", "paper μ",
-                 f"μ' approx", "paper μ'", "approx = exact"]
+                 "μ' approx", "paper μ'", "approx = exact"]
         if with_abs:
             heads += [f"μ' (abs_err {a:g})", "approx(abs) = exact"]
         rows = []
@@ -307,7 +308,8 @@ class GreedyDist(Experiment):
         lines += [
             f"- μ = mean η / exact distance over free pairs (exact distance > {MIN_MARGIN:g} m); paper: over free "
             "configurations. μ' uses the lower approximation d̃ / (1 + rel_err) of coal's approximate distance d̃.",
-            f"- approx = `coal.distance` with `rel_err = {r:g}`" + (f" (and a second run with `abs_err = {a:g}`)" if with_abs else "")
+            f"- approx = `coal.distance` with `rel_err = {r:g}`"
+            + (f" (and a second run with `abs_err = {a:g}`)" if with_abs else "")
             + ". \"approx = exact\" is the fraction of queries where it returned the exact distance: "
             + (f"{100 * min(exact_all):.0f}–{100 * max(exact_all):.0f}%" if exact_all else "–")
             + ". coal's mesh–mesh traversal stops early only when `c ≥ d − abs_err` **and** `c (1 + rel_err) ≥ d` "
@@ -361,7 +363,7 @@ class GreedyDist(Experiment):
             parts.append(f"{scene}: new(0)/coll {report.fmt(report.ratio(row['us_new0'], row['us_coll']), 2)}×, "
                          f"dist/new {report.fmt(report.ratio(row['us_dist'], row['us_new']), 2)}×, "
                          f"μ {report.fmt(row['mu'], pct=True)}")
-        return [f"Table 1 (GREEDY-DIST): " + "; ".join(parts)] if parts else []
+        return ["Table 1 (GREEDY-DIST): " + "; ".join(parts)] if parts else []
 
 
 EXPERIMENTS = {

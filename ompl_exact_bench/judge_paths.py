@@ -58,6 +58,7 @@ def _solve(scene, planner: str, seed: int, time_limit: float, clearance: float) 
     from ompl import geometric as og  # noqa: PLC0415
 
     import planners  # noqa: PLC0415
+
     from .planners_compare import RULE_EPS  # noqa: PLC0415
 
     cfg = planners.ASBLConfig(seed=seed, clearance=clearance)
@@ -96,8 +97,9 @@ def judge_paths(scene_names: Sequence[str], planner_names: Iterable[str] = PLANN
     Raises:
         UnknownNameError: an unknown planner (the valid choices are listed).
     """
-    import scenes  # noqa: PLC0415
     from ompl import util as ou  # noqa: PLC0415
+
+    import scenes  # noqa: PLC0415
     from ompl_exact.judge import Judge  # noqa: PLC0415
 
     # OMPL honours one seed per process: RRTConnect's runs are repeatable as a sequence (same
@@ -145,7 +147,8 @@ def markdown(results: Sequence[JudgedPath], spacing: float, clearance: float | N
     for scene, planner in keys:
         rs = [r for r in results if (r.scene, r.planner) == (scene, planner)]
         solved = [r for r in rs if r.solved]
-        rows.append([scene, planner, f"{len(solved)}/{len(rs)}", f"{sum(bool(r.contact) for r in solved)}/{len(solved)}",
+        rows.append([scene, planner, f"{len(solved)}/{len(rs)}",
+                     f"{sum(bool(r.contact) for r in solved)}/{len(solved)}",
                      1e3 * min(r.min_distance for r in solved) if solved else None,
                      float(np.median([r.judge_s for r in solved])) if solved else None])
     return "\n".join([
@@ -153,5 +156,5 @@ def markdown(results: Sequence[JudgedPath], spacing: float, clearance: float | N
         f"`ompl_exact.judge.Judge` (coal's exact distances, conservative advancement, spacing {1e3 * spacing:g} mm "
         "near contact) on every returned path, unsmoothed. \"in contact\" = some sample at exact distance ≤ 0." +
         ("" if clearance is None else f" Planners' checkers at δ = {clearance:g} m."), "",
-        report.md_table(["scene", "planner", "solved", "in contact (judge)", "smallest distance mm", "judge s (median)"],
-                        rows)]) + "\n"
+        report.md_table(["scene", "planner", "solved", "in contact (judge)", "smallest distance mm",
+                         "judge s (median)"], rows)]) + "\n"

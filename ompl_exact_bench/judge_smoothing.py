@@ -80,6 +80,7 @@ def judge_table5(scene: str, runs: int = 1, *, walks: bool = False, params: Mapp
             rejects, ``runs < 1`` or a bad slice.
     """
     from ompl_exact import Judge  # noqa: PLC0415
+
     from .experiments import load_scene, make_context  # noqa: PLC0415
     from .smoothing import walk_and_smooth  # noqa: PLC0415
 
@@ -122,7 +123,8 @@ def markdown(runs: list[JudgedRun], spacing: float = DEFAULT_SPACING) -> str:
     lines = [f"`ompl_exact.judge.Judge` (the world's pairs, coal's exact distances, spacing {1e3 * spacing:g} mm "
              "near contact) on Table 5's paths, regenerated from the experiment's seeds. \"contact\" = some "
              "sample at exact distance ≤ 0.", "",
-             "| scene | run | path | walk segments | σ | segments judged | contact (judge) | closest mm | pair | judge s |",
+             "| scene | run | path | walk segments | σ | segments judged | contact (judge) | closest mm | pair "
+             "| judge s |",
              "|:--|--:|:--|--:|--:|:--|:--|--:|:--|--:|"]
     for r in runs:
         lines.append(f"| {r.scene} | {r.run} | {r.path} | {r.walk_segments:,} | {100 * r.sigma:.2f} % | "

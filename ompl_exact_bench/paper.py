@@ -26,12 +26,18 @@ SCENE_OF = {
 #: ("dist") and 0.5-approximate distance ("approx"); μ and μ' [%] = mean lower bound of GREEDY-DIST
 #: / of the approximate algorithm, as a fraction of the exact distance, on free configurations.
 TABLE1 = {
-    "Fig. 1": {"coll": (2.1, 0.03), "new": (2.1, 0.03), "dist": (822, 226), "approx": (8.0, 0.17), "mu": 78, "mu_approx": 59},
-    "Fig. 6(a)": {"coll": (11, 0.12), "new": (13, 0.15), "dist": (502, 51), "approx": (29, 0.66), "mu": 91, "mu_approx": 64},
-    "Fig. 6(b)": {"coll": (4.8, 0.17), "new": (4.7, 0.14), "dist": (466, 47), "approx": (23, 0.78), "mu": 88, "mu_approx": 63},
-    "Fig. 7(a)": {"coll": (14, 0.52), "new": (14, 0.45), "dist": (2342, 458), "approx": (69, 2.4), "mu": 65, "mu_approx": 60},
-    "Fig. 7(b)": {"coll": (73, 2.1), "new": (85, 2.2), "dist": (1363, 216), "approx": (174, 6.6), "mu": 52, "mu_approx": 57},
-    "Fig. 7(c)": {"coll": (44, 0.52), "new": (52, 0.66), "dist": (1845, 215), "approx": (172, 4.2), "mu": 58, "mu_approx": 59},
+    "Fig. 1": {"coll": (2.1, 0.03), "new": (2.1, 0.03), "dist": (822, 226), "approx": (8.0, 0.17),
+               "mu": 78, "mu_approx": 59},
+    "Fig. 6(a)": {"coll": (11, 0.12), "new": (13, 0.15), "dist": (502, 51), "approx": (29, 0.66),
+                  "mu": 91, "mu_approx": 64},
+    "Fig. 6(b)": {"coll": (4.8, 0.17), "new": (4.7, 0.14), "dist": (466, 47), "approx": (23, 0.78),
+                  "mu": 88, "mu_approx": 63},
+    "Fig. 7(a)": {"coll": (14, 0.52), "new": (14, 0.45), "dist": (2342, 458), "approx": (69, 2.4),
+                  "mu": 65, "mu_approx": 60},
+    "Fig. 7(b)": {"coll": (73, 2.1), "new": (85, 2.2), "dist": (1363, 216), "approx": (174, 6.6),
+                  "mu": 52, "mu_approx": 57},
+    "Fig. 7(c)": {"coll": (44, 0.52), "new": (52, 0.66), "dist": (1845, 215), "approx": (172, 4.2),
+                  "mu": 58, "mu_approx": 59},
 }
 
 #: Table 2: ms per segment, 1,000 random colliding segments with free endpoints.

@@ -54,6 +54,7 @@ from pathlib import Path
 import numpy as np
 
 from ompl_exact.errors import InvalidArgumentError, UnknownNameError
+
 from . import paper, planners_compare, report
 from .executors import Task, item_seed
 from .experiments import Context, Experiment, load_scene
@@ -73,13 +74,13 @@ for _p in OMPL_PLANNERS:
 # ---------------------------------------------------------------------------- in the child process
 def _child(spec: dict) -> dict:
     """One trial: ``spec['runs']`` Benchmark runs of one configuration (executed in a fresh process)."""
-    import scenes  # noqa: PLC0415
     from ompl import base as ob  # noqa: PLC0415
     from ompl import geometric as og  # noqa: PLC0415
     from ompl import tools as ot  # noqa: PLC0415
     from ompl import util as ou  # noqa: PLC0415
 
     import planners  # noqa: PLC0415
+    import scenes  # noqa: PLC0415
     from ompl_exact.path import PathChecker  # noqa: PLC0415
     from ompl_exact.validator import ExactMotionValidator  # noqa: PLC0415
 
@@ -202,7 +203,7 @@ def run_trial(task: Task) -> dict:
         result = json.loads(outp.read_text()) if outp.exists() else None
     wall = time.perf_counter() - t0
     if result is None:
-        tail = "\n".join(l for l in (err or "").splitlines() if "leaked" not in l)[-2000:]
+        tail = "\n".join(ln for ln in (err or "").splitlines() if "leaked" not in ln)[-2000:]
         return {"records": [{"item": i, "data": {"config": config, "run": i},
                              "timing": {"crashed": True, "solved": False, "time_s": None, "certified": None,
                                         "collision_free": None}}
@@ -221,18 +222,18 @@ def run_trial(task: Task) -> dict:
 def split_log(text: str) -> tuple[list[str], list[list[str]]]:
     """(header lines up to the planner count, [planner block lines]) of an OMPL benchmark log."""
     lines = text.splitlines()
-    k = next(i for i, l in enumerate(lines) if re.fullmatch(r"\d+ planners", l.strip()))
+    k = next(i for i, ln in enumerate(lines) if re.fullmatch(r"\d+ planners", ln.strip()))
     header, count = lines[:k], int(lines[k].split()[0])
     blocks, i = [], k + 1
     for _ in range(count):
         start = i
         i += 1                                                  # planner name
-        nc = int(lines[i].split()[0]); i += 1 + nc               # common properties
-        npr = int(lines[i].split()[0]); i += 1 + npr             # run properties
-        nr = int(lines[i].split()[0]); i += 1 + nr               # runs
-        if lines[i].strip() != ".":                             # progress properties
-            npp = int(lines[i].split()[0]); i += 1 + npp
-            nr2 = int(lines[i].split()[0]); i += 1 + nr2
+        i += 1 + int(lines[i].split()[0])                       # common properties
+        i += 1 + int(lines[i].split()[0])                       # run properties
+        i += 1 + int(lines[i].split()[0])                       # runs
+        if lines[i].strip() != ".":                             # progress properties, their runs
+            i += 1 + int(lines[i].split()[0])
+            i += 1 + int(lines[i].split()[0])
         if lines[i].strip() != ".":
             raise ValueError(f"malformed benchmark log near line {i + 1}: {lines[i]!r}")
         i += 1
@@ -252,8 +253,8 @@ def merge_logs(texts: list[str]) -> str:
         blocks += b
     if header is None:
         raise ValueError("no benchmark log to merge")
-    out = [f"{total:g} seconds spent to collect the data" if l.endswith("seconds spent to collect the data") else l
-           for l in header]
+    out = [f"{total:g} seconds spent to collect the data" if ln.endswith("seconds spent to collect the data") else ln
+           for ln in header]
     out.append(f"{len(blocks)} planners")
     for b in blocks:
         out += b
@@ -451,7 +452,8 @@ class PlannersTable(Experiment):
         md = out / f"{self.name}.md"
         md.write_text("\n".join(lines) + "\n")
         csv_rows = [{"scene": sc, "config": cfg, **{k: v for k, v in c.items() if k != "error"},
-                     "resolution_rad": r["resolution"]["rad"]} for sc, r in s.items() for cfg, c in r["configs"].items()]
+                     "resolution_rad": r["resolution"]["rad"]}
+                    for sc, r in s.items() for cfg, c in r["configs"].items()]
         files += [md, report.write_csv(out / f"{self.name}.csv", csv_rows), self._plot(doc, out / f"{self.name}.png")]
         return files
 
@@ -496,8 +498,8 @@ class PlannersTable(Experiment):
                 a = tot.setdefault(v, [0, 0])
                 a[0] += c["collision_free"]
                 a[1] += c["solved"]
-        out.append("returned paths proven contact-free by a fresh exact checker (not an independent judge): " + ", ".join(
-            f"{v} checking {a[0]}/{a[1]}" for v, a in tot.items()))
+        out.append("returned paths proven contact-free by a fresh exact checker (not an independent judge): "
+                   + ", ".join(f"{v} checking {a[0]}/{a[1]}" for v, a in tot.items()))
         return out
 
 

@@ -29,6 +29,7 @@ import sys
 from pathlib import Path
 
 from ompl_exact.errors import InvalidArgumentError, UnknownNameError
+
 from . import experiments as ex
 from . import report
 from .executors import DEFAULT_DASK_TIMEOUT, TrialError, make_executor

@@ -19,20 +19,23 @@ misses nothing on the set.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ompl_exact.checker import SegmentChecker
-from ompl_exact.distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
+from ompl_exact.distance import MIN_MARGIN
 from ompl_exact.errors import InvalidArgumentError
+from ompl_exact.geometry import mesh
 from ompl_exact.validator import array_to_state, make_setup
+from ompl_exact.world import CollisionWorld, StaticChecker
+from scenes import meshes  # the procedural obstacle meshes live with the scenes
 
 from .report import progress as show_progress
 
-__all__ = ["SegmentSet", "random_segments", "walk_segments", "MAX_DRAWS_PER_SEGMENT", "ground_truth", "time_exact", "time_discrete",
-           "SegmentBenchmark", "run", "format_report", "STATIC_CHECKS"]
+__all__ = ["SegmentSet", "random_segments", "walk_segments", "MAX_DRAWS_PER_SEGMENT", "ground_truth", "time_exact",
+           "time_discrete", "SegmentBenchmark", "run", "format_report", "STATIC_CHECKS"]
 
 #: Static checks the discrete validator can use (see the module docstring).
 STATIC_CHECKS = ("compiled", "pinocchio")
@@ -103,7 +106,8 @@ def walk_segments(world, start: np.ndarray, n: int, rng: np.random.Generator, *,
     while len(a) < n:
         budget -= 1
         if budget < 0:
-            raise InvalidArgumentError(f"only {len(a)} of {n} walk steps found free in {MAX_DRAWS_PER_SEGMENT * n:,} draws")
+            raise InvalidArgumentError(f"only {len(a)} of {n} walk steps found free in "
+                                       f"{MAX_DRAWS_PER_SEGMENT * n:,} draws")
         nxt = q.copy()
         j = int(rng.integers(world.nq))
         nxt[j] = np.clip(nxt[j] + rng.uniform(-step, step), world.lower[j], world.upper[j])
@@ -157,7 +161,6 @@ def time_discrete(world, segments: SegmentSet, resolution: float, clearance: flo
         raise InvalidArgumentError(f"static must be one of {', '.join(STATIC_CHECKS)}, got {static!r}")
     ss = make_setup(world, "discrete", resolution=resolution, clearance=clearance)
     if static == "pinocchio":
-        from ompl_exact.world import StaticChecker
 
         test, n = StaticChecker(world, clearance, backend="python"), world.nq
         ss.setStateValidityChecker(lambda state: test(np.array(state[0:n], dtype=float)))
@@ -231,7 +234,8 @@ def format_report(b: SegmentBenchmark) -> str:
         t = e["times"]
         wrong = int(np.sum(e["free"] & col))
         lines.append(f"| {label} | {_stat(1e3 * t[free], np.median):.3f} | {_stat(1e3 * t[free], np.mean):.3f} | "
-                     f"{_stat(1e3 * t[col], np.median):.3f} | {_stat(1e3 * t[col], np.mean):.3f} | {wrong} | {queries} |")
+                     f"{_stat(1e3 * t[col], np.median):.3f} | {_stat(1e3 * t[col], np.mean):.3f} | {wrong} "
+                     f"| {queries} |")
 
     for (c, backend), e in b.exact.items():
         row(f"exact δ={c:g} m ({backend})", e, int(np.median(e["queries"][free])) if free.any() else "–")
@@ -267,10 +271,6 @@ def format_report(b: SegmentBenchmark) -> str:
 
 def cage_world(robot: str = "ur5", wire_radius: float = 0.003, spacing: float = 0.2):
     """``robot`` at the origin inside a box cage of thin wires (one merged BVH), paper Fig. 6."""
-    from scenes import meshes  # the procedural obstacle meshes live with the scenes
-
-    from ompl_exact.geometry import mesh
-    from ompl_exact.world import CollisionWorld
 
     world = CollisionWorld.from_robot(robot)
     cage = meshes.cage(wire_radius=wire_radius, spacing=spacing)

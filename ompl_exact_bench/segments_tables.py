@@ -48,6 +48,7 @@ import pinocchio as pin
 
 from ompl_exact.distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
 from ompl_exact.errors import InvalidArgumentError
+
 from . import paper, report
 from . import segments as seglib
 from .executors import Task, chunks, item_rng
@@ -282,7 +283,8 @@ def _python_reference(sc: _Scene, S, clearance: float, p, primary: dict) -> dict
         colliding = SegmentChecker(sc.world, clearance, break_distance=bd,
                                    backend="python" if primary["free"][k] else primary["backend"]).check(qa, qb)
         judged = Judge(sc.world).check(qa, qb)
-        if colliding.free or judged.collides or witness_distance(sc.world, colliding.q, colliding.pair) > clearance + 1e-9:
+        if (colliding.free or judged.collides
+                or witness_distance(sc.world, colliding.q, colliding.pair) > clearance + 1e-9):
             raise AssertionError(f"segment {k}: the Python and the compiled backend disagree beyond the clearance "
                                  f"semantics (judge: contact {judged.collides}, min distance {judged.min_distance} m)")
     return ref
@@ -435,12 +437,12 @@ class CollidingSegments(_SegmentsBase):
                  report.md_table(["scene (paper)", "segments", "simple ε=0 ms", "new δ=0 ms", "new (Python) ms",
                                   "new/simple",
                                   "paper simple", "paper new", "paper new/simple",
-                                  f"OMPL discrete ε={res:g} ms", f"its misses", "new/discrete"], rows), "",
+                                  f"OMPL discrete ε={res:g} ms", "its misses", "new/discrete"], rows), "",
                  f"- exact checker backend: {', '.join(sorted({r['backend'] for r in s.values()}))}; \"new (Python)\" "
                  "is the Python reference backend on the same segments (same verdicts, checked).",
                  "- every segment's collision was found by both checkers: "
-                 + ", ".join(f"{sc}: exact {r['exact_found']}/{r['segments']}, simple {r['bisection_found']}/{r['segments']}"
-                             for sc, r in s.items()) + ".",
+                 + ", ".join(f"{sc}: exact {r['exact_found']}/{r['segments']}, "
+                             f"simple {r['bisection_found']}/{r['segments']}" for sc, r in s.items()) + ".",
                  f"- median ms (new / simple / OMPL discrete ε={res:g}): " + ", ".join(
                      f"{sc}: {report.fmt(r['exact_median_ms'])} / {report.fmt(r['bisection_median_ms'])}"
                      f" / {report.fmt(r.get('discrete_default_median_ms'))}"
@@ -509,11 +511,13 @@ class FreeSegments(_SegmentsBase):
     def check_params(self, p: dict) -> None:
         super().check_params(p)
         lad = p.get("ladder")
-        if not (isinstance(lad, (list, tuple)) and lad and all(isinstance(e, (int, float)) and 0 < e <= 1 for e in lad)):
+        if not (isinstance(lad, (list, tuple)) and lad
+                and all(isinstance(e, (int, float)) and 0 < e <= 1 for e in lad)):
             raise InvalidArgumentError(f"ladder must be a non-empty list of resolutions in (0, 1], got {lad!r}")
         p["ladder"] = sorted((float(e) for e in lad), reverse=True)
         cl = p.get("clearances")
-        if not (isinstance(cl, (list, tuple)) and len(cl) == 2 and all(isinstance(c, (int, float)) and c >= 0 for c in cl)):
+        if not (isinstance(cl, (list, tuple)) and len(cl) == 2
+                and all(isinstance(c, (int, float)) and c >= 0 for c in cl)):
             raise InvalidArgumentError(f"clearances must be two numbers >= 0 [m], got {cl!r}")
 
     def summarize(self, doc: dict) -> dict:
@@ -628,7 +632,8 @@ class FreeSegments(_SegmentsBase):
     def headline(self, doc: dict) -> list[str]:
         s = doc["summary"]
         return ["Table 3 (free segments): speed-up of the exact checker over the needed discrete ε: " + ", ".join(
-            f"{sc} {report.fmt(r['speedup_1'], 2)}× (δ=1 mm) / {report.fmt(r['speedup_2'], 2)}× (δ=1 cm) at ε={r['eps_needed']:g}"
+            f"{sc} {report.fmt(r['speedup_1'], 2)}× (δ=1 mm) / {report.fmt(r['speedup_2'], 2)}× (δ=1 cm) "
+            f"at ε={r['eps_needed']:g}"
             for sc, r in s.items())]
 
 

@@ -38,6 +38,7 @@ import math
 import numpy as np
 
 from ompl_exact.errors import InvalidArgumentError
+
 from . import paper, report
 from .executors import Task, item_rng
 from .experiments import Experiment, load_scene, records
@@ -187,7 +188,8 @@ class Smoothing(Experiment):
                          pr["walk_segments"] if pr else None, pr["walk_s"] if pr else None,
                          pr["smooth_steps"] if pr else None, pr["smooth_s"] if pr else None,
                          f"{pr['sigma']}%" if pr else "–",
-                         report.ratio(r["ms_per_walk_segment"], 1e3 * pr["walk_s"] / pr["walk_segments"]) if pr else None])
+                         report.ratio(r["ms_per_walk_segment"], 1e3 * pr["walk_s"] / pr["walk_segments"])
+                         if pr else None])
         p = doc["params"]
         from planners.random_walk import DEFAULT_MAX_STEPS, DEFAULT_STEP  # noqa: PLC0415
         from planners.smoothing import VERTEX_SHORTCUTS  # noqa: PLC0415
@@ -214,7 +216,8 @@ class Smoothing(Experiment):
                      f"{sc} {report.fmt(r['ms_per_walk_segment'])} / {report.fmt(r['ms_per_smooth_step'])}"
                      for sc, r in s.items()) + ".",
                  "- smoothed paths re-certified by a fresh exact checker: " + ", ".join(
-                     f"{sc} {sum(1 for v in r['audit_valid'] if v)}/{len([v for v in r['audit_valid'] if v is not None])}"
+                     f"{sc} {sum(1 for v in r['audit_valid'] if v)}/"
+                     f"{len([v for v in r['audit_valid'] if v is not None])}"
                      for sc, r in s.items()) + "."]
         md = out / f"{self.name}.md"
         md.write_text("\n".join(lines) + "\n")
@@ -246,7 +249,8 @@ class Smoothing(Experiment):
     def headline(self, doc: dict) -> list[str]:
         s = doc["summary"]
         return ["Table 5 (walk + smoothing): " + ", ".join(
-            f"{sc}: {report.fmt(r['walk_segments'])} segs, σ {report.fmt(r['sigma'], pct=True)}" for sc, r in s.items())]
+            f"{sc}: {report.fmt(r['walk_segments'])} segs, σ {report.fmt(r['sigma'], pct=True)}"
+            for sc, r in s.items())]
 
 
 EXPERIMENTS = {

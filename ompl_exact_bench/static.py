@@ -21,6 +21,8 @@ import numpy as np
 from ompl_exact.errors import InvalidArgumentError
 from ompl_exact.static import StaticChecker
 
+from .report import md_table
+
 __all__ = ["StaticComparison", "compare", "format_report"]
 
 
@@ -46,7 +48,8 @@ def _times(test, states: Sequence[np.ndarray], repeats: int) -> tuple[np.ndarray
     return verdicts, best * 1e3
 
 
-def compare(world, label: str, states: Sequence[np.ndarray], clearance: float = 0.0, repeats: int = 3) -> StaticComparison:
+def compare(world, label: str, states: Sequence[np.ndarray], clearance: float = 0.0,
+            repeats: int = 3) -> StaticComparison:
     """Time both static checkers on ``states`` (configurations inside the limits)."""
     if repeats < 1 or not len(states):
         raise InvalidArgumentError(f"need repeats >= 1 and at least one state, got {repeats} and {len(states)}")
@@ -63,7 +66,6 @@ def compare(world, label: str, states: Sequence[np.ndarray], clearance: float = 
 
 
 def format_report(results: Sequence[StaticComparison]) -> str:
-    from .report import md_table
 
     rows = []
     for r in results:

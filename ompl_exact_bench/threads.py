@@ -17,6 +17,8 @@ import numpy as np
 import ompl_exact as oe
 from ompl_exact.errors import InvalidArgumentError
 
+from .report import md_table
+
 __all__ = ["ThreadRun", "measure", "format_report"]
 
 
@@ -55,7 +57,7 @@ def measure(world, segments: Sequence[tuple[np.ndarray, np.ndarray]], threads: S
     out, reference = [], {}
     for what, items, fn in (("segments", segments, sc.check_many), ("paths", paths, pc.check_many)):
         for k in threads:
-            seconds, verdicts = _run(lambda: fn(items, threads=k), repeats)
+            seconds, verdicts = _run(lambda fn=fn, items=items, k=k: fn(items, threads=k), repeats)
             if reference.setdefault(what, verdicts) != verdicts:
                 raise AssertionError(f"{what} on {k} threads: verdicts differ from the first run")
             out.append(ThreadRun(what, k, len(items), seconds))
@@ -63,7 +65,6 @@ def measure(world, segments: Sequence[tuple[np.ndarray, np.ndarray]], threads: S
 
 
 def format_report(runs: Sequence[ThreadRun]) -> str:
-    from .report import md_table
 
     base = {r.what: r.throughput for r in runs if r.threads == 1}
     rows = [[r.what, r.threads, r.items, f"{r.seconds:.3f}", f"{r.throughput:.0f}",

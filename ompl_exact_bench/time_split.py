@@ -113,7 +113,8 @@ def measure(scene_names, resolution: float = 0.002, clearance: float = 1e-3, see
                                                           - r["audit_seconds"] for r in runs]))
             row[kind]["solved"] = f"{sum(r['solved'] for r in runs)}/{len(runs)}"
             row[kind]["floor_seconds"] = float(np.median([r["milestone_seconds"] + r["proof_seconds"] for r in runs]))
-            row[kind]["static_seconds"] = float(np.median([r["milestone_seconds"] + r["checker_seconds"] for r in runs]))
+            row[kind]["static_seconds"] = float(np.median([r["milestone_seconds"] + r["checker_seconds"]
+                                                           for r in runs]))
         sbl = row["SBL"]
         row["bound"] = report.ratio(sbl["seconds"], sbl["seconds"] - sbl["checker_seconds"])
         row["sbl_over_asbl"] = report.ratio(sbl["seconds"], row["ASBL"]["seconds"])
@@ -154,7 +155,8 @@ def format_markdown(result: dict, resolution, clearance: float, n_seeds: int) ->
         "path after the query (A-SBL's settings). \"ceiling\" = SBL query / (A-SBL milestones + proof), medians: "
         "the most SBL/A-SBL an A-SBL could reach whose failing path tests and bookkeeping cost nothing; \"limit\" = "
         "the largest of (SBL milestones + edge checks) / A-SBL milestones, SBL audit / A-SBL proof and SBL other / "
-        "A-SBL other: the most SBL/A-SBL any speed of the parts both planners share allows (ompl_exact_bench.time_split).", "",
+        "A-SBL other: the most SBL/A-SBL any speed of the parts both planners share allows "
+        "(ompl_exact_bench.time_split).", "",
         report.md_table(["scene", "planner", "solved", "query s", "query s (mean)", "edge checks s", "edge share",
                          "milestones s", "audit s", "audit share", "other s", "milestones", "pair queries",
                          "proof s", "SBL/A-SBL", "bound", "ceiling", "limit", "SBL ε"], rows)]) + "\n"

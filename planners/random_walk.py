@@ -267,7 +267,7 @@ class BodiesBelow:
             self._owner.append(np.concatenate(own))
         self.moves = moves                      # (groups, nq): DOF moves group
         self.weights = np.zeros((len(self.names), world.nq))
-        for g, name in enumerate(self.names):
+        for g in range(len(self.names)):
             for i in self._index[g]:
                 P, r = world.hull(i)        # the same set as above, in its parent joint's frame
                 self.weights[g] = np.maximum(self.weights[g], point_weights(model, int(geoms[i].parentJoint), P, r))

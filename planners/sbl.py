@@ -88,11 +88,12 @@ from ompl_exact.errors import InvalidArgumentError, InvalidConfigurationError
 from ompl_exact.path import PathChecker
 from ompl_exact.validator import ExactMotionValidator
 
+from . import lazy
 from .audit import AuditResult, audit, audit_settings, recheck
 from .config import ASBLConfig, ResolvedConfig
-
-from . import lazy
-from .lazy import GOAL as _GOAL, START as _START
+from .data import export_trees, to_planner_data
+from .lazy import GOAL as _GOAL
+from .lazy import START as _START
 from .stats import SBLStats
 from .tree import Node, Tree, check_trees
 
@@ -238,12 +239,10 @@ class SBLCore(ob.Planner):
     def export_planner_data(self) -> ob.PlannerData:
         """The trees as an ``ob.PlannerData`` (start tree tag 1, goal tree tag 2; goal-tree edges
         point towards the goal roots, as in OMPL's SBL). Use this instead of ``getPlannerData``."""
-        from .data import to_planner_data
         return to_planner_data(self)
 
     def trees(self) -> dict:
         """Plain-Python snapshot of both trees (see :func:`planners.data.export_trees`)."""
-        from .data import export_trees
         return export_trees(self)
 
     def check_trees(self) -> list[str]:

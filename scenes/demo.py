@@ -17,6 +17,8 @@ from ompl_exact.errors import UnknownNameError
 from ompl_exact.geometry import mesh
 from ompl_exact.world import CollisionWorld
 
+from . import meshes  # the procedural obstacle meshes
+
 __all__ = ["OBSTACLE_SETS", "demo_world"]
 
 OBSTACLE_SETS = ("cage", "wires", "plate", "torus", "none")
@@ -28,7 +30,6 @@ def demo_world(robot: str = "ur5", obstacles: str = "cage") -> CollisionWorld:
     Args:
         obstacles: comma-separated names from :data:`OBSTACLE_SETS`.
     """
-    from scenes import meshes  # procedural obstacle meshes live with the scenes
 
     world = CollisionWorld.from_robot(robot)
     names = [n.strip() for n in obstacles.split(",") if n.strip()]

@@ -256,7 +256,8 @@ class Scene:
         """
         dim = si.getStateDimension()
         if dim != self.world.nq:
-            raise InvalidArgumentError(f"state space has dimension {dim}, scene {self.name!r} has {self.world.nq} joints")
+            raise InvalidArgumentError(f"state space has dimension {dim}, scene {self.name!r} has "
+                                       f"{self.world.nq} joints")
         if self.goal_region is not None:
             return RegionGoal(si, self, seed)
         g = ob.GoalState(si)

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+import scenes
 from ompl_exact_bench import levers
 from ompl_exact_bench import segments as seglib
 from ompl_exact_bench.report import emit
@@ -19,8 +20,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--scene", default="ur5-cage",
                    help="'ur5-cage' (UR5 in a 3 mm wire cage) or a built-in scene name (default ur5-cage)")
     p.add_argument("--walk", action="store_true",
-                   help="segments of a one-joint random walk from the scene's start (ompl_exact_bench.segments.walk_segments) "
-                        "instead of random segments (for cluttered scenes such as car-body and lattice-9)")
+                   help="segments of a one-joint random walk from the scene's start "
+                        "(ompl_exact_bench.segments.walk_segments) instead of random segments (for cluttered scenes "
+                        "such as car-body and lattice-9)")
     p.add_argument("--n", type=int, default=200, help="number of segments (default 200)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--repeats", type=int, default=3, help="runs per segment and variant; the minimum counts")
@@ -32,8 +34,6 @@ def main(argv: list[str] | None = None) -> int:
     if args.scene == "ur5-cage":
         world, label = seglib.cage_world("ur5", 0.003), "UR5 in a cage of 3 mm wires"
     else:
-        import scenes
-
         scene = scenes.load(args.scene)
         world, label = scene.world, f"scene {args.scene}"
     rng = np.random.default_rng(args.seed)

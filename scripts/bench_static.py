@@ -11,6 +11,7 @@ import sys
 
 import numpy as np
 
+import scenes
 from ompl_exact_bench import static
 
 
@@ -24,8 +25,6 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.n <= 0 or args.repeats <= 0:
         p.error("--n and --repeats must be positive")
-    import scenes
-
     results = []
     for name in args.scenes:
         print(f"[{name}] loading", file=sys.stderr, flush=True)
@@ -33,7 +32,8 @@ def main(argv: list[str] | None = None) -> int:
         world = scene.world
         rng = np.random.default_rng(args.seed)
         states = [world.random_configuration(rng) for _ in range(args.n // 2)]
-        anchors = (np.asarray(scene.start, float), np.asarray(scene.goal if scene.goal is not None else scene.goal_region.seed, float))
+        goal = scene.goal if scene.goal is not None else scene.goal_region.seed
+        anchors = (np.asarray(scene.start, float), np.asarray(goal, float))
         while len(states) < args.n:
             q = anchors[len(states) % 2] + rng.normal(0.0, args.sigma, world.nq)
             states.append(np.clip(q, world.lower, world.upper))

@@ -15,9 +15,9 @@ import shlex
 import sys
 from pathlib import Path
 
+from ompl_exact.errors import OmplExactError
 from ompl_exact_bench import hpp
 from ompl_exact_bench.report import emit, environment
-from ompl_exact.errors import OmplExactError
 
 
 def main(argv: list[str] | None = None) -> int:

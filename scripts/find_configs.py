@@ -22,6 +22,8 @@ import pinocchio as pin
 
 import scenes
 from ompl_exact import SegmentChecker
+from scenes.builtin import _CAR_ROBOTS
+from scenes.meshes import welding_gun_tip
 from scenes.spec import build_world
 
 #: Clearance [m] every start/goal candidate keeps from everything (exact static check with a margin).
@@ -125,7 +127,6 @@ def find_cage(rng, **opts):
 
 
 def find_cage_gun(rng):
-    from scenes.meshes import welding_gun_tip
 
     world, lo, hi = world_of("cage-gun")
     fr = Frames(world)
@@ -175,7 +176,6 @@ def find_thin_rod(rng):
 
 
 def find_machine_tool(rng):
-    from scenes.meshes import welding_gun_tip
 
     world, lo, hi = world_of("machine-tool")
     fr = Frames(world)
@@ -215,7 +215,6 @@ def find_workshop(rng):
 
 
 def find_car_body(rng):
-    from scenes.builtin import _CAR_ROBOTS
 
     spec = scenes.builtin_spec("car-body")
     full, lo, hi = build_world(spec, "search car-body")
@@ -231,11 +230,11 @@ def find_car_body(rng):
         # Start: tool at the lower side panel (the robot is at work on the car); goal: the front
         # pair over the hood, the others at the window line. All outside the shell, so the arms
         # only move in the open space around the car.
-        def low(q, x0=x0, side=side):
+        def low(q, x0=x0, side=side, fr=fr):
             p = fr.position(q, "tool0")
             return abs(p[0] - x0) < 0.4 and 0.95 < side * p[1] < 1.1 and 0.5 < p[2] < 0.8
 
-        def high(q, x0=x0, side=side):
+        def high(q, x0=x0, side=side, fr=fr):
             p = fr.position(q, "tool0")
             if x0 > 0.5:
                 return 1.3 < p[0] < 1.9 and 0.35 < side * p[1] < 0.85 and 1.12 < p[2] < 1.4
@@ -271,7 +270,8 @@ FINDERS = {"cage": find_cage, "cage-gun": find_cage_gun, "thin-rod": find_thin_r
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scenes", nargs="*", metavar="SCENE", help=f"scenes to search (default: all of {', '.join(FINDERS)})")
+    p.add_argument("scenes", nargs="*", metavar="SCENE",
+                   help=f"scenes to search (default: all of {', '.join(FINDERS)})")
     p.add_argument("--seed", type=int, default=SEED, help=f"random seed (default {SEED}, the literals' seed)")
     args = p.parse_args(argv)
     unknown = [s for s in args.scenes if s not in FINDERS]

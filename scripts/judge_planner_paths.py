@@ -11,6 +11,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from ompl import util as ou
+
 from ompl_exact_bench import judge_paths, report
 
 TABLE4 = ["cage", "cage-gun", "machine-tool", "workshop", "car-body"]
@@ -32,8 +34,6 @@ def main(argv: list[str] | None = None) -> int:
         p.error("--seeds must be >= 1")
     if not 0.0 <= args.clearance <= 1.0:
         p.error(f"--clearance must be in [0, 1] m, got {args.clearance}")
-    from ompl import util as ou
-
     ou.setLogLevel(ou.LOG_WARN)                     # one line per path from us, not OMPL's info
     results = judge_paths.judge_paths(args.scenes, args.planners, range(args.seeds), spacing=args.spacing,
                                       time_limit=args.time, clearance=args.clearance,

@@ -15,8 +15,8 @@ import json
 import sys
 from pathlib import Path
 
-from ompl_exact_bench import judge_smoothing, report
 from ompl_exact.errors import InvalidArgumentError
+from ompl_exact_bench import judge_smoothing, report
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -12,8 +12,11 @@ import math
 import sys
 from pathlib import Path
 
-from ompl_exact_bench import report, time_split
+from ompl import util as ou
+
 from ompl_exact.errors import InvalidArgumentError
+from ompl_exact_bench import report, time_split
+from ompl_exact_bench.planners_compare import RULE_EPS
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -30,8 +33,6 @@ def main(argv: list[str] | None = None) -> int:
     if args.seeds < 1:
         raise InvalidArgumentError(f"--seeds must be >= 1, got {args.seeds}")
     if args.resolution == "rule":
-        from ompl_exact_bench.planners_compare import RULE_EPS
-
         resolution = RULE_EPS
     else:
         try:
@@ -40,8 +41,6 @@ def main(argv: list[str] | None = None) -> int:
             resolution = math.nan
         if not 0 < resolution <= 1:
             raise InvalidArgumentError(f"--resolution must be in (0, 1] or 'rule', got {args.resolution!r}")
-    from ompl import util as ou
-
     ou.setLogLevel(ou.LOG_WARN)                     # one line per query from us, not OMPL's info
     result = time_split.measure(args.scenes, resolution, args.clearance, range(args.seeds), args.time,
                                 progress=lambda line: print(line, file=sys.stderr))

@@ -15,8 +15,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ompl_exact_bench import eps_rule, report
 from ompl_exact.errors import InvalidArgumentError
+from ompl_exact_bench import eps_rule, report
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -80,8 +80,8 @@ def _parser() -> tuple[argparse.ArgumentParser, dict]:
     for name, (module_name, help_text) in COMMANDS.items():
         module, options = _load(name, module_name)
         if options is None:
-            p = sub.add_parser(name, help=f"unavailable: {module.reason}",
-                               description=f"unavailable: {module_name} cannot be imported: {module.reason}")
+            sub.add_parser(name, help=f"unavailable: {module.reason}",
+                           description=f"unavailable: {module_name} cannot be imported: {module.reason}")
         else:
             # add_arguments may set the description (bench: the benchmark runner's docstring).
             doc = options.description or (module.__doc__.split("\n\n")[0] if module.__doc__ else help_text)

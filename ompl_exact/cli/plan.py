@@ -117,8 +117,9 @@ def run(args) -> int:
     t_start = time.perf_counter()
     _check_args(args)
 
-    import scenes  # noqa: PLC0415 (heavy imports after the checks)
     from ompl import util as ou  # noqa: PLC0415
+
+    import scenes  # noqa: PLC0415 (heavy imports after the checks)
     from planners.query import QuerySettings, run_query  # noqa: PLC0415
     from scenes.view import write_view  # noqa: PLC0415
 

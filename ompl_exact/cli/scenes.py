@@ -94,8 +94,8 @@ def _details(scene, load_time: float, out) -> None:
               f"(start: top at {g.height(w, scene.start):.3f} m)", file=out)
         print(f"goal state   {_vec(g.seed)}", file=out)
     changed = [i for i in range(w.nq) if scene.lower[i] != w.lower[i] or scene.upper[i] != w.upper[i]]
-    print(f"bounds       {'joint limits' if not changed else f'planning bounds differ from the limits on {len(changed)} joints'}",
-          file=out)
+    bounds = "joint limits" if not changed else f"planning bounds differ from the limits on {len(changed)} joints"
+    print(f"bounds       {bounds}", file=out)
     print("joints       " + ", ".join(f"{n} [{lo:.3g}, {hi:.3g}]" for n, lo, hi in
                                      zip(w.joint_names, scene.lower, scene.upper)), file=out)
     print("bodies", file=out)

@@ -74,12 +74,51 @@ through the same loader on both sides.
 
 from __future__ import annotations
 
-from .common import SCENES, DEFAULT_HPP_VENV, HPP_VERSION, HPP_ROBOT_NAME, HPP_OBSTACLES_NAME, DEFAULT_VALIDATORS, DEFAULT_CLEARANCES, JUDGE_SPACING, WorldMismatchError, HppWorkerError
-from .venv import HppVenv, find_hpp_venv, create_hpp_venv, install_hint, load_scene
-from .urdf import rpy_from_matrix, matrix_from_rpy, write_stl, read_stl, mesh_arrays, geometry_urdf, obstacles_urdf, robot_urdf_with_tools
-from .job import WORKER_SOURCE, save_segments, load_segments, HppJob, describe_world, compare_placements, check_validators, run_hpp
-from .measure import CheckerRun, Disagreement, our_label, hpp_label, joint_pair_groups, SceneComparison, time_ours, judge_disagreements, compare
+from .common import (
+    DEFAULT_CLEARANCES,
+    DEFAULT_HPP_VENV,
+    DEFAULT_VALIDATORS,
+    HPP_OBSTACLES_NAME,
+    HPP_ROBOT_NAME,
+    HPP_VERSION,
+    JUDGE_SPACING,
+    SCENES,
+    HppWorkerError,
+    WorldMismatchError,
+)
+from .job import (
+    WORKER_SOURCE,
+    HppJob,
+    check_validators,
+    compare_placements,
+    describe_world,
+    load_segments,
+    run_hpp,
+    save_segments,
+)
+from .measure import (
+    CheckerRun,
+    Disagreement,
+    SceneComparison,
+    compare,
+    hpp_label,
+    joint_pair_groups,
+    judge_disagreements,
+    our_label,
+    time_ours,
+)
 from .report import _margin, _wrongness, format_report, semantics  # noqa: F401  (private ones: tests)
+from .urdf import (
+    geometry_urdf,
+    matrix_from_rpy,
+    mesh_arrays,
+    obstacles_urdf,
+    read_stl,
+    robot_urdf_with_tools,
+    rpy_from_matrix,
+    write_stl,
+)
+from .venv import HppVenv, create_hpp_venv, find_hpp_venv, install_hint, load_scene
 
 __all__ = [
     "SCENES",

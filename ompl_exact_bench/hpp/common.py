@@ -6,7 +6,6 @@ from pathlib import Path
 
 from ompl_exact.errors import OmplExactError
 
-
 #: Scenes this benchmark can give to HPP: a single UR arm, obstacles that are meshes, boxes,
 #: cylinders or spheres, tools as meshes. ``cage`` is :func:`ompl_exact_bench.segments.cage_world` (no floor).
 SCENES = ("cage", "machine-tool", "workshop")

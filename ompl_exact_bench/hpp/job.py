@@ -9,12 +9,23 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import coal
 import numpy as np
+import pinocchio as pin
 
+from ompl_exact import robots as registry
 from ompl_exact.errors import InvalidArgumentError, UnsupportedModelError
 
 from ..segments import SegmentSet
-from .common import HPP_OBSTACLES_NAME, HPP_ROBOT_NAME, HppWorkerError, PLACEMENT_TOLERANCE, WARMUP_SEGMENTS, WorldMismatchError, HPP_KINDS
+from .common import (
+    HPP_KINDS,
+    HPP_OBSTACLES_NAME,
+    HPP_ROBOT_NAME,
+    PLACEMENT_TOLERANCE,
+    WARMUP_SEGMENTS,
+    HppWorkerError,
+    WorldMismatchError,
+)
 from .urdf import mesh_arrays, obstacles_urdf, robot_urdf_with_tools, write_stl
 from .venv import HppVenv
 
@@ -55,7 +66,6 @@ class HppJob:
 
 
 def _geometry_description(geometry, name: str, directory: Path, index: int) -> dict:
-    import coal
 
     if isinstance(geometry, coal.BVHModelBase):
         V, F = mesh_arrays(geometry)
@@ -77,7 +87,6 @@ def _geometry_description(geometry, name: str, directory: Path, index: int) -> d
 
 def _joint_frame_link(model, joint: int, prefix: str) -> str:
     """The URDF link whose frame is joint ``joint``'s frame (the joint's child link)."""
-    import pinocchio as pin
 
     for f in model.frames:
         if (int(f.parentJoint) == joint and f.type == pin.FrameType.BODY and f.placement.isIdentity(1e-12)
@@ -95,9 +104,7 @@ def describe_world(world, robot: str, directory: Path | str, n_checks: int = 5, 
     Raises:
         UnsupportedModelError: several robots, locked joints, or geometry URDF cannot express.
     """
-    import pinocchio as pin
 
-    from ompl_exact import robots as registry
 
     directory = Path(directory)
     if len(world.robot_prefixes) != 1:

@@ -11,10 +11,11 @@ from pathlib import Path
 
 import numpy as np
 
+import ompl_exact as oe
 from ompl_exact.errors import InvalidArgumentError
 
 from ..report import progress as show_progress
-from ..segments import SegmentSet
+from ..segments import SegmentSet, random_segments
 from .common import DEFAULT_CLEARANCES, DEFAULT_VALIDATORS, JUDGE_SPACING, WARMUP_SEGMENTS
 from .job import check_hpp_world, check_validators, describe_world, run_hpp
 from .venv import HppVenv, load_scene
@@ -116,7 +117,6 @@ def hpp_label(kind: str, tolerance: float) -> str:
 def time_ours(world, segments: SegmentSet, clearance: float, repeat: int = 1, warmup: int = WARMUP_SEGMENTS,
               progress: bool = True) -> CheckerRun:
     """Our compiled checker at ``clearance`` [m] on every segment (see the module docstring)."""
-    import ompl_exact as oe
 
     sc = oe.SegmentChecker(world, clearance, backend="compiled")
     for qa, qb in zip(segments.starts[:warmup], segments.ends[:warmup]):
@@ -142,7 +142,6 @@ def judge_disagreements(world, segments: SegmentSet, runs: Sequence[CheckerRun],
                         indices: Iterable[int], spacing: float = JUDGE_SPACING,
                         progress: bool = True) -> list[Disagreement]:
     """Judge the segments ``indices`` independently, and measure every checker's witness there."""
-    import ompl_exact as oe
 
     judge = oe.Judge(world, spacing=spacing)
     out = []
@@ -176,7 +175,6 @@ def compare(scene: str, n: int, seed: int, venv: HppVenv, *, clearances: Sequenc
         WorldMismatchError: HPP's world is not ours (nothing timed).
         HppWorkerError: the HPP worker failed.
     """
-    from ..segments import random_segments
 
     if not isinstance(n, int) or n <= 0:
         raise InvalidArgumentError(f"n must be a positive integer, got {n!r}")

@@ -7,6 +7,9 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
+from ompl_exact.distance import MIN_MARGIN
+
+from ..report import fmt, md_table
 from .common import HPP_VERSION, JUDGE_SPACING, WARMUP_SEGMENTS
 from .measure import Disagreement, SceneComparison
 
@@ -38,7 +41,6 @@ def _wrongness(d: Disagreement, label: str, margin: float) -> str | None:
 def _margin(label: str) -> float:
     """The contact threshold [m] of a checker's *colliding* verdict (see the module docstring)."""
     if label.startswith("ours δ="):
-        from ompl_exact.distance import MIN_MARGIN
 
         return max(float(label.split("=", 1)[1]), MIN_MARGIN)
     return 0.0
@@ -46,7 +48,6 @@ def _margin(label: str) -> float:
 
 def format_scene(c: SceneComparison) -> str:
     """Markdown section of one scene."""
-    from ..report import fmt, md_table
 
     col = c.colliding
     free = ~col

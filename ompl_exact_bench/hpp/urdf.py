@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import struct
+import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
@@ -134,7 +135,6 @@ def robot_urdf_with_tools(urdf_text: str, tools: Sequence[Mapping[str, object]])
     Raises:
         InvalidArgumentError: a tool name clashes with a link of the URDF, or its parent is not one.
     """
-    import xml.etree.ElementTree as ET
 
     root = ET.fromstring(urdf_text)
     links = {el.get("name") for el in root.iter("link")}

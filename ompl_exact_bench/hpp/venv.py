@@ -9,8 +9,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import scenes
 from ompl_exact.errors import InvalidArgumentError, UnsupportedModelError
 
+from ..segments import cage_world
 from .common import DEFAULT_HPP_VENV, HPP_VERSION, SCENES
 
 
@@ -86,10 +88,8 @@ def load_scene(name: str, wire_radius: float = 0.003):
     if name not in SCENES:
         raise InvalidArgumentError(f"unknown scene {name!r}; valid choices: {', '.join(SCENES)}")
     if name == "cage":
-        from ..segments import cage_world
 
         return cage_world("ur5", wire_radius), "ur5", f"UR5 in a cage of {wire_radius * 1e3:g} mm wires (no floor)"
-    import scenes
 
     scene = scenes.load(name)
     robots = scene.spec["robots"]
