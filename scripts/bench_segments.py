@@ -10,9 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ompl_exact.distance import DEFAULT_BREAK_DISTANCE
 from ompl_exact_bench import segments as bench
 from ompl_exact_bench.report import emit
-from ompl_exact_bench.segments import DEFAULT_BREAK_DISTANCE  # noqa: F401 (re-exported for --help)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -25,7 +25,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--resolutions", type=float, nargs="+",
                    default=[0.05, 0.02, 0.01, 0.005, 0.002, 0.001, 0.0005, 0.0002, 0.0001],
                    help="discrete resolutions (fraction of the space's maximum extent)")
-    p.add_argument("--break-distance", type=float, default=bench.DEFAULT_BREAK_DISTANCE,
+    p.add_argument("--break-distance", type=float, default=DEFAULT_BREAK_DISTANCE,
                    help="coal traversal break distance [m]")
     p.add_argument("--backends", nargs="+", default=["compiled", "python"], choices=["compiled", "python"],
                    help="exact checker backends to time (default: both)")

@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import ast
 import importlib.metadata
+import subprocess
+import sys
 import tomllib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -96,7 +98,7 @@ def imports(modules: Mapping[str, Path | None]) -> list[Import]:
             if target is not None and target != name:
                 edges.append(Import(name, target, node.lineno, in_function, type_only))
 
-        def visit(node: ast.AST, in_function: bool, type_only: bool) -> None:
+        def visit(node: ast.AST, in_function: bool, type_only: bool, package=package) -> None:
             for child in ast.iter_child_nodes(node):
                 func = in_function or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
                 if isinstance(child, ast.Import):
@@ -271,6 +273,24 @@ def test_the_cli_reaches_every_upper_floor_lazily(graph):
     _, edges = graph
     lazily = {e.target.split(".")[0] for e in edges if _in(e.source, "ompl_exact.cli") and e.in_function}
     assert {"planners", "scenes", "ompl_exact_bench"} <= lazily
+
+
+# ----------------------------------------------------------------------------- the scripts
+SCRIPTS = sorted((ROOT / "scripts").glob("*.py"))
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=[s.name for s in SCRIPTS])
+def test_each_script_is_a_thin_main_that_answers_help(script):
+    tree = ast.parse(script.read_text(encoding="utf-8"))
+    assert ast.get_docstring(tree), "a script says what it does in its docstring (its --help)"
+    assert any(isinstance(n, ast.FunctionDef) and n.name == "main" for n in tree.body)
+    parsers = [n for n in ast.walk(tree) if isinstance(n, ast.Call) and getattr(n.func, "attr", "") == "ArgumentParser"]
+    assert parsers and all(any(k.arg == "description" and isinstance(k.value, ast.Name) and k.value.id == "__doc__"
+                               for k in p.keywords) for p in parsers)
+    # Its imports resolve against the installed packages (-P: not this source tree).
+    proc = subprocess.run([sys.executable, "-P", str(script), "--help"], capture_output=True, text=True,
+                          timeout=300, cwd=script.parent.parent.parent)
+    assert proc.returncode == 0 and proc.stdout.startswith("usage:"), proc.stderr[-2000:]
 
 
 # ----------------------------------------------------------------------------- installed names
