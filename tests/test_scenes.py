@@ -17,9 +17,9 @@ from ompl import util as ou
 
 import scenes
 from ompl_exact import SegmentChecker
+from ompl_exact.cli import scenes as cli
 from ompl_exact.errors import InvalidArgumentError, UnknownNameError
 from ompl_exact.linkage import prism
-from ompl_exact.cli import scenes as cli
 from scenes import meshes
 from scenes.spec import clear_cache
 
