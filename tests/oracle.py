@@ -6,15 +6,27 @@ The pair set matters as much as the distances: every pair of bodies on different
 joints, minus an *explicit* list of excluded body pairs — for robots from files, the links the
 URDF makes adjacent and the SRDF disables, parsed here from the XML by :func:`urdf_exclusions`.
 A pair the world silently drops is therefore still checked here, and a test fails.
+
+The soundness assertions on a checker's verdicts are written once, here: a "free" verdict must be
+judged free by the oracle (:func:`assert_free`, :func:`assert_path_free`), a collision's witness
+must be a real (pseudo-)collision of a pair the oracle checks (:func:`assert_witness`);
+:func:`assert_verdict_sound` / :func:`assert_verdicts_sound` / :func:`assert_path_verdict_sound`
+apply the one that fits each verdict.
 """
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
-from ompl_exact.judge import Judge
+import numpy as np
+
+from ompl_exact.judge import Judge, Judgement
+
+#: The oracle's default sample spacing near contact [m]: a quarter of the thinnest obstacle of the
+#: suite's worlds (1 mm wires), so a missed contact would have to cut through less than that.
+FLOOR = 2.5e-4
 
 
 def urdf_exclusions(urdf: str | Path, srdf: str | Path | None = None, prefix: str = "") -> set[frozenset[str]]:
@@ -76,8 +88,93 @@ class Oracle(Judge):
     def __init__(self, world, excluded: Iterable[frozenset[str]] = ()):
         super().__init__(world, excluded=list(excluded))
 
-    def check(self, qa, qb, floor: float = 2.5e-4, contact: float = 0.0):
+    def check(self, qa, qb, floor: float = FLOOR, contact: float = 0.0):
         return super().check(qa, qb, spacing=floor, contact=contact)
 
-    def path_collides(self, path, floor: float = 2.5e-4) -> bool:
+    def path_collides(self, path, floor: float = FLOOR) -> bool:
         return self.path(path, spacing=floor).collides
+
+
+# ----------------------------------------------------------------------------- soundness assertions
+def _q(q) -> str:
+    return np.array2string(np.asarray(q, dtype=float), precision=6, separator=", ", max_line_width=10**6)
+
+
+def assert_free(oracle: Judge, qa, qb, floor: float = FLOOR, contact: float = 0.0,
+                what: str = "segment") -> Judgement:
+    """A "free" verdict on the straight segment ``[qa, qb]`` holds: the oracle, sampling with
+    ``floor`` [m] near contact, finds no pair within ``contact`` [m] (0: in contact). Returns the
+    oracle's judgement (its ``min_distance`` [m] bounds a claimed clearance from above).
+
+    ``oracle`` may be any :class:`~ompl_exact.judge.Judge` (``floor`` is then its ``spacing``)."""
+    v = oracle.check(qa, qb, floor, contact)  # positional: an Oracle's floor, a Judge's spacing
+    assert not v.collides, (
+        f"{what} said free; the oracle found {v.pair} at t={v.t:.6f} with exact distance "
+        f"{v.min_distance:.3g} m <= {contact:.3g} m (qa={_q(qa)}, qb={_q(qb)})")
+    return v
+
+
+def assert_path_free(oracle: Judge, path: Sequence[object], floor: float = FLOOR, what: str = "path") -> None:
+    """A "free" verdict on a piecewise-linear path holds: :func:`assert_free` on every segment
+    (a one-vertex path: its configuration)."""
+    qs = [np.asarray(q, dtype=float) for q in path]
+    assert qs, f"{what}: an empty path"
+    for i, (a, b) in enumerate(zip(qs[:-1], qs[1:]) if len(qs) > 1 else [(qs[0], qs[0])]):
+        assert_free(oracle, a, b, floor, what=f"{what}, segment {i},")
+
+
+def assert_witness(oracle: Oracle, qa, qb, witness, what: str = "witness") -> float:
+    """A collision witness on ``[qa, qb]`` is real: its ``pair`` is one the oracle checks, its ``q``
+    is the segment's configuration at its ``t``, and that pair's exact distance there is at most
+    its ``distance_bound`` [m] (a contact, or a pseudo-collision within the margin). ``witness`` is
+    anything with those attributes (a segment or path result, a certificate's witness). Returns
+    the exact distance [m]."""
+    pair = None if witness.pair is None else tuple(witness.pair)
+    assert pair in oracle.names, f"{what}: pair {pair} is not a pair the oracle checks"
+    qa, qb = np.asarray(qa, dtype=float), np.asarray(qb, dtype=float)
+    assert witness.t is not None and np.allclose(witness.q, qa + witness.t * (qb - qa), atol=1e-12), (
+        f"{what} {pair}: q={_q(witness.q)} is not the segment's configuration at t={witness.t}")
+    d = oracle.pair_distance(oracle.names.index(pair), witness.q)
+    assert d <= witness.distance_bound + 1e-9, (
+        f"{what} {pair} at t={witness.t:.6f}: exact distance {d:.6g} m > distance bound "
+        f"{witness.distance_bound:.6g} m (q={_q(witness.q)})")
+    return d
+
+
+def assert_verdict_sound(oracle: Oracle, qa, qb, result, floor: float = FLOOR, what: str = "segment") -> bool:
+    """A decided segment verdict (``free`` and, on collision, ``pair``, ``t``, ``q``,
+    ``distance_bound``) is sound by the oracle: :func:`assert_free` or :func:`assert_witness`.
+    Returns ``result.free``."""
+    assert not getattr(result, "inconclusive", False), f"{what}: inconclusive where a verdict was expected"
+    if result.free:
+        assert_free(oracle, qa, qb, floor, what=what)
+    else:
+        assert_witness(oracle, qa, qb, result, what=f"{what}: witness")
+    return bool(result.free)
+
+
+def assert_verdicts_sound(oracle: Oracle, segments: Sequence[tuple[object, object]], results: Sequence[object],
+                          floor: float = FLOOR) -> dict[str, int]:
+    """:func:`assert_verdict_sound` on each ``(qa, qb)`` and its result; the count of each verdict
+    (``{"free": n, "collision": m}``)."""
+    segments, results = list(segments), list(results)
+    assert len(segments) == len(results), (len(segments), len(results))
+    counts = {"free": 0, "collision": 0}
+    for i, ((qa, qb), r) in enumerate(zip(segments, results)):
+        counts["free" if assert_verdict_sound(oracle, qa, qb, r, floor, what=f"segment {i}") else "collision"] += 1
+    return counts
+
+
+def assert_path_verdict_sound(oracle: Oracle, path: Sequence[object], result, floor: float = FLOOR,
+                              what: str = "path") -> bool:
+    """A decided path verdict is sound: free, :func:`assert_path_free`; colliding, the witness on
+    segment ``result.segment`` is real (:func:`assert_witness`). Returns ``result.free``."""
+    assert not getattr(result, "inconclusive", False), f"{what}: inconclusive where a verdict was expected"
+    if result.free:
+        assert_path_free(oracle, path, floor, what=what)
+    else:
+        s = result.segment
+        assert s is not None and 0 <= s < max(len(path) - 1, 1), f"{what}: witness segment {s} of {len(path)} vertices"
+        assert_witness(oracle, path[s], path[s + 1] if s + 1 < len(path) else path[s], result,
+                       what=f"{what}, segment {s}: witness")
+    return bool(result.free)

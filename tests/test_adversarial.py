@@ -27,7 +27,7 @@ import pytest
 
 import ompl_exact as oe
 from conftest import GADGET_CHAIN, mixed_segments, robot_oracle, rot, torus_mesh, tube_mesh
-from oracle import Oracle, chain_exclusions
+from oracle import Oracle, assert_free, assert_verdicts_sound, chain_exclusions
 
 #: Both backends, always: CI makes the compiled one mandatory (tests/test_core.py).
 BACKENDS = ["python", "compiled"]
@@ -94,23 +94,12 @@ def long_reach_world() -> oe.CollisionWorld:
 # ------------------------------------------------------------------ the judge
 
 
-def judge(world, oracle: Oracle, checker, segments) -> dict:
-    """Every "free" is confirmed by the oracle; every witness is a real (pseudo-)collision of a
-    pair the oracle knows, at the configuration the witness names."""
-    counts = {"free": 0, "collision": 0}
-    for qa, qb in segments:
-        r = checker.check(qa, qb)
-        if r.free:
-            counts["free"] += 1
-            v = oracle.check(qa, qb)
-            assert not v.collides, f"said free; the oracle found contact of {v.pair} at t={v.t:.6f}"
-        else:
-            counts["collision"] += 1
-            assert r.pair in oracle.names, f"witness pair {r.pair} is not a pair the oracle checks"
-            assert np.allclose(r.q, qa + r.t * (qb - qa), atol=1e-12)
-            d = oracle.pair_distance(oracle.names.index(r.pair), r.q)
-            assert d <= r.distance_bound + 1e-9, f"witness {r.pair} at t={r.t}: distance {d} > {r.distance_bound}"
-    return counts
+def judge(oracle: Oracle, checker, segments) -> dict:
+    """Check every segment and judge each verdict (:func:`oracle.assert_verdicts_sound`): every
+    "free" is confirmed by the oracle; every witness is a real (pseudo-)collision of a pair the
+    oracle knows, at the configuration the witness names."""
+    segments = list(segments)
+    return assert_verdicts_sound(oracle, segments, [checker.check(qa, qb) for qa, qb in segments])
 
 
 @pytest.fixture(params=BACKENDS)
@@ -141,14 +130,14 @@ def test_carried_rod_is_checked_against_its_own_arm():
 
 def test_carried_rod_segments(SC):
     w = rod_world()
-    counts = judge(w, robot_oracle(w, "ur5"), SC(w, 1e-3), mixed_segments(w, np.random.default_rng(1), 40, (0.2, 1.2)))
+    counts = judge(robot_oracle(w, "ur5"), SC(w, 1e-3), mixed_segments(w, np.random.default_rng(1), 40, (0.2, 1.2)))
     assert counts["free"] >= 8 and counts["collision"] >= 8, counts
 
 
 def test_welding_gun_brushing_the_arm_and_a_wire(SC):
     w = gun_world()
     assert any("gun" in p and "wrist_2_link_0" in p for p in w.pairs)
-    counts = judge(w, robot_oracle(w, "ur5"), SC(w, 1e-3), mixed_segments(w, np.random.default_rng(2), 24, (0.1, 0.6)))
+    counts = judge(robot_oracle(w, "ur5"), SC(w, 1e-3), mixed_segments(w, np.random.default_rng(2), 24, (0.1, 0.6)))
     assert counts["free"] >= 4 and counts["collision"] >= 4, counts
 
 
@@ -167,7 +156,7 @@ def test_the_oracle_fails_a_world_that_drops_a_pair(SC):
             if w.is_valid(qb):
                 segs.append((q, qb))
     with pytest.raises(AssertionError, match="forearm_link_0"):
-        judge(w, oracle, SC(w, 1e-3), segs)
+        judge(oracle, SC(w, 1e-3), segs)
 
 
 def _body_points(geometry) -> np.ndarray:
@@ -229,20 +218,20 @@ def test_grazing_passes(SC, make, a, b):
     # 0.1 mm away: provably free (the floor margin is 10 µm) and free by the oracle.
     r = SC(free_world, 0.0).check(qa, qb)
     assert r.free and 0.0 < r.clearance_bound <= 1e-4
-    assert not Oracle(free_world).check(qa, qb, floor=1e-5).collides
+    assert_free(Oracle(free_world), qa, qb, floor=1e-5)
     # Strict: > 50 µm along the whole pass is true and provable; > 0.2 mm is false and refused.
     assert SC(free_world, 5e-5, strict=True).check(qa, qb).free
     assert not SC(free_world, 2e-4, strict=True).check(qa, qb).free
     # 0.05 mm deep: a collision at the closest approach, with a real witness.
     oracle = Oracle(deep_world)
     assert oracle.check(qa, qb, floor=1e-5).collides
-    counts = judge(deep_world, oracle, SC(deep_world, 0.0), [(qa, qb), (qb, qa)])
+    counts = judge(oracle, SC(deep_world, 0.0), [(qa, qb), (qb, qa)])
     assert counts == {"free": 0, "collision": 2}
 
 
 # ------------------------------------------------------------------ thin obstacles, long reach, every joint
 def test_thin_wires_and_plates(SC, ur5_thin):
-    counts = judge(ur5_thin, robot_oracle(ur5_thin, "ur5"), SC(ur5_thin, 1e-3),
+    counts = judge(robot_oracle(ur5_thin, "ur5"), SC(ur5_thin, 1e-3),
                    mixed_segments(ur5_thin, np.random.default_rng(4), 40, (0.2, 1.2)))
     assert counts["free"] >= 8 and counts["collision"] >= 8, counts
 
@@ -251,14 +240,14 @@ def test_long_reach_chain_among_wires(SC):
     w = long_reach_world()
     oracle = Oracle(w, chain_exclusions(["link1", "link2", "link3"]))
     assert set(oracle.names) == set(w.pairs)
-    counts = judge(w, oracle, SC(w, 1e-3), mixed_segments(w, np.random.default_rng(5), 60, (0.05, 0.6)))
+    counts = judge(oracle, SC(w, 1e-3), mixed_segments(w, np.random.default_rng(5), 60, (0.05, 0.6)))
     assert counts["free"] >= 10 and counts["collision"] >= 10, counts
 
 
 def test_prismatic_and_unaligned_joints(SC, gadget):
     oracle = Oracle(gadget, chain_exclusions(GADGET_CHAIN))
     assert set(oracle.names) == set(gadget.pairs)
-    counts = judge(gadget, oracle, SC(gadget, 1e-3), mixed_segments(gadget, np.random.default_rng(6), 120, (0.1, 1.5)))
+    counts = judge(oracle, SC(gadget, 1e-3), mixed_segments(gadget, np.random.default_rng(6), 120, (0.1, 1.5)))
     assert counts["free"] >= 20 and counts["collision"] >= 20, counts
 
 
@@ -285,7 +274,7 @@ def test_convex_links_are_judged_free_where_free_and_agree_with_mesh_links():
     assert isinstance(wc.collision_model.geometryObjects[0].geometry, coal.ConvexBase)
     oracle = Oracle(wc, chain_exclusions([f"link{i + 1}" for i in range(8)]))
     segments = mixed_segments(wc, np.random.default_rng(41), 60, (0.3, 2.0))
-    counts = judge(wc, oracle, oe.SegmentChecker(wc, 0.0, backend="compiled"), segments)
+    counts = judge(oracle, oe.SegmentChecker(wc, 0.0, backend="compiled"), segments)
     assert counts["free"] >= 10 and counts["collision"] >= 10, counts
     mesh_checker = oe.SegmentChecker(wm, 0.0, backend="compiled")
     convex_checker = oe.SegmentChecker(wc, 0.0, backend="compiled")

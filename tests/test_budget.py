@@ -22,7 +22,7 @@ import planners
 from conftest import mixed_segments, robot_oracle, slider_world
 from ompl_exact.errors import InvalidArgumentError
 from ompl_exact.validator import array_to_state
-from oracle import Oracle, chain_exclusions
+from oracle import Oracle, assert_free, assert_path_free, assert_witness, chain_exclusions
 
 ou.setLogLevel(ou.LOG_ERROR)
 
@@ -67,12 +67,10 @@ def assert_prefix_free(oracle: Oracle, path, r, floor: float) -> None:
     assert 0 <= r.segment < len(path) - 1 and 0.0 <= r.t_free < 1.0
     assert all(s is True for s in r.segment_status[:r.segment]) and r.segment_status[r.segment] is None
     for i in range(r.segment):
-        v = oracle.check(path[i], path[i + 1], floor=floor)
-        assert not v.collides, f"segment {i} reported proven free; the oracle found contact at t={v.t}"
+        assert_free(oracle, path[i], path[i + 1], floor, what=f"segment {i} (reported proven free)")
     if r.t_free > 0.0:
         a, b = path[r.segment], path[r.segment + 1]
-        v = oracle.check(a, a + r.t_free * (b - a), floor=floor)
-        assert not v.collides, f"[0, {r.t_free}] of segment {r.segment} reported free; contact at {v.t * r.t_free}"
+        assert_free(oracle, a, a + r.t_free * (b - a), floor, what=f"[0, {r.t_free}] of segment {r.segment}")
 
 
 def resume(checker, path, limit: int = 100_000):
@@ -137,7 +135,7 @@ def test_a_few_queries_give_inconclusive_with_a_free_prefix(backend, ur5_thin, u
             assert r.t is None and r.q is None and r.pair is None and r.distance_bound is None
             assert 0.0 <= r.t_free < 1.0
             if r.t_free > 0.0:
-                assert not ur5_oracle.check(a, a + r.t_free * (b - a)).collides
+                assert_free(ur5_oracle, a, a + r.t_free * (b - a), what=f"[0, {r.t_free}]")
             # the checker keeps nothing between calls: asking again does the same work again
             again = sc.check(a, b)
             assert again.inconclusive and again.t_free == r.t_free and again.stats == r.stats
@@ -157,9 +155,8 @@ def test_resuming_reaches_the_unbudgeted_verdict_and_every_prefix_is_free(backen
         seen, final = resume(oe.PathChecker(ur5_thin, backend=backend, max_pair_queries=40), path)
         assert len(seen) >= 3, "the budget should have cut this path several times"
         assert final.verdict == truth.verdict, (final.verdict, truth.verdict)
-        if truth.verdict == "collision":
-            d = ur5_oracle.pair_distance(ur5_oracle.names.index(final.pair), final.q)
-            assert d <= final.distance_bound + 1e-9  # a real witness
+        if truth.verdict == "collision":  # a real witness
+            assert_witness(ur5_oracle, path[final.segment], path[final.segment + 1], final)
         assert_prefixes_grow(seen)
         assert_prefix_free(ur5_oracle, path, seen[-1], 2.5e-4)  # the largest prefix holds the others
 
@@ -351,7 +348,7 @@ def test_asbl_with_a_budget_never_cuts_on_inconclusive_and_returns_only_certifie
             continue
         solved += 1
         assert planner.last_audit.valid and planners.audit(world, path).valid
-        assert not any(oracle.check(a, b, floor=2.5e-4).collides for a, b in zip(path[:-1], path[1:]))
+        assert_path_free(oracle, path, what=f"seed {seed}: the planned path")
         fallbacks += planner.last_audit.fresh
     assert solved >= 3
     assert fallbacks >= 1, "no run needed the fresh audit (the fallback is then untested here)"
@@ -388,4 +385,4 @@ def test_random_walk_and_smoother_take_no_unproven_step():
     smoothed = planners.smooth(walk.path, oe.PathChecker(world, max_pair_queries=2), steps=150, rng=0)
     assert smoothed.inconclusive > 0 and smoothed.length_after <= smoothed.length_before
     assert planners.audit(world, smoothed.path).valid
-    assert not judge.path(smoothed.path, spacing=2.5e-4).collides
+    assert_path_free(judge, smoothed.path, what="the smoothed walk")

@@ -11,7 +11,7 @@ import pytest
 
 import ompl_exact as oe
 from conftest import GADGET_CHAIN, robot_oracle, walk_paths
-from oracle import Oracle, chain_exclusions
+from oracle import Oracle, assert_free, assert_witness, chain_exclusions
 from test_adversarial import rod_world, slider_graze, swing_graze
 
 BACKENDS = ["python", "compiled"]
@@ -22,8 +22,6 @@ def backend(request):
     return request.param
 
 
-
-
 def judge_certificate(world, oracle, path, cert, floor=2.5e-4):
     """A free certificate: the oracle finds no contact on any segment, and each segment's
     clearance bound is below every distance the oracle samples on it. A collision: every
@@ -31,21 +29,16 @@ def judge_certificate(world, oracle, path, cert, floor=2.5e-4):
     (pseudo-)collision of a pair the oracle knows, at the point it names."""
     segments = len(path) - 1 if cert.free else cert.witness.segment
     for i in range(segments):
-        j = oracle.check(path[i], path[i + 1], floor=floor)
-        assert not j.collides, f"segment {i} said free; the oracle found contact of {j.pair} at t={j.t:.6f}"
+        j = assert_free(oracle, path[i], path[i + 1], floor, what=f"certificate segment {i}")
         if cert.free:
             assert j.min_distance >= cert.segment_clearance[i] - 1e-9, (i, j.min_distance, cert.segment_clearance[i])
     if not cert.free:
         w = cert.witness
         qa, qb = np.asarray(path[w.segment]), np.asarray(path[w.segment + 1])
-        assert np.allclose(w.q, qa + w.t * (qb - qa), atol=1e-12)
-        assert w.pair in oracle.names, f"witness pair {w.pair} is not a pair the oracle checks"
-        d = oracle.pair_distance(oracle.names.index(w.pair), w.q)
-        assert d <= w.distance_bound + 1e-9, (w.pair, d, w.distance_bound)
+        assert_witness(oracle, qa, qb, w, what=f"certificate segment {w.segment}: witness")
         if w.t_free is not None:  # [0, t_free] proven free, the witness within the tolerance past it
             assert 0.0 <= w.t_free <= w.t <= w.t_free + 1e-3 + 1e-12
-            q_free = qa + w.t_free * (qb - qa)
-            assert not oracle.check(qa, q_free, floor=floor).collides
+            assert_free(oracle, qa, qa + w.t_free * (qb - qa), floor, what=f"[0, t_free] of segment {w.segment}")
 
 
 @pytest.mark.parametrize("make, a, b", [(slider_graze, -0.5, 0.5), (swing_graze, -0.3, 0.3)])

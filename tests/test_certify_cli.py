@@ -12,6 +12,7 @@ import pytest
 import scenes
 from bench.cli import main
 from conftest import robot_oracle
+from oracle import assert_path_free
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +46,7 @@ def _write(path, rows, fmt):
 
 def test_plan_certificate_verifies(planned, oracle, capsys):
     out, cert, path = planned
-    assert not oracle.path_collides(path)
+    assert_path_free(oracle, path, what="the planned path")
     assert main(["verify", "--scene", "cage", str(cert), "--path", str(out)]) == 0
     assert "VERIFIED collision-free" in capsys.readouterr().out
 

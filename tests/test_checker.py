@@ -13,6 +13,7 @@ import pytest
 
 import ompl_exact as oe
 from conftest import free_configurations, robot_oracle, slider_world
+from oracle import assert_free, assert_verdict_sound
 
 
 # ------------------------------------------------------------------ the certificate's two cases
@@ -132,17 +133,11 @@ def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
     pseudo = oe.SegmentChecker(world, 1e-3, backend=backend)
     strict = oe.SegmentChecker(world, 2e-3, strict=True, backend=backend)
     counts = {"free": 0, "collision": 0}
-    for qa, qb in segs:
+    for i, (qa, qb) in enumerate(segs):
         r = pseudo.check(qa, qb)
-        if r.free:
-            counts["free"] += 1
-            v = oracle.check(qa, qb)
-            assert not v.collides, f"checker said free, oracle found contact at t={v.t} pair={v.pair}"
-        else:
-            counts["collision"] += 1
-            # Every witness is really in collision or within δ, for the pair it names.
-            assert r.pair in oracle.names
-            assert oracle.pair_distance(oracle.names.index(r.pair), r.q) <= r.distance_bound + 1e-9
+        # Every free is free by the oracle; every witness is really in collision or within δ, for
+        # the pair it names.
+        counts["free" if assert_verdict_sound(oracle, qa, qb, r, what=f"segment {i}") else "collision"] += 1
         s = strict.check(qa, qb)
         if s.free:
             assert r.free  # strict ⇒ collision-free
@@ -190,7 +185,7 @@ def test_last_free(SC, ur5_thin):
         assert np.allclose(q_free, r.q_free)
         if r.t_free > 0:
             assert chk.check(qa, q_free).free
-            assert not oracle.check(qa, q_free).collides
+            assert_free(oracle, qa, q_free, what="[0, t_free]")
     assert seen > 5
 
 

@@ -25,7 +25,8 @@ from conftest import GADGET_CHAIN, free_configurations, gadget_world, mixed_segm
 from ompl_exact import _compiled
 from ompl_exact.distance import MIN_MARGIN, ROUNDING_SLACK
 from ompl_exact.settings import CheckerConfig, pair_settings
-from oracle import Oracle, chain_exclusions
+from oracle import (Oracle, assert_free, assert_path_free, assert_path_verdict_sound, assert_verdict_sound,
+                    assert_witness, chain_exclusions)
 
 WORLDS = ["ur5_thin", "panda_thin", "gadget"]
 
@@ -119,14 +120,9 @@ def test_verdicts_equal_the_reference_and_the_oracle(request, name, n):
     compiled = oe.SegmentChecker(world, 0.0, backend="compiled")
     python = oe.SegmentChecker(world, 0.0, backend="python")
     counts = {"free": 0, "collision": 0}
-    for qa, qb in mixed_segments(world, np.random.default_rng(17), n, (0.1, 1.5)):
+    for i, (qa, qb) in enumerate(mixed_segments(world, np.random.default_rng(17), n, (0.1, 1.5))):
         c, p = compiled.check(qa, qb), python.check(qa, qb)
-        counts["free" if c.free else "collision"] += 1
-        if c.free:
-            assert not oracle.check(qa, qb).collides
-        else:
-            assert oracle.pair_distance(oracle.names.index(c.pair), c.q) <= c.distance_bound + 1e-9
-            assert np.allclose(c.q, qa + c.t * (qb - qa), atol=1e-12)
+        counts["free" if assert_verdict_sound(oracle, qa, qb, c, what=f"segment {i}") else "collision"] += 1
         if c.free != p.free:
             assert oracle.check(qa, qb, contact=2 * MIN_MARGIN).collides, "verdicts differ on a clear segment"
     assert counts["free"] > 0.1 * n and counts["collision"] > 0.1 * n, counts
@@ -155,7 +151,7 @@ def test_one_dof_walk_verdicts_match_the_reference_and_the_oracle(ur5_thin):
             if c.free != p.free:
                 assert oracle.check(q, nxt, contact=2 * MIN_MARGIN).collides, "verdicts differ on a clear segment"
             if c.free:
-                assert not oracle.check(q, nxt).collides, f"walk {seed}: a free verdict on a colliding segment"
+                assert_free(oracle, q, nxt, what=f"walk {seed}: a step")
                 free += 1
                 q = nxt
             else:
@@ -179,12 +175,10 @@ def test_paths_of_every_shape_agree(ur5_thin):
         a, b = ref.check(path), eng.check(path)
         if a.free != b.free:
             assert any(oracle.check(x, y, contact=2 * MIN_MARGIN).collides for x, y in zip(path, path[1:]))
-        if b.free:
+        if assert_path_verdict_sound(oracle, path, b):
             n_free += 1
-            assert not oracle.path_collides(path)
         else:
             n_col += 1
-            assert oracle.pair_distance(oracle.names.index(b.pair), b.q) <= b.distance_bound + 1e-9
     assert n_free > 20 and n_col > 20
 
 
@@ -258,16 +252,12 @@ def test_broad_phases_equal_the_plain_loops(panda_thin):
     oracle = _oracle("panda_thin", world)
     segs = _few_joint_segments(world, np.random.default_rng(8), 60) + mixed_segments(world, np.random.default_rng(9), 30, (0.1, 1.5))
     frees = 0
-    for qa, qb in segs:
+    for i, (qa, qb) in enumerate(segs):
         r_on, r_off = on.check_segment(qa, qb), off.check_segment(qa, qb)
-        if r_on.free:
-            frees += 1
-            assert not oracle.check(qa, qb).collides, (qa, qb)
-        else:
-            assert oracle.pair_distance(oracle.names.index(r_on.pair), r_on.q) <= r_on.distance_bound + 1e-9
+        frees += assert_verdict_sound(oracle, qa, qb, r_on, what=f"segment {i} (sweeps on)")
         if r_on.free != r_off.free:  # each evaluates other configurations: only near-contact
             bad = r_on if not r_on.free else r_off
-            assert oracle.pair_distance(oracle.names.index(bad.pair), bad.q) <= bad.distance_bound + 1e-9
+            assert_witness(oracle, qa, qb, bad, what=f"segment {i}: the colliding one's witness")
     assert 10 < frees < len(segs)
 
 
@@ -292,7 +282,7 @@ def test_segment_broad_phase_grows_boxes_by_the_whole_motion():
     r = engine.check_segment(qa, qb)
     assert not r.free
     assert set(r.pair) <= {"post", "link10", "link11"} and "post" in r.pair, r.pair
-    assert oracle.pair_distance(oracle.names.index(r.pair), r.q) <= r.distance_bound + 1e-9
+    assert_witness(oracle, qa, qb, r)
     assert engine.check_segment(qa, short).free
 
 
@@ -357,11 +347,7 @@ def test_gjk_failures_are_never_bounds():
         except oe.CertificationError:
             refused += 1  # coal bounds nothing here: an error, never a verdict
             continue
-        if r.free:
-            certified += 1
-            assert not oracle.check(qa, qb).collides
-        else:
-            assert oracle.pair_distance(oracle.names.index(r.pair), r.q) <= r.distance_bound + 1e-9
+        certified += assert_verdict_sound(oracle, qa, qb, r)
     assert eng._engine.totals.unbounded > 0, "GJK never ran out of iterations: the test does not test"
     assert refused > 0 and certified + refused > 0
 
@@ -390,9 +376,9 @@ def test_path_check_many_equals_sequential_checks(ur5_thin, threads):
     assert [(r.free, r.segment, r.pair) for r in batch] == [(r.free, r.segment, r.pair) for r in seq]
     assert any(r.free for r in seq) and not all(r.free for r in seq)
     oracle = robot_oracle(ur5_thin, "ur5")
-    for p, r in zip(paths, batch):
+    for i, (p, r) in enumerate(zip(paths, batch)):
         if r.free:
-            assert not any(oracle.check(a, b).collides for a, b in zip(p, p[1:]))
+            assert_path_free(oracle, p, what=f"path {i}")
     with pytest.raises(oe.EmptyPathError):
         oe.PathChecker(ur5_thin, 1e-3).check_many([paths[0], []])
 

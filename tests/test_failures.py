@@ -23,6 +23,7 @@ import pytest
 import ompl_exact as oe
 import ompl_exact.reference as kernel_module
 from conftest import free_configurations, robot_oracle
+from oracle import assert_free
 from ompl_exact.distance import ROUNDING_SLACK, UNBOUNDED, eta_from_bound
 
 BACKENDS = ["python", "compiled"]
@@ -257,7 +258,7 @@ def test_unbounded_queries_fall_back_to_exact_distance(ur5_thin, monkeypatch):
         r = sc.check(a, b)
         if r.free:
             free += 1
-            assert not oracle.check(a, b).collides
+            assert_free(oracle, a, b)
     assert sc._engine.kernel.fallbacks > 20 and free > 3
 
 

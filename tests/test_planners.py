@@ -21,6 +21,7 @@ from ompl import util as ou
 
 import ompl_exact as oe
 from conftest import robot_oracle
+from oracle import assert_free, assert_path_free
 import planners
 from ompl_exact.discrete import DiscretePathChecker
 from ompl_exact.errors import EmptyPathError, InvalidArgumentError, InvalidConfigurationError
@@ -140,6 +141,9 @@ class DenseOracle:
     def path_collides(self, path) -> bool:
         return any(self.oracle.check(a, b, floor=self.floor).collides for a, b in zip(path[:-1], path[1:]))
 
+    def assert_path_free(self, path, what: str = "path") -> None:
+        assert_path_free(self.oracle, path, self.floor, what=what)
+
 
 @pytest.fixture(scope="module")
 def fence():
@@ -176,7 +180,7 @@ def test_asbl_solves_thin_fence_on_9_of_10_seeds_and_every_path_is_certified(fen
         assert np.allclose(path[0], FENCE_START) and np.allclose(path[-1], FENCE_GOAL)
         assert planner.last_audit is not None and planner.last_audit.valid
         assert planners.audit(fence, path).valid
-        assert not fence_oracle.path_collides(path), f"seed {seed}: oracle found a collision"
+        fence_oracle.assert_path_free(path, what=f"seed {seed}")
     assert solved >= 9
 
 
@@ -190,7 +194,8 @@ def test_reuse_audit_answers_from_the_planners_proofs_and_still_checks_the_rest(
         assert status == ob.PlannerStatus.EXACT_SOLUTION
         reuse = planner.last_audit
         assert reuse.valid and reuse.stats.pair_queries == 0 and reuse.n_segments == len(path) - 1
-        assert planners.audit(fence, path).valid and not fence_oracle.path_collides(path)
+        assert planners.audit(fence, path).valid
+        fence_oracle.assert_path_free(path)
         status2, path2, fresh_planner = solve(fence, FENCE_START, FENCE_GOAL, seed=seed, audit="fresh")
         assert status2 == status and len(path2) == len(path) and np.allclose(path2, path)
         assert fresh_planner.last_audit.valid and fresh_planner.last_audit.stats.pair_queries > 0
@@ -583,8 +588,7 @@ def test_smoothed_paths_have_no_contact_by_the_independent_judge(window_path):
     for p in (0.0, 0.8, 1.0):
         r = planners.smooth(path, oe.PathChecker(world), steps=120, rng=2, vertex_shortcuts=p)
         assert r.shortcuts > 0
-        verdict = judge.path(r.path)
-        assert not verdict.collides and verdict.min_distance > 0.0, (p, verdict)
+        assert_path_free(judge, r.path, judge.spacing, what=f"vertex_shortcuts={p}: the smoothed path")
 
 
 def test_lazy_pieces_give_the_same_path_and_a_refused_piece_replays_the_run(window_path):
@@ -763,7 +767,7 @@ def test_bodies_below_caches_heights_and_freezes_chains_that_are_out():
     oracle = Oracle(world, chain_exclusions([f"a/link{i}" for i in range(1, 21)])
                     | chain_exclusions([f"b/link{i}" for i in range(1, 21)]))
     for i in np.linspace(0, len(r.path) - 2, 15).astype(int):
-        assert not oracle.check(r.path[i], r.path[i + 1]).collides, f"oracle: segment {i} collides"
+        assert_free(oracle, r.path[i], r.path[i + 1], what=f"walk segment {i}")
     with pytest.raises(InvalidArgumentError, match="outside"):
         planners.random_walk(world, scene.start, goal, active=lambda q: [world.nq])
 
@@ -828,8 +832,7 @@ def test_asbl_paths_on_the_cage_scene_pass_the_independent_oracle():
         path = planner.last_path
         assert planner.last_audit.valid and len(path) >= 2
         assert np.array_equal(path[0], scene.start) and np.array_equal(path[-1], scene.goal)
-        for k, (a, b) in enumerate(zip(path[:-1], path[1:])):
-            assert not oracle.check(a, b).collides, f"seed {seed}: oracle finds segment {k} in collision"
+        assert_path_free(oracle, path, what=f"seed {seed}")
 
 
 def test_audit_checker_cache_does_not_keep_worlds_alive():

@@ -16,6 +16,7 @@ from ompl import util as ou
 import ompl_exact as oe
 from ompl_exact.validator import array_to_state, state_to_array
 from conftest import robot_oracle
+from oracle import assert_path_free
 
 START = np.array([-0.303, -1.589, 1.636, -1.45, -1.74, -0.093])
 GOAL = np.array([1.385, -1.651, 1.405, -1.323, -1.362, -0.14])
@@ -62,9 +63,7 @@ def test_ompl_planners_solve_with_exact_validator(plate_world, planner):
     assert np.allclose(path[0], START) and np.allclose(path[-1], GOAL)
     # Independent audit: a fresh path checker and the dense oracle on every segment.
     assert oe.PathChecker(plate_world, cache_size=0).check(path).free
-    oracle = robot_oracle(plate_world, "ur5")
-    for a, b in zip(path[:-1], path[1:]):
-        assert not oracle.check(a, b).collides
+    assert_path_free(robot_oracle(plate_world, "ur5"), path, what=f"{planner}'s path")
 
 
 def test_path_simplifier_keeps_paths_exact(plate_world):

@@ -19,7 +19,7 @@ import pytest
 
 import ompl_exact as oe
 from conftest import rot, tube_mesh
-from oracle import Oracle, chain_exclusions
+from oracle import Oracle, assert_verdict_sound, chain_exclusions
 
 BACKENDS = ["python", "compiled"]
 
@@ -93,14 +93,10 @@ def test_skewed_chain_verdicts_are_judged_true(backend):
         if not (w.is_valid(qa) and w.is_valid(qb)):
             continue
         r = checker.check(qa, qb)
-        if r.free:
+        if assert_verdict_sound(oracle, qa, qb, r):  # free by the oracle, or a real witness
             free += 1
-            j = oracle.check(qa, qb)
-            assert not j.collides, (qa, qb, j)
         else:
             collided += 1
-            k = w.pairs.index(r.pair)
-            assert w.pair_distances(r.q)[k] <= r.distance_bound + 1e-9  # the witness is real
     assert free >= 5 and collided >= 1, (free, collided)
 
 
