@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+import coal
 import numpy as np
 import pytest
 
@@ -408,8 +409,6 @@ def test_welding_gun_and_rod(built):
 
 
 def test_coal_accepts_meshes(built):
-    coal = pytest.importorskip("coal")
-
     def bvh(m: Mesh):
         model = coal.BVHModelOBBRSS()
         model.beginModel(m.n_triangles, m.n_vertices)

@@ -19,10 +19,9 @@ import subprocess
 import tempfile
 import zlib
 
+import coal
 import numpy as np
 import pytest
-
-coal = pytest.importorskip("coal")
 
 from ompl_exact.errors import InvalidArgumentError, InvalidTypeError
 from ompl_exact import viewer
