@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import browser
 import planners
 import scenes
 from bench.cli import main
@@ -151,77 +152,13 @@ def test_bad_input_exit_2_with_clear_message(capsys, argv, needle):
 
 
 # ----------------------------------------------------------------------------- the viewer in a browser
-def _find_chromium():
-    import shutil
-    for name in ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
-def _png_pixels(data: bytes) -> np.ndarray:
-    """Decode an 8-bit, non-interlaced RGB/RGBA PNG (what Chromium writes) into (h, w, 3) uint8."""
-    import struct
-    import zlib
-    assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    pos, idat, w, h, ch = 8, b"", 0, 0, 3
-    while pos < len(data):
-        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + n]
-        if kind == b"IHDR":
-            w, h, depth, color = struct.unpack(">IIBB", body[:10])
-            assert depth == 8 and color in (2, 6)
-            ch = 3 if color == 2 else 4
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + n
-    raw = np.frombuffer(zlib.decompress(idat), np.uint8).reshape(h, 1 + w * ch)
-    out = np.zeros((h, w * ch), np.int32)
-    for y in range(h):
-        f, line = raw[y, 0], raw[y, 1:].astype(np.int32)
-        prev = out[y - 1] if y else np.zeros(w * ch, np.int32)
-        if f == 0:
-            out[y] = line
-        elif f == 2:
-            out[y] = (line + prev) & 255
-        else:                                     # Sub, Average, Paeth depend on the left pixel
-            row = np.zeros(w * ch, np.int32)
-            for x in range(w * ch):
-                a = row[x - ch] if x >= ch else 0
-                b = prev[x]
-                c = prev[x - ch] if x >= ch else 0
-                if f == 1:
-                    pred = a
-                elif f == 3:
-                    pred = (a + b) // 2
-                else:
-                    p = a + b - c
-                    pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                    pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
-                row[x] = (line[x] + pred) & 255
-            out[y] = row
-    return out.reshape(h, w, ch)[:, :, :3].astype(np.uint8)
-
-
 def test_html_view_renders_in_headless_chromium(tmp_path):
-    chromium = _find_chromium()
-    if chromium is None:
-        if os.environ.get("OMPL_EXACT_REQUIRE_BROWSER") == "1":
-            pytest.fail("Chromium is required (OMPL_EXACT_REQUIRE_BROWSER=1) but not installed")
-        pytest.skip("Chromium not installed")
+    chromium = browser.chromium()
     html = tmp_path / "view.html"
     code, data = _plan(tmp_path, "--scene", "cage", "--time", "30", "--seed", "1", "--html", str(html))
     assert code == 0 and html.exists()
-    png = tmp_path / "shot.png"
-    proc = subprocess.run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
-                           "--enable-unsafe-swiftshader", "--no-first-run", "--disable-background-networking",
-                           "--disable-component-update", "--disable-sync", "--hide-scrollbars",
-                           f"--user-data-dir={tmp_path / 'profile'}", "--window-size=640,480",
-                           "--virtual-time-budget=5000", f"--screenshot={png}", f"{html.as_uri()}#frame=10"],
-                          capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0 and png.exists(), proc.stderr[-2000:]
-    img = _png_pixels(png.read_bytes())
+    img = browser.screenshot(chromium, f"{html.as_uri()}#frame=10", tmp_path / "shot.png", tmp_path / "profile",
+                             window=(640, 480))
     assert img.shape[:2] == (480, 640)
     # not blank: many distinct colours, and orange robot pixels somewhere
     assert len(np.unique(img.reshape(-1, 3) // 16, axis=0)) > 20

@@ -1,8 +1,8 @@
 """Tests of ompl_exact.viewer: tessellation of coal primitives, input validation, the
 offline-ness and escaping of the generated HTML, and a headless-Chromium render.
 
-The browser test skips when Chromium is missing, unless OMPL_EXACT_REQUIRE_BROWSER=1
-(set in CI), in which case it fails.
+The browser tests skip when Chromium is missing, unless OMPL_EXACT_REQUIRE_BROWSER=1
+(set in CI), in which case they fail (tests/browser.py).
 """
 
 from __future__ import annotations
@@ -11,18 +11,14 @@ import base64
 import html as htmllib
 import json
 import math
-import os
 import re
-import shutil
-import struct
-import subprocess
 import tempfile
-import zlib
 
-import coal
 import numpy as np
 import pytest
 
+import browser
+import coal
 from ompl_exact.errors import InvalidArgumentError, InvalidTypeError
 from ompl_exact import viewer
 from ompl_exact.viewer import ViewerBody, tessellate, write_html
@@ -363,103 +359,6 @@ def test_html_size_is_compact(tmp_path):
 
 # ----------------------------------------------------------------------------- browser
 
-_CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
-
-
-def _find_chromium():
-    for name in _CHROMIUM_NAMES:
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
-def _read_png(path):
-    """Decode an 8-bit, non-interlaced greyscale/RGB/RGBA PNG into an (h, w, 3) uint8 array."""
-    raw = open(path, "rb").read()
-    assert raw[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
-    pos, idat, header = 8, b"", None
-    while pos < len(raw):
-        (length,) = struct.unpack(">I", raw[pos : pos + 4])
-        kind, body = raw[pos + 4 : pos + 8], raw[pos + 8 : pos + 8 + length]
-        pos += 12 + length
-        if kind == b"IHDR":
-            header = struct.unpack(">IIBBBBB", body)
-        elif kind == b"IDAT":
-            idat += body
-        elif kind == b"IEND":
-            break
-    w, h, depth, ctype, _, _, interlace = header
-    channels = {0: 1, 2: 3, 4: 2, 6: 4}[ctype]
-    assert depth == 8 and interlace == 0, f"unsupported PNG depth={depth} interlace={interlace}"
-    data = zlib.decompress(idat)
-    stride, ch = w * channels, channels
-    rows, prev = [], bytes(stride)
-    for y in range(h):
-        ftype, line = data[y * (stride + 1)], data[y * (stride + 1) + 1 : (y + 1) * (stride + 1)]
-        if ftype == 0:
-            cur = bytearray(line)
-        elif ftype == 2:
-            cur = bytearray((a + b) & 0xFF for a, b in zip(line, prev))
-        elif ftype == 1:
-            cur = bytearray(line)
-            for x in range(ch, stride):
-                cur[x] = (cur[x] + cur[x - ch]) & 0xFF
-        elif ftype == 3:
-            cur = bytearray(line)
-            for x in range(stride):
-                cur[x] = (cur[x] + (((cur[x - ch] if x >= ch else 0) + prev[x]) >> 1)) & 0xFF
-        elif ftype == 4:
-            cur = bytearray(line)
-            for x in range(stride):
-                a = cur[x - ch] if x >= ch else 0
-                b = prev[x]
-                c = prev[x - ch] if x >= ch else 0
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                cur[x] = (cur[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 0xFF
-        else:
-            raise AssertionError(f"bad PNG filter {ftype}")
-        rows.append(bytes(cur))
-        prev = cur
-    img = np.frombuffer(b"".join(rows), np.uint8).reshape(h, w, channels)
-    if channels < 3:
-        img = np.repeat(img[:, :, :1], 3, axis=2)
-    return img[:, :, :3]
-
-
-def _chromium(chromium, user_data_dir, *args, timeout=60):
-    cmd = [
-        chromium,
-        "--headless",
-        "--no-sandbox",  # tests run as root in containers
-        "--disable-gpu",
-        # Software WebGL: headless Chromium picks SwiftShader itself here; saying so
-        # explicitly keeps it working where the automatic fallback is disabled.
-        "--use-angle=swiftshader",
-        "--enable-unsafe-swiftshader",
-        "--disable-quic",
-        "--no-first-run",
-        "--disable-background-networking",
-        "--disable-component-update",
-        "--disable-sync",
-        "--hide-scrollbars",
-        f"--user-data-dir={user_data_dir}",
-        "--window-size=800,600",
-        "--virtual-time-budget=5000",
-        *args,
-    ]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    assert proc.returncode == 0, f"chromium failed (rc={proc.returncode}):\n{proc.stderr[-3000:]}"
-    return proc.stdout
-
-
-def _screenshot(chromium, html, out_png, user_data_dir, fragment):
-    _chromium(chromium, user_data_dir, f"--screenshot={out_png}", f"{html.as_uri()}#{fragment}")
-    assert os.path.exists(out_png), "chromium wrote no screenshot"
-    return _read_png(out_png)
-
-
 # Runs after the viewer's module script: drives the controls like a user and records
 # the play button label and the frame counter after each step.
 _UI_SCRIPT = """<script type="module">
@@ -497,17 +396,15 @@ def _mask_blue(img):
 
 
 def test_browser_renders_and_scrubs(tmp_path):
-    chromium = _find_chromium()
-    if chromium is None:
-        if os.environ.get("OMPL_EXACT_REQUIRE_BROWSER") == "1":
-            pytest.fail(f"OMPL_EXACT_REQUIRE_BROWSER=1 but no Chromium found (tried {_CHROMIUM_NAMES})")
-        pytest.skip("Chromium not installed (apt-get install chromium)")
+    chromium = browser.chromium()
 
     T = 40
     bodies, P = _scene(T)
     html = write_html(tmp_path / "scene.html", bodies, P, info="headless test")
-    first = _screenshot(chromium, html, tmp_path / "first.png", tempfile.mkdtemp(dir=tmp_path), "frame=1")
-    last = _screenshot(chromium, html, tmp_path / "last.png", tempfile.mkdtemp(dir=tmp_path), f"frame={T}")
+    first = browser.screenshot(chromium, f"{html.as_uri()}#frame=1", tmp_path / "first.png",
+                               tempfile.mkdtemp(dir=tmp_path))
+    last = browser.screenshot(chromium, f"{html.as_uri()}#frame={T}", tmp_path / "last.png",
+                              tempfile.mkdtemp(dir=tmp_path))
 
     for img in (first, last):
         assert img.shape == (600, 800, 3)
@@ -534,7 +431,7 @@ def test_browser_renders_and_scrubs(tmp_path):
     head, sep, tail = html.read_text(encoding="utf-8").rpartition("</body>")
     ui_html = tmp_path / "ui.html"
     ui_html.write_text(head + _UI_SCRIPT + sep + tail, encoding="utf-8")
-    dom = _chromium(chromium, tempfile.mkdtemp(dir=tmp_path), "--dump-dom", f"{ui_html.as_uri()}#frame=3")
+    dom = browser.run_chromium(chromium, tempfile.mkdtemp(dir=tmp_path), "--dump-dom", f"{ui_html.as_uri()}#frame=3")
     m = re.search(r'data-ui-test="([^"]*)"', dom)
     assert m, dom[-2000:]
     assert json.loads(htmllib.unescape(m.group(1))) == [
@@ -544,7 +441,7 @@ def test_browser_renders_and_scrubs(tmp_path):
 
 
 def test_read_png_matches_pillow(tmp_path):
-    # Cross-check the small PNG decoder used above (all filter types occur in a smooth image).
+    # Cross-check the small PNG decoder of tests/browser.py (all filter types occur in a smooth image).
     Image = pytest.importorskip("PIL.Image")
     y, x = np.mgrid[0:37, 0:53]
     rgb = np.stack([(x * 5) % 256, (y * 7) % 256, (x * y) % 256], -1).astype(np.uint8)
@@ -552,7 +449,7 @@ def test_read_png_matches_pillow(tmp_path):
         path = tmp_path / f"{mode}.png"
         Image.fromarray(rgb).convert(mode).save(path, optimize=True)
         expected = np.asarray(Image.open(path).convert("RGB"))
-        np.testing.assert_array_equal(_read_png(path), expected)
+        np.testing.assert_array_equal(browser.read_png(path), expected)
 
 
 def test_write_html_witness_and_plot_options(tmp_path):
@@ -575,30 +472,27 @@ def test_write_html_witness_and_plot_options(tmp_path):
 def test_browser_witness_view_and_clearance_plot(tmp_path):
     """A colliding path's page opens paused at the witness frame with the pair in red; a
     certified path's page draws its clearance curve under the scrub bar, cursor at the frame."""
-    chromium = _find_chromium()
-    if chromium is None:
-        if os.environ.get("OMPL_EXACT_REQUIRE_BROWSER") == "1":
-            pytest.fail(f"OMPL_EXACT_REQUIRE_BROWSER=1 but no Chromium found (tried {_CHROMIUM_NAMES})")
-        pytest.skip("Chromium not installed (apt-get install chromium)")
+    chromium = browser.chromium()
     T = 40
     bodies, P = _scene(T)
     plain = write_html(tmp_path / "plain.html", bodies, P)
     witness = write_html(tmp_path / "witness.html", bodies, P, start_frame=25, highlight=[0, 1])
-    img_plain = _screenshot(chromium, plain, tmp_path / "p.png", tempfile.mkdtemp(dir=tmp_path), "frame=26")
-    img = _chromium_shot(chromium, witness, tmp_path / "w.png", tempfile.mkdtemp(dir=tmp_path))
+    img_plain = browser.screenshot(chromium, f"{plain.as_uri()}#frame=26", tmp_path / "p.png",
+                                   tempfile.mkdtemp(dir=tmp_path))
+    img = browser.screenshot(chromium, witness.as_uri(), tmp_path / "w.png", tempfile.mkdtemp(dir=tmp_path))
     assert _mask_blue(img_plain).sum() > 5000
     assert _mask_blue(img).sum() < 500, "the torus is highlighted: no longer blue (the z axis helper still is)"
     assert _mask_red(img).sum() > _mask_red(img_plain).sum() + 5000, "box and torus both red"
     # The same frame as the plain page at #frame=26: the box is where it is there.
     box = _mask_red(img_plain)
     assert (_mask_red(img) & box).sum() > 0.7 * box.sum()
-    dom = _chromium(chromium, tempfile.mkdtemp(dir=tmp_path), "--dump-dom", witness.as_uri())
+    dom = browser.run_chromium(chromium, tempfile.mkdtemp(dir=tmp_path), "--dump-dom", witness.as_uri())
     assert "frame 26 / 40" in dom and ">Play<" in dom  # paused at the witness
     assert re.search(r'<div id="plot" hidden="">', dom)  # no plot asked for
 
     values = np.linspace(1.0, 3.0, T)
     plotted = write_html(tmp_path / "plot.html", bodies, P, plot=values, plot_label="clearance lower bound [mm]")
-    dom = _chromium(chromium, tempfile.mkdtemp(dir=tmp_path), "--dump-dom", f"{plotted.as_uri()}#frame=11")
+    dom = browser.run_chromium(chromium, tempfile.mkdtemp(dir=tmp_path), "--dump-dom", f"{plotted.as_uri()}#frame=11")
     assert re.search(r'<div id="plot">', dom), "the plot is shown"
     points = re.search(r'<polyline id="curve"[^>]*points="([^"]+)"', dom).group(1).split()
     assert len(points) == T
@@ -607,9 +501,3 @@ def test_browser_witness_view_and_clearance_plot(tmp_path):
     cursor = re.search(r'<line id="cursor"[^>]*x1="([^"]+)"', dom).group(1)
     assert abs(float(cursor) - 1000 * 10 / (T - 1)) < 0.1  # at frame 11
     assert "clearance lower bound [mm] (min 1.00, max 3.00)" in dom
-
-
-def _chromium_shot(chromium, html, out_png, user_data_dir):
-    _chromium(chromium, user_data_dir, f"--screenshot={out_png}", html.as_uri())
-    assert os.path.exists(out_png), "chromium wrote no screenshot"
-    return _read_png(out_png)
