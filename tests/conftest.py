@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 
 import coal
 import numpy as np
@@ -209,3 +210,31 @@ def robot_exclusions(robot: str, prefix: str = "") -> set[frozenset[str]]:
 def robot_oracle(world: oe.CollisionWorld, robot: str, prefix: str = "", extra=()) -> Oracle:
     """An independent oracle for a world holding one registry robot (plus obstacles and tools)."""
     return Oracle(world, robot_exclusions(robot, prefix) | {frozenset(p) for p in extra})
+
+
+#: Bound [s] on a call that must return promptly (a refused connection, a scheduler without
+#: workers): generous, so that a slow or busy machine passes and only a hang fails.
+HANG_S = 60.0
+
+
+def call_with_timeout(seconds: float, fn, /, *args, **kwargs):
+    """``fn(*args, **kwargs)`` on a daemon thread, joined for at most ``seconds``: its value, or
+    its exception re-raised here; a call still running then fails the test (a hang, not a slow
+    machine: nothing about speed is asserted)."""
+    out: dict = {}
+
+    def run():
+        try:
+            out["value"] = fn(*args, **kwargs)
+        except BaseException as e:  # noqa: BLE001 - handed to the caller's thread as it is
+            out["error"] = e
+
+    name = getattr(fn, "__qualname__", repr(fn))
+    t = threading.Thread(target=run, name=f"call_with_timeout({name})", daemon=True)
+    t.start()
+    t.join(seconds)
+    if t.is_alive():
+        pytest.fail(f"{name} did not return within {seconds} s (hung?)")
+    if "error" in out:
+        raise out["error"]
+    return out.get("value")

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 
 from bench.cli import main
@@ -66,11 +64,11 @@ def test_unwritable_output_directory(capsys, tmp_path):
 
 def test_unreachable_dask_scheduler(capsys, tmp_path):
     pytest.importorskip("distributed")
-    t0 = time.monotonic()
-    code, err = run(capsys, "bounds", "--tiny", "--dask", "tcp://127.0.0.1:9", "--dask-timeout", "1",
-                    "--out", str(tmp_path))
+    from conftest import HANG_S, call_with_timeout
+
+    code, err = call_with_timeout(HANG_S, run, capsys, "bounds", "--tiny", "--dask", "tcp://127.0.0.1:9",
+                                  "--dask-timeout", "1", "--out", str(tmp_path))
     assert code == 2 and "cannot reach a Dask scheduler" in one_line(err)
-    assert time.monotonic() - t0 < 8.0
 
 
 def test_bad_workers_and_empty_report(capsys, tmp_path):

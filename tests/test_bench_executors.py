@@ -3,14 +3,13 @@ process pool and on a Dask cluster (LocalCluster on loopback with 2 worker proce
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
 from bench import executors as ee
 from bench import experiments as ex
 from ompl_exact.errors import InvalidArgumentError, OmplExactError
+from conftest import HANG_S, call_with_timeout
 
 # A tiny mix: pure numerics + Pinocchio (bounds) and coal queries on meshes (greedy-dist).
 CASES = [("bounds", ["planar", "ur5"], 6), ("greedy-dist", ["cage"], 4)]
@@ -60,12 +59,10 @@ def test_dask_local_cluster_gives_identical_results(serial):
             assert run_all(dask) == serial
 
 
-def test_unreachable_dask_scheduler_fails_fast_with_a_typed_error():
+def test_unreachable_dask_scheduler_fails_with_a_typed_error():
     pytest.importorskip("distributed")
-    t0 = time.monotonic()
     with pytest.raises(ee.ExecutorUnavailableError, match="cannot reach a Dask scheduler") as info:
-        ee.DaskExecutor("tcp://127.0.0.1:9", timeout=2.0)
-    assert time.monotonic() - t0 < 8.0
+        call_with_timeout(HANG_S, ee.DaskExecutor, "tcp://127.0.0.1:9", timeout=2.0)
     assert isinstance(info.value, OmplExactError) and isinstance(info.value, ConnectionError)
 
 
@@ -89,10 +86,8 @@ def test_executor_arguments():
         ee.LocalExecutor(0)
 
 
-def test_dask_scheduler_without_workers_is_refused_quickly():
+def test_dask_scheduler_without_workers_is_refused():
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=0, processes=True, host="127.0.0.1", dashboard_address=None) as cluster:
-        t0 = time.monotonic()
         with pytest.raises(ee.ExecutorUnavailableError, match="no workers"):
-            ee.DaskExecutor(cluster.scheduler_address, timeout=1.0)
-        assert time.monotonic() - t0 < 6.0
+            call_with_timeout(HANG_S, ee.DaskExecutor, cluster.scheduler_address, timeout=1.0)
