@@ -128,12 +128,14 @@ def test_carried_rod_is_checked_against_its_own_arm():
                 break
 
 
+@pytest.mark.slow
 def test_carried_rod_segments(SC):
     w = rod_world()
     counts = judge(robot_oracle(w, "ur5"), SC(w, 1e-3), mixed_segments(w, np.random.default_rng(1), 40, (0.2, 1.2)))
     assert counts["free"] >= 8 and counts["collision"] >= 8, counts
 
 
+@pytest.mark.slow
 def test_welding_gun_brushing_the_arm_and_a_wire(SC):
     w = gun_world()
     assert any("gun" in p and "wrist_2_link_0" in p for p in w.pairs)
@@ -230,6 +232,7 @@ def test_grazing_passes(SC, make, a, b):
 
 
 # ------------------------------------------------------------------ thin obstacles, long reach, every joint
+@pytest.mark.slow
 def test_thin_wires_and_plates(SC, ur5_thin):
     counts = judge(robot_oracle(ur5_thin, "ur5"), SC(ur5_thin, 1e-3),
                    mixed_segments(ur5_thin, np.random.default_rng(4), 40, (0.2, 1.2)))

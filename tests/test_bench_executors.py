@@ -50,6 +50,7 @@ def test_local_process_pool_gives_identical_results(serial):
         assert run_all(pool) == serial
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_identical_results(serial):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1, host="127.0.0.1",

@@ -24,7 +24,8 @@ EXPERIMENTS = list(ex.ORDER)
 
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
-    """One tiny run of all six experiments (≈ 15 s): the output directory."""
+    """One tiny run of all six experiments: the output directory. Its tests are marked slow (the
+    run is most of this file's time)."""
     out = tmp_path_factory.mktemp("bench")
     code = main(["bench", "all", "--tiny", "--quiet", "--out", str(out), "--seed", "3"])
     assert code == 0
@@ -35,6 +36,7 @@ def load(out, name):
     return json.loads((out / f"{name}.json").read_text())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", EXPERIMENTS)
 def test_each_experiment_writes_json_csv_markdown_and_png(tiny, name):
     doc = load(tiny, name)
@@ -65,6 +67,7 @@ def test_png_check_rejects_non_png(tmp_path):
         report.png_info(tmp_path / "z.png")
 
 
+@pytest.mark.slow
 def test_results_page_and_report_rebuild(tiny):
     page = (tiny / "RESULTS.md").read_text()
     for name in EXPERIMENTS:
@@ -78,6 +81,7 @@ def test_results_page_and_report_rebuild(tiny):
     report.png_info(tiny / "bounds.png")
 
 
+@pytest.mark.slow
 def test_greedy_dist_bounds_are_sound_and_coal_counts_are_reported_missing(tiny):
     doc = load(tiny, "greedy-dist")
     row = doc["summary"]["cage"]
@@ -88,6 +92,7 @@ def test_greedy_dist_bounds_are_sound_and_coal_counts_are_reported_missing(tiny)
     assert "not exposed by coal" in md and "Fig. 6(a)" in md
 
 
+@pytest.mark.slow
 def test_bounds_match_the_paper_formula_and_hold(tiny):
     doc = load(tiny, "bounds")
     s = doc["summary"]
@@ -119,6 +124,7 @@ def test_planar_curve_length_agrees_with_pinocchio_forward_kinematics():
         assert planar_length(qa, qb) == pytest.approx(chord, rel=1e-5)
 
 
+@pytest.mark.slow
 def test_colliding_segments_are_found_by_both_checkers(tiny):
     doc = load(tiny, "colliding-segments")
     r = doc["summary"]["cage"]
@@ -128,6 +134,7 @@ def test_colliding_segments_are_found_by_both_checkers(tiny):
         assert rec["timing"]["exact_s"] > 0 and rec["timing"]["bisection_s"] > 0
 
 
+@pytest.mark.slow
 def test_free_segments_use_the_colliding_set_for_the_needed_resolution(tiny):
     doc = load(tiny, "free-segments")
     r = doc["summary"]["cage"]
@@ -143,6 +150,7 @@ def test_free_segments_use_the_colliding_set_for_the_needed_resolution(tiny):
         [x["data"]["candidates"] for x in ex.records(col, "main", "cage")]
 
 
+@pytest.mark.slow
 def test_planner_logs_build_a_planner_arena_database(tiny):
     doc = load(tiny, "planners")
     configs = doc["params"]["planners"]
@@ -170,12 +178,14 @@ def test_planner_logs_build_a_planner_arena_database(tiny):
     assert len(seeds) == 1 and len({r["data"]["config"] for r in ex.records(doc, "main", "cage")}) == len(configs)
 
 
+@pytest.mark.slow
 def test_the_database_builder_is_the_wheels_ompl_benchmark_statistics(tiny, tmp_path):
     exe = [sys.executable, "-m", "ompl.ompl_benchmark_statistics", "-d", str(tmp_path / "x.db"),
            str(tiny / "planners-cage.log")]
     assert subprocess.run(exe, capture_output=True).returncode == 0
 
 
+@pytest.mark.slow
 def test_smoothing_is_certified_and_never_longer(tiny):
     doc = load(tiny, "smoothing")
     for rec in ex.records(doc, "main", "lattice"):

@@ -315,6 +315,7 @@ def solve_fence(world, checker, seed: int, time_limit: float):
     return status, path, planner
 
 
+@pytest.mark.slow
 def test_asbl_with_a_budget_never_cuts_on_inconclusive_and_returns_only_certified_paths():
     world = fence_world()
     oracle = robot_oracle(world, "ur5")

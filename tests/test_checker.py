@@ -122,10 +122,13 @@ def _segments(world, rng, n_local, n_long):
 
 
 # The Python reference on the UR5, the compiled core on the Panda (tests/test_core.py holds the
-# two to the same verdicts).
-@pytest.mark.parametrize("robot, n_local, n_long, backend", [("ur5", 1100, 60, "python"),
-                                                             ("panda", 900, 40, "compiled")])
-def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
+# two to the same verdicts); a light case of each for the fast loop, the heavy ones marked slow.
+@pytest.mark.parametrize("robot, n_local, n_long, backend, min_free, min_collision", [
+    ("ur5", 60, 6, "python", 30, 5),
+    ("panda", 60, 6, "compiled", 30, 5),
+    pytest.param("ur5", 1100, 60, "python", 200, 60, marks=pytest.mark.slow),
+    pytest.param("panda", 900, 40, "compiled", 200, 60, marks=pytest.mark.slow)])
+def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend, min_free, min_collision):
     world = request.getfixturevalue(f"{robot}_thin")
     rng = np.random.default_rng(2024)
     segs = _segments(world, rng, n_local, n_long)
@@ -141,9 +144,10 @@ def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
         s = strict.check(qa, qb)
         if s.free:
             assert r.free  # strict ⇒ collision-free
-    assert counts["free"] > 200 and counts["collision"] > 60, counts
+    assert counts["free"] > min_free and counts["collision"] > min_collision, counts
 
 
+@pytest.mark.slow
 def test_collisions_the_checker_must_find(SC, ur5_thin):
     """Segments the oracle shows colliding are never called free (long segments sweeping the wires)."""
     rng = np.random.default_rng(99)
@@ -161,6 +165,7 @@ def test_collisions_the_checker_must_find(SC, ur5_thin):
 
 
 # ------------------------------------------------------------------ last_free
+@pytest.mark.slow
 def test_last_free(SC, ur5_thin):
     rng = np.random.default_rng(4)
     chk = SC(ur5_thin, 1e-3)

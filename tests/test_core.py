@@ -77,7 +77,8 @@ def test_kinematics_and_lambda_weights_equal_the_reference(request, name):
         assert np.allclose(cw.pair_weights(k), mb.pair[k], rtol=1e-12, atol=1e-15), world.pairs[k]
 
 
-@pytest.mark.parametrize("name, n", [("gadget", 500), ("ur5_thin", 200), ("panda_thin", 150)])
+@pytest.mark.parametrize("name, n", [("gadget", 500), pytest.param("ur5_thin", 200, marks=pytest.mark.slow),
+                                     pytest.param("panda_thin", 150, marks=pytest.mark.slow)])
 def test_eta_is_below_the_exact_distance(request, name, n):
     world = request.getfixturevalue(name)
     eng = _engine(world)
@@ -111,7 +112,8 @@ def test_capsules_contain_their_bodies(request):
 
 
 # ------------------------------------------------------------------ verdicts
-@pytest.mark.parametrize("name, n", [("gadget", 300), ("ur5_thin", 120), ("panda_thin", 80)])
+@pytest.mark.parametrize("name, n", [("gadget", 60)] + [pytest.param(*p, marks=pytest.mark.slow)
+                                                       for p in [("gadget", 300), ("ur5_thin", 120), ("panda_thin", 80)]])
 def test_verdicts_equal_the_reference_and_the_oracle(request, name, n):
     """Clearance 0 (margin 10 µm): the two backends may only disagree where the segment really
     passes within 10 µm (each evaluates other configurations); the oracle judges every free."""
@@ -128,6 +130,7 @@ def test_verdicts_equal_the_reference_and_the_oracle(request, name, n):
     assert counts["free"] > 0.1 * n and counts["collision"] > 0.1 * n, counts
 
 
+@pytest.mark.slow
 def test_one_dof_walk_verdicts_match_the_reference_and_the_oracle(ur5_thin):
     """A walk of one-joint steps through a cached PathChecker, as planners.random_walk does: on
     each step every pair of bodies above the moved joint is rigid, and the compiled core keeps
@@ -159,6 +162,7 @@ def test_one_dof_walk_verdicts_match_the_reference_and_the_oracle(ur5_thin):
     assert free > 100 and colliding > 20, (free, colliding)
 
 
+@pytest.mark.slow
 def test_paths_of_every_shape_agree(ur5_thin):
     from test_path import _paths
 
@@ -286,6 +290,7 @@ def test_segment_broad_phase_grows_boxes_by_the_whole_motion():
     assert engine.check_segment(qa, short).free
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["panda_thin", "ur5_thin"])
 def test_recorded_entries_cover_every_pair_with_true_bounds(request, name):
     """A free path's recorded entries: for every segment and pair, intervals that tile [0, 1],

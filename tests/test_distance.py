@@ -53,10 +53,14 @@ def _primitive_world(robot):
     return w
 
 
-@pytest.mark.parametrize("robot, n_random, n_near", [("ur5", 900, 300), ("panda", 600, 200)])
+# A light case for the fast loop, the heavy ones marked slow (pyproject, "markers").
+@pytest.mark.parametrize("robot, n_random, n_near, min_checked, min_small", [
+    ("panda", 60, 20, 10_000, 10),
+    pytest.param("ur5", 900, 300, 10_000, 100, marks=pytest.mark.slow),
+    pytest.param("panda", 600, 200, 10_000, 100, marks=pytest.mark.slow)])
 @pytest.mark.parametrize("break_distance", [1e-3, 0.02])
 @pytest.mark.parametrize("backend", ["python", "compiled"])
-def test_eta_never_exceeds_exact_distance(robot, n_random, n_near, break_distance, backend):
+def test_eta_never_exceeds_exact_distance(robot, n_random, n_near, min_checked, min_small, break_distance, backend):
     w = _primitive_world(robot)
     margins = np.full(len(w.pairs), 1e-3)
     etas_at = _eta_function(w, backend, margins, break_distance)
@@ -75,7 +79,7 @@ def test_eta_never_exceeds_exact_distance(robot, n_random, n_near, break_distanc
             small += d < 0.01
             assert eta <= d, (w.pairs[k], eta, d, q)
             assert eta > 0
-    assert checked > 10_000 and small > 100
+    assert checked > min_checked and small > min_small, (checked, small)
 
 
 @pytest.mark.parametrize("backend", ["python", "compiled"])

@@ -127,6 +127,7 @@ def test_segment_checker_after_a_failure(ur5_thin, backend):
             assert sc.check(a, b).free == expected
 
 
+@pytest.mark.slow
 def test_keyboard_interrupt_at_any_line(resumable):
     """A KeyboardInterrupt can land between any two bytecodes; raise one at the m-th line executed
     inside the Python checker and re-check: the collision is still found."""
@@ -240,6 +241,7 @@ def test_eta_slack_is_explicit():
     assert eta_from_bound(0.0, 0.0, 1e-6) < 0.0 < eta_from_bound(1e-5, 0.0, 1e-6)
 
 
+@pytest.mark.slow
 def test_unbounded_queries_fall_back_to_exact_distance(ur5_thin, monkeypatch):
     real = kernel_module.eta_from_bound
     calls = [0]

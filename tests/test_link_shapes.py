@@ -18,6 +18,7 @@ def test_link_shape_option_builds_each_representation_and_names_the_valid_ones()
         scenes.load("lattice", link_shape="blob")
 
 
+@pytest.mark.slow
 def test_compare_smooths_one_walk_path_with_both_representations():
     rows = link_shapes.compare("lattice", steps=20, rounds=1)
     assert [r["shape"] for r in rows] == list(link_shapes.SHAPES)

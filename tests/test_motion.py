@@ -32,6 +32,7 @@ def _curve_lengths(model, joint_of, points_of, qa, qb, n_steps):
     return total
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("robot", ["ur5", "panda"])
 def test_body_bounds_dominate_integrated_lengths(robot):
     w = oe.CollisionWorld.from_robot(robot)
@@ -85,7 +86,7 @@ def test_bound_is_linear_in_delta_q():
     assert np.allclose(mb.pair_bounds(qm, qb), 0.5 * full)
 
 
-@pytest.mark.parametrize("n", [1, 3, 6, 12])
+@pytest.mark.parametrize("n", [1] + [pytest.param(n, marks=pytest.mark.slow) for n in (3, 6, 12)])
 def test_planar_unit_chain_matches_paper_formula(n):
     """λ_i = Σ_{j≤i} (i − j + 1)|Δq_j| for the end point of link i of a planar unit chain."""
     model, geom = oe.linkage(n, length=1.0, radius=0.01, axes="z")
@@ -173,6 +174,7 @@ def _ancestors(model, joint: int) -> list[int]:
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("which", ["ur5_rod", "panda", "gadget"])
 def test_pair_bounds_dominate_relative_curve_lengths(which, request):
     """λ of every pair the checker uses bounds the sum of the longest curves the two bodies'

@@ -47,6 +47,7 @@ def _colliding(scene, rng) -> np.ndarray:
             return q
 
 
+@pytest.mark.slow
 def test_plan_end_to_end_subprocess(tmp_path, cage):
     out, html = tmp_path / "path.json", tmp_path / "view.html"
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))

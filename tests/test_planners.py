@@ -170,6 +170,7 @@ def solve(world, start, goal, kind="asbl", seed=0, time_limit=10.0, resolution=0
     return status.getStatus(), path, planner
 
 
+@pytest.mark.slow
 def test_asbl_solves_thin_fence_on_9_of_10_seeds_and_every_path_is_certified(fence, fence_oracle):
     solved = 0
     for seed in range(10):
@@ -184,6 +185,7 @@ def test_asbl_solves_thin_fence_on_9_of_10_seeds_and_every_path_is_certified(fen
     assert solved >= 9
 
 
+@pytest.mark.slow
 def test_reuse_audit_answers_from_the_planners_proofs_and_still_checks_the_rest(fence, fence_oracle):
     """A-SBL's default audit (``recheck`` through its own checker) gives the fresh audit's verdict
     on the same path; the segments proven while planning cost no pair query; a segment the
@@ -580,6 +582,7 @@ def test_vertex_shortcuts_keep_the_paths_vertices_and_cut_no_pieces(window_path)
             planners.smooth(path, oe.PathChecker(world), vertex_shortcuts=p)
 
 
+@pytest.mark.slow
 def test_smoothed_paths_have_no_contact_by_the_independent_judge(window_path):
     # The judge samples with coal's exact distances and its own speed bound (ompl_exact.judge),
     # not the certificate: the smoothed paths of each shortcut kind, through a 2 mm wall's window.
@@ -591,6 +594,7 @@ def test_smoothed_paths_have_no_contact_by_the_independent_judge(window_path):
         assert_path_free(judge, r.path, judge.spacing, what=f"vertex_shortcuts={p}: the smoothed path")
 
 
+@pytest.mark.slow
 def test_lazy_pieces_give_the_same_path_and_a_refused_piece_replays_the_run(window_path):
     world, path = window_path
     for seed, p in zip(range(4), (0.0, 0.0, 0.0, 0.8)):
@@ -698,6 +702,7 @@ def test_random_walk_defaults_and_progress():
         planners.random_walk(world, np.zeros(3), in_goal, progress=3)
 
 
+@pytest.mark.slow
 def test_random_walk_leaves_tori_scene():
     import scenes
 
@@ -726,6 +731,7 @@ def test_out_of_obstacles_is_the_papers_goal_and_refuses_bad_bodies():
         planners.out_of_obstacles(scene.world, [])
 
 
+@pytest.mark.slow
 def test_bodies_below_caches_heights_and_freezes_chains_that_are_out():
     """The Table 5 walk on tori with the paper's goal (every link below the lowest torus) and
     ``active``: chains that are out never move again; the path is certified and an independent
@@ -816,6 +822,7 @@ def test_bodies_below_motion_bound_is_a_bound_and_saves_placements():
         goal.below(q)
 
 
+@pytest.mark.slow
 def test_asbl_paths_on_the_cage_scene_pass_the_independent_oracle():
     """Table 4's cage scene with the planner defaults (bridge distance 0.35 × extent): every
     A-SBL path is judged by tests/oracle.py (its own pair set from the UR10 files, coal's exact

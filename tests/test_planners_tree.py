@@ -42,6 +42,7 @@ def grow(tree: Tree, rng, n: int, dim: int, clustered: bool = True) -> list[Node
     return nodes
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dim,clustered,brute_limit", [(2, True, 128), (6, True, 384), (36, True, 2304),
                                                        (6, False, 384), (6, True, 10**9)])
 def test_nearest_equals_brute_force(dim, clustered, brute_limit):

@@ -334,6 +334,7 @@ def _textual(text: str, rng) -> bytes:
     return "".join(lines).encode()
 
 
+@pytest.mark.slow
 def test_fuzz_mutated_files_only_raise_typed_errors(folder):
     rng = np.random.default_rng(12345)
     bases = [ARM_FILE, LINKAGE_FILE]

@@ -200,6 +200,7 @@ def test_procedural_meshes_are_deterministic(builder):
     assert a.triangles.tobytes() == b.triangles.tobytes()
 
 
+@pytest.mark.slow
 def test_loading_is_deterministic_across_cache_clears():
     for name in ("cage", "tori", "car-body"):
         first = mesh_digest(scenes.load(name).world)

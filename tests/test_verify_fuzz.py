@@ -371,6 +371,7 @@ def test_genuine_certificates_verify_and_the_judge_agrees(certificates):
         assert judge.false_claims(c) is None, judge.false_claims(c)
 
 
+@pytest.mark.slow
 def test_no_edit_makes_verify_accept_a_false_claim(certificates):
     world, judge, certs = certificates
     rng = np.random.default_rng(17)

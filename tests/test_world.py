@@ -145,6 +145,7 @@ def test_prefixed_robots_with_tools_in_one_cell():
     assert pairs == _oracle_pairs(w, [("ur5", "a/"), ("panda", "b/")])
 
 
+@pytest.mark.slow
 def test_scene_file_tools_and_disables():
     import scenes
 
@@ -326,6 +327,7 @@ def test_within_limits_compiled_and_numpy_agree_on_the_edges():
     assert says == [True, True, False, False, False, False, False, False, False]
 
 
+@pytest.mark.slow
 def test_static_check_and_exact_distance_agree(ur5_thin):
     rng = np.random.default_rng(3)
     for _ in range(200):
