@@ -8,6 +8,7 @@ from bench import judge_paths
 from ompl_exact.errors import UnknownNameError
 
 
+@pytest.mark.slow
 def test_asbl_path_on_the_cage_is_judged_contact_free_and_reported():
     results = judge_paths.judge_paths(["cage"], ["ASBL"], [0], time_limit=20.0)
     (r,) = results

@@ -74,6 +74,7 @@ def test_nearest_limit_is_inclusive_and_empty_index():
     assert len(nn) == 0 and nn.nearest(np.zeros(2)) == (None, math.inf)
 
 
+@pytest.mark.slow
 def test_removals_keep_invariants_and_nearest_exact():
     rng = np.random.default_rng(1)
     dim = 8

@@ -193,7 +193,7 @@ def test_verifier_imports_nothing_of_the_checker():
                         "pinocchio", ".errors"}, imported
 
 
-@pytest.mark.parametrize("world_name", ["gadget", "ur5_thin"])
+@pytest.mark.parametrize("world_name", ["gadget", pytest.param("ur5_thin", marks=pytest.mark.slow)])
 def test_motion_bound_covers_the_real_motion(world_name, request):
     """The verifier's Λ (global, and local about a reference point) is at least the length of the
     curves the bodies' points really trace, measured densely in the frame of the pair's deepest
@@ -287,7 +287,7 @@ def test_json_with_junk_values_never_crashes_nor_verifies(genuine):
                 assert key in unused or not v.ok or bad[key] == doc[key], (key, junk[value])
 
 
-@pytest.mark.parametrize("world_name", ["gadget", "ur5_thin"])
+@pytest.mark.parametrize("world_name", ["gadget", pytest.param("ur5_thin", marks=pytest.mark.slow)])
 def test_distance_check_is_sound_against_exact_distances(world_name, request):
     """The verifier's η check never accepts an η above coal's exact distance (the judge's), and
     accepts one 1 µm below it: meshes (wires, torus, UR5 links) and every primitive kind."""
