@@ -13,6 +13,7 @@ import pytest
 
 import ompl_exact as oe
 from conftest import free_configurations, robot_oracle, slider_world
+from oracle import assert_free, assert_verdict_sound
 
 
 # ------------------------------------------------------------------ the certificate's two cases
@@ -121,10 +122,13 @@ def _segments(world, rng, n_local, n_long):
 
 
 # The Python reference on the UR5, the compiled core on the Panda (tests/test_core.py holds the
-# two to the same verdicts).
-@pytest.mark.parametrize("robot, n_local, n_long, backend", [("ur5", 1100, 60, "python"),
-                                                             ("panda", 900, 40, "compiled")])
-def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
+# two to the same verdicts); a light case of each for the fast loop, the heavy ones marked slow.
+@pytest.mark.parametrize("robot, n_local, n_long, backend, min_free, min_collision", [
+    ("ur5", 60, 6, "python", 30, 5),
+    ("panda", 60, 6, "compiled", 30, 5),
+    pytest.param("ur5", 1100, 60, "python", 200, 60, marks=pytest.mark.slow),
+    pytest.param("panda", 900, 40, "compiled", 200, 60, marks=pytest.mark.slow)])
+def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend, min_free, min_collision):
     world = request.getfixturevalue(f"{robot}_thin")
     rng = np.random.default_rng(2024)
     segs = _segments(world, rng, n_local, n_long)
@@ -132,23 +136,18 @@ def test_exact_against_dense_oracle(request, robot, n_local, n_long, backend):
     pseudo = oe.SegmentChecker(world, 1e-3, backend=backend)
     strict = oe.SegmentChecker(world, 2e-3, strict=True, backend=backend)
     counts = {"free": 0, "collision": 0}
-    for qa, qb in segs:
+    for i, (qa, qb) in enumerate(segs):
         r = pseudo.check(qa, qb)
-        if r.free:
-            counts["free"] += 1
-            v = oracle.check(qa, qb)
-            assert not v.collides, f"checker said free, oracle found contact at t={v.t} pair={v.pair}"
-        else:
-            counts["collision"] += 1
-            # Every witness is really in collision or within δ, for the pair it names.
-            assert r.pair in oracle.names
-            assert oracle.pair_distance(oracle.names.index(r.pair), r.q) <= r.distance_bound + 1e-9
+        # Every free is free by the oracle; every witness is really in collision or within δ, for
+        # the pair it names.
+        counts["free" if assert_verdict_sound(oracle, qa, qb, r, what=f"segment {i}") else "collision"] += 1
         s = strict.check(qa, qb)
         if s.free:
             assert r.free  # strict ⇒ collision-free
-    assert counts["free"] > 200 and counts["collision"] > 60, counts
+    assert counts["free"] > min_free and counts["collision"] > min_collision, counts
 
 
+@pytest.mark.slow
 def test_collisions_the_checker_must_find(SC, ur5_thin):
     """Segments the oracle shows colliding are never called free (long segments sweeping the wires)."""
     rng = np.random.default_rng(99)
@@ -166,6 +165,7 @@ def test_collisions_the_checker_must_find(SC, ur5_thin):
 
 
 # ------------------------------------------------------------------ last_free
+@pytest.mark.slow
 def test_last_free(SC, ur5_thin):
     rng = np.random.default_rng(4)
     chk = SC(ur5_thin, 1e-3)
@@ -190,7 +190,7 @@ def test_last_free(SC, ur5_thin):
         assert np.allclose(q_free, r.q_free)
         if r.t_free > 0:
             assert chk.check(qa, q_free).free
-            assert not oracle.check(qa, q_free).collides
+            assert_free(oracle, qa, q_free, what="[0, t_free]")
     assert seen > 5
 
 
