@@ -186,7 +186,8 @@ def audit(world, path: Sequence[object], clearance: float = 1e-3, *, strict: boo
     return _judge(world, checker, path, t0, classify, fresh=True)
 
 
-def recheck(checker: PathChecker, path: Sequence[object], *, classify: bool = True) -> AuditResult:
+def recheck(checker: PathChecker, path: Sequence[object], *, classify: bool = True,
+            fallback: bool = False) -> AuditResult:
     """Re-check ``path`` with a planner's own exact checker, reusing its cached verdicts (module
     docstring): every segment of ``path`` is asked, so one the checker never proved is checked
     now; the verdict is the checker's, as :func:`audit` with the same settings would give.
@@ -197,7 +198,9 @@ def recheck(checker: PathChecker, path: Sequence[object], *, classify: bool = Tr
         classify: on failure with δ above the 10 µm floor, also test at δ = 0 (``contact``).
 
     With a checker that has a work budget the re-check can be inconclusive (``valid`` False,
-    ``inconclusive`` True): only a segment whose proof left the cache is worked on again.
+    ``inconclusive`` True): only a segment whose proof left the cache is worked on again. With
+    ``fallback=True`` an inconclusive re-check is decided by :func:`audit` instead — a fresh
+    checker with the same settings and no budget (``fresh`` True in the result).
 
     Raises:
         EmptyPathError: no configuration.
@@ -208,7 +211,12 @@ def recheck(checker: PathChecker, path: Sequence[object], *, classify: bool = Tr
         raise InvalidArgumentError(f"recheck needs an exact ompl_exact.PathChecker, got {type(checker).__name__}")
     if path is None or len(path) == 0:
         raise EmptyPathError("recheck needs a path with at least one configuration")
-    return _judge(checker.world, checker, path, time.perf_counter(), classify, fresh=False)
+    verdict = _judge(checker.world, checker, path, time.perf_counter(), classify, fresh=False)
+    if fallback and verdict.inconclusive:
+        # No verdict yet, not a failure: the budget ran out on a segment whose proof left the
+        # cache. audit_settings copies no budget, so the fresh checker decides.
+        return audit(checker.world, path, **(audit_settings(checker) or {}), classify=classify)
+    return verdict
 
 
 def _judge(world, checker: PathChecker, path, t0: float, classify: bool, *, fresh: bool) -> AuditResult:

@@ -479,12 +479,7 @@ class SBLCore(ob.Planner):
         t = time.perf_counter()
         reuse = self.exact and self.config.audit == "reuse" and isinstance(self.checker, PathChecker)
         if reuse:
-            verdict = recheck(self.checker, path)
-            if verdict.inconclusive:
-                # The checker's work budget ran out on a segment whose proof left its cache: no
-                # verdict yet, not a failure. A fresh checker has no budget (audit_settings
-                # copies none) and decides.
-                verdict = audit(self.world, path, **(audit_settings(self.checker) or {}))
+            verdict = recheck(self.checker, path, fallback=True)  # a spent budget: a fresh audit decides
         else:
             settings = audit_settings(self.checker) or {"clearance": self.config.clearance}
             verdict = audit(self.world, path, **settings)
