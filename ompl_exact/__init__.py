@@ -11,7 +11,7 @@ obstacles; :mod:`~ompl_exact.errors` the typed errors.
 from .checker import BACKENDS, BackendUnavailableError, SegmentChecker
 from .results import CheckStats, LastFreeResult, PathResult, SegmentResult
 from .settings import CheckerConfig
-from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
+from .constants import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
 from .errors import (
     EmptyPathError,
     InvalidArgumentError,

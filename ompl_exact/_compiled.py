@@ -15,15 +15,19 @@ Python reference is used then, and ``ompl_exact`` says so once when imported).
 from __future__ import annotations
 
 import math
+import os
 
 import coal
 import numpy as np
 import pinocchio as pin
 
-from .errors import UnsupportedModelError
+from .constants import LIMIT_TOLERANCE
+from .errors import CertificationError, UnknownNameError, UnsupportedModelError
+from .geometry import shape_kind
 # At module level: an import inside a per-check function cost ~6 us per call (importlib's
 # relative-name resolution), a tenth of a cached segment check's Python overhead.
 from .results import CheckStats, LastFreeResult, PathResult, SegmentResult
+from .settings import probe_spacing
 
 try:  # the extension is optional only where the platform cannot build it (README, "Backends")
     from . import _core
@@ -37,12 +41,10 @@ else:
         _REASON = ("the compiled core is not built in this source tree (ompl_exact/_core/ holds its C++ "
                    "sources; `pip install .` builds it)")
 
-__all__ = ["available", "unavailable_reason", "core_world", "core_config", "within_limits"]
+__all__ = ["available", "unavailable_reason", "resolve_backend", "core_world", "core_config", "within_limits"]
 
 _JOINT_CODES = {"JointModelRX": 0, "JointModelRY": 1, "JointModelRZ": 2, "JointModelRevoluteUnaligned": 3,
                 "JointModelPX": 4, "JointModelPY": 5, "JointModelPZ": 6, "JointModelPrismaticUnaligned": 7}
-# Shape codes of core.hpp (enum class Shape).
-_MESH, _BOX, _SPHERE, _CAPSULE, _CYLINDER, _CONE, _ELLIPSOID, _CONVEX, _TRIANGLE = range(9)
 
 
 def available() -> bool:
@@ -53,6 +55,15 @@ def available() -> bool:
 def unavailable_reason() -> str | None:
     """Why the compiled core cannot be used here (``None`` when it can)."""
     return _REASON
+
+
+def resolve_backend(backend: str) -> str:
+    """``"auto"`` → ``"compiled"`` when the core imported here and ``OMPL_EXACT_BACKEND=python``
+    is not set in the environment, else ``"python"``; any other name unchanged."""
+    if backend != "auto":
+        return backend
+    forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"
+    return "compiled" if _core is not None and not forced else "python"
 
 
 def within_limits(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> bool:
@@ -86,30 +97,15 @@ def _joint_specs(model: pin.Model) -> list[tuple]:
 
 
 def _geometry_spec(g: coal.CollisionGeometry) -> tuple:
-    swept = float(g.getSweptSphereRadius()) if hasattr(g, "getSweptSphereRadius") else 0.0
+    """``(shape code, parameters, points, triangles)`` the core rebuilds ``g`` from (the shape
+    switch: :data:`ompl_exact.geometry.SHAPES`)."""
+    kind = shape_kind(g)
+    P = np.ascontiguousarray(kind.container(g)[0], dtype=np.float64) if kind.from_points else None
+    F = None
     if isinstance(g, coal.BVHModelBase):
-        V = np.ascontiguousarray(np.asarray(g.vertices(), dtype=np.float64).reshape(-1, 3))
         F = np.ascontiguousarray(np.array([[g.tri_indices(i)[k] for k in range(3)] for i in range(g.num_tris)],
                                           dtype=np.int64).reshape(-1, 3))
-        return (_MESH, [], V, F, 0.0)
-    if isinstance(g, coal.Box):
-        return (_BOX, (2.0 * np.asarray(g.halfSide)).tolist(), None, None, swept)
-    if isinstance(g, coal.Sphere):
-        return (_SPHERE, [float(g.radius)], None, None, swept)
-    if isinstance(g, coal.Capsule):
-        return (_CAPSULE, [float(g.radius), 2.0 * float(g.halfLength)], None, None, swept)
-    if isinstance(g, coal.Cylinder):
-        return (_CYLINDER, [float(g.radius), 2.0 * float(g.halfLength)], None, None, swept)
-    if isinstance(g, coal.Cone):
-        return (_CONE, [float(g.radius), 2.0 * float(g.halfLength)], None, None, swept)
-    if isinstance(g, coal.Ellipsoid):
-        return (_ELLIPSOID, np.asarray(g.radii, dtype=float).tolist(), None, None, swept)
-    if isinstance(g, coal.TriangleP):
-        return (_TRIANGLE, np.concatenate([np.asarray(g.a), np.asarray(g.b), np.asarray(g.c)]).tolist(), None, None, swept)
-    if isinstance(g, coal.ConvexBase):
-        P = np.ascontiguousarray(np.array([np.asarray(p) for p in g.points()], dtype=np.float64).reshape(-1, 3))
-        return (_CONVEX, [], P, None, swept)
-    raise UnsupportedModelError(f"the compiled core cannot rebuild a {type(g).__name__}")
+    return (kind.code, kind.params(g), P, F)
 
 
 def core_world(world):
@@ -117,8 +113,6 @@ def core_world(world):
     built = world._build()
     cw = built.get("core")
     if cw is None:
-        from .world import LIMIT_TOLERANCE
-
         model, gm = world.model, world.collision_model
         geometries, index = [], {}
         bodies = []
@@ -128,7 +122,7 @@ def core_world(world):
             # wrapper at every access, and a freed one's id is reused by the next).
             spec = _geometry_spec(go.geometry)
             key = (spec[0], tuple(spec[1]), None if spec[2] is None else spec[2].tobytes(),
-                   None if spec[3] is None else spec[3].tobytes(), spec[4])
+                   None if spec[3] is None else spec[3].tobytes())
             k = index.get(key)
             if k is None:
                 k = index[key] = len(geometries)
@@ -175,15 +169,11 @@ class CompiledEngine:
     """
 
     def __init__(self, world, settings, config, cache_size: int = 0, options: dict | None = None):
-        from .settings import probe_spacing
-
         self.settings = settings
         self._world = core_world(world)
         self._config = core_config(settings.margins, settings.strict2, config, probe_spacing(world, config), cache_size)
         for name, value in (options or {}).items():
             if not hasattr(self._config, name):
-                from .errors import UnknownNameError
-
                 raise UnknownNameError("core option", name, [n for n in dir(self._config) if not n.startswith("_")])
             setattr(self._config, name, value)
         self._engine = _core.Engine(self._world, self._config)
@@ -208,8 +198,6 @@ class CompiledEngine:
         try:
             return fn(*args)
         except _core.CertificationFailure as exc:
-            from .errors import CertificationError
-
             raise CertificationError(str(exc)) from None
 
     def check_segment(self, a: np.ndarray, b: np.ndarray):

@@ -22,12 +22,9 @@ lower bound on the pair's distance anywhere on it: ``(η_a + η_b − λ) / 2``.
 
 from __future__ import annotations
 
-__all__ = ["non_covered_length", "is_covered", "clearance_lower_bound", "COVER_SLACK"]
+from .constants import COVER_SLACK
 
-#: (★) is taken to hold only with this much to spare [m], in both backends: a certificate then
-#: still verifies when its bounds are re-evaluated by other code, whose sums round differently
-#: (~1e-15 m for λ up to 10 m). The compiled core states the same value (kCoverSlack).
-COVER_SLACK = 1e-12
+__all__ = ["non_covered_length", "is_covered", "clearance_lower_bound", "COVER_SLACK"]
 
 
 def non_covered_length(lam: float, eta_a: float, eta_b: float, strict_clearance: float = 0.0) -> float:

@@ -57,9 +57,7 @@ def make_engine(world, settings: PairSettings, config: CheckerConfig, backend: s
     if backend not in BACKENDS:
         raise UnknownNameError("backend", backend, BACKENDS)
     world.require_checkable()  # static parts in contact are no pair: refuse here (StaticOverlapError)
-    if backend == "auto":
-        forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"
-        backend = "compiled" if _compiled.available() and not forced else "python"
+    backend = _compiled.resolve_backend(backend)
     if backend == "python":
         return ReferenceEngine(world, settings, config.break_distance, cache_size,
                                max_pair_queries=config.max_pair_queries, max_seconds=config.max_seconds)

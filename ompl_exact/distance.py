@@ -34,8 +34,11 @@ where ``tol`` is the request's ``gjk_tolerance``. Why it is a bound:
   Python bindings expose no status, so this module (the Python reference) *assumes* convergence
   within ``gjk_max_iterations``; the compiled core checks every leaf's GJK status and treats a
   failed one as "no bound here". Values no bound can have — NaN, ±inf, a bound coal never set
-  (≥ 1e12 m), or ``D < 0`` without a collision — are classified as :data:`UNBOUNDED` by
-  :func:`eta_from_bound` and the checker falls back to coal's exact distance for that pair.
+  (:data:`~ompl_exact.constants.UNSET_BOUND`), or ``D < 0`` without a collision — are classified
+  as :data:`UNBOUNDED` by :func:`eta_from_bound`; both backends then retry the query once with
+  more GJK iterations and else answer η = 0, and give up after
+  :data:`~ompl_exact.constants.MAX_UNBOUNDED_PER_CHECK` such queries in one check
+  (:mod:`ompl_exact.reference`).
 
 When the pair *is* in collision the traversal stopped at the first hit and ``lb`` is not a bound:
 the distance is then below the margin (a collision, or a "pseudo-collision" when m > 0, paper
@@ -58,8 +61,10 @@ Settings, and why:
   for primitive pairs and for the leaves of mesh pairs. We therefore call coal directly.
 * OBBRSS meshes only: kIOS ignores the margin (coal issue #755).
 
-* ``gjk_variant = DefaultGJK`` and ``gjk_convergence_criterion = Default`` (relative), set
-  explicitly: the slack above is derived for exactly this stopping rule.
+* ``gjk_variant = DefaultGJK``, ``gjk_convergence_criterion = Default`` (relative),
+  ``gjk_tolerance`` and ``gjk_max_iterations`` (coal's defaults, :mod:`ompl_exact.constants`),
+  set explicitly: the slack above is derived for exactly this stopping rule. The compiled core
+  sets the same (``configure_request`` in ``_core/distance.cpp``; a test compares them).
 
 Assumptions: coal's separating-axis tests are the conservative bounds their source states; in
 this module, GJK converges (see above). The test-suite checks η ≤ exact distance on thousands of
@@ -68,10 +73,19 @@ random configurations with meshes and primitives (1 mm wires, 2 mm plates, thin 
 
 from __future__ import annotations
 
-import math
-
 import coal
 
+from .constants import (
+    DEFAULT_BREAK_DISTANCE,
+    GJK_MAX_ITERATIONS,
+    GJK_TOLERANCE,
+    MIN_MARGIN,
+    ROUNDING_SLACK,
+    UNSET_BOUND,
+)
+
+# MIN_MARGIN, DEFAULT_BREAK_DISTANCE and ROUNDING_SLACK are stated in ompl_exact.constants and
+# re-exported here, where the module docstring derives them.
 __all__ = [
     "MIN_MARGIN",
     "DEFAULT_BREAK_DISTANCE",
@@ -82,22 +96,6 @@ __all__ = [
     "eta_from_result",
     "PairDistance",
 ]
-
-#: Smallest security margin ever used [m]: closer than 10 µm counts as contact.
-MIN_MARGIN = 1e-5
-
-#: Default break distance [m] of the traversal: bounding-volume pairs closer than this (relative
-#: to the margin) are refined. Larger is tighter and slower on fine meshes (paper's δ of
-#: GREEDY-DIST). 0.02 was the best median time with no heavy tail on the UR5 in the 3 mm cage
-#: (the sweep is in results/levers.md).
-DEFAULT_BREAK_DISTANCE = 0.02
-
-#: Absolute slack [m] subtracted from every η for floating-point rounding (module docstring).
-ROUNDING_SLACK = 1e-9
-
-#: Largest distance bound coal can mean [m]: ``distance_lower_bound`` starts at +max, so a value
-#: above this was never set by the traversal.
-_UNSET_BOUND = 1e12
 
 
 class _Unbounded:
@@ -125,6 +123,8 @@ def make_request(margin: float, break_distance: float = DEFAULT_BREAK_DISTANCE) 
     req.break_distance = float(break_distance)
     req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
     # The stopping rule η's slack is derived for (module docstring), not left to coal's defaults.
+    req.gjk_tolerance = GJK_TOLERANCE
+    req.gjk_max_iterations = GJK_MAX_ITERATIONS
     req.gjk_variant = coal.GJKVariant.DefaultGJK
     req.gjk_convergence_criterion = coal.GJKConvergenceCriterion.Default
     req.gjk_convergence_criterion_type = coal.GJKConvergenceCriterionType.Relative
@@ -139,7 +139,7 @@ def eta_from_bound(lower_bound: float, margin: float, gjk_tolerance: float):
     """η [m] from a non-colliding query's ``distance_lower_bound`` (module docstring), or
     :data:`UNBOUNDED` when the value cannot be a bound (NaN, inf, never set, ``lb + m < 0``)."""
     d = lower_bound + margin
-    if not 0.0 <= d < _UNSET_BOUND:  # false for NaN too
+    if not 0.0 <= d < UNSET_BOUND:  # false for NaN too
         return UNBOUNDED
     return d - gjk_tolerance * (1.0 + d) - ROUNDING_SLACK
 

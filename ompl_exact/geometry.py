@@ -12,12 +12,16 @@ axis) over the geometry, and the maximum of a convex function over that set is a
 ``max over P + r``: this is what makes the bounds hold for *every* point of the body, not only
 for sampled ones (paper §3.3: "one of the vertices of a convex bounding polyhedron ... traces a
 curve segment that is not shorter than the curve segments traced by any point").
+
+:data:`SHAPES` is the shape switch, stated once for Python: per supported coal type, the
+compiled core's shape code, the numbers it rebuilds the shape from, and that container.
 """
 
 from __future__ import annotations
 
-import math
 import os
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import coal
@@ -31,7 +35,9 @@ __all__ = [
     "load_mesh",
     "as_placement",
     "hull_points",
-    "swept_sphere_radius",
+    "SHAPES",
+    "ShapeKind",
+    "shape_kind",
     "triangle_count",
     "is_mesh",
 ]
@@ -144,56 +150,87 @@ def triangle_count(geometry: coal.CollisionGeometry) -> int:
     return int(geometry.num_tris) if is_mesh(geometry) else 0
 
 
-def hull_points(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
-    """Points ``P`` (k, 3) and radius ``r`` [m] with ``geometry ⊆ conv(P) ⊕ ball(r)`` (local frame).
+# ---------------------------------------------------------------------- the shape switch
+#: Box and ellipsoid corners, unit half-sizes.
+_CORNERS = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
 
-    Exact containers where cheap: mesh vertices; box corners; sphere = centre ⊕ r;
-    capsule = axis segment ⊕ r; cylinder and cone ⊆ axis segment ⊕ radius (a capsule around
-    them); convex = its points. Anything else falls back to the corners of coal's local AABB.
-    A primitive's swept-sphere radius (coal inflates the shape by it in every query) is added to
-    ``r``: the body coal checks is the inflated one.
+
+def _vertices(g) -> np.ndarray:
+    V = np.array(g.vertices(), dtype=float, copy=True).reshape(-1, 3)
+    if V.shape[0] == 0:
+        raise InvalidGeometryError("empty mesh")
+    return V
+
+
+def _points(g) -> np.ndarray:
+    return np.array([np.asarray(p) for p in g.points()], dtype=float).reshape(-1, 3)
+
+
+def _axis(g) -> np.ndarray:
+    return np.array([[0.0, 0.0, -float(g.halfLength)], [0.0, 0.0, float(g.halfLength)]])
+
+
+@dataclass(frozen=True)
+class ShapeKind:
+    """What the package needs of one kind of coal geometry.
+
+    Attributes:
+        code: the compiled core's shape code (``enum class Shape`` in ``_core/core.hpp``).
+        params: the numbers the core rebuilds the shape from (``_core/world.cpp``, make_geometry)
+            [m]; meshes and convexes are rebuilt from their container's points instead.
+        container: ``(P, r)`` with the geometry inside ``conv(P) ⊕ ball(r)``, its own frame [m].
+        from_points: the core rebuilds it from ``P`` (mesh vertices, convex points).
     """
-    P, r = _core_hull(geometry)
-    return P, r + swept_sphere_radius(geometry)
+
+    code: int
+    params: Callable[[coal.CollisionGeometry], list[float]]
+    container: Callable[[coal.CollisionGeometry], tuple[np.ndarray, float]]
+    from_points: bool = False
 
 
-def swept_sphere_radius(geometry: coal.CollisionGeometry) -> float:
-    """coal's swept-sphere inflation of a primitive [m] (0 for meshes, which have none)."""
-    get = getattr(geometry, "getSweptSphereRadius", None)
-    if get is None:
-        return 0.0
-    r = float(get())
-    if not (math.isfinite(r) and r >= 0.0):
-        raise InvalidGeometryError(f"{type(geometry).__name__} has swept-sphere radius {r!r}; must be finite and >= 0")
-    return r
+#: The shape switch, stated once for Python (the core's is ``make_geometry`` in ``world.cpp``),
+#: keyed by coal type. Containers are exact where cheap: mesh vertices; box corners; sphere =
+#: centre ⊕ r; capsule = axis segment ⊕ r; cylinder and cone ⊆ axis segment ⊕ radius (a capsule
+#: around them); ellipsoid ⊆ its box; triangle and convex = their points.
+SHAPES: dict[type, ShapeKind] = {
+    coal.BVHModelBase: ShapeKind(0, lambda g: [], lambda g: (_vertices(g), 0.0), True),
+    coal.Box: ShapeKind(1, lambda g: (2.0 * np.asarray(g.halfSide, dtype=float)).tolist(),
+                        lambda g: (_CORNERS * np.asarray(g.halfSide, dtype=float), 0.0)),
+    coal.Sphere: ShapeKind(2, lambda g: [float(g.radius)], lambda g: (np.zeros((1, 3)), float(g.radius))),
+    coal.Capsule: ShapeKind(3, lambda g: [float(g.radius), 2.0 * float(g.halfLength)],
+                            lambda g: (_axis(g), float(g.radius))),
+    coal.Cylinder: ShapeKind(4, lambda g: [float(g.radius), 2.0 * float(g.halfLength)],
+                             lambda g: (_axis(g), float(g.radius))),
+    coal.Cone: ShapeKind(5, lambda g: [float(g.radius), 2.0 * float(g.halfLength)],
+                         lambda g: (_axis(g), float(g.radius))),
+    coal.Ellipsoid: ShapeKind(6, lambda g: np.asarray(g.radii, dtype=float).tolist(),
+                              lambda g: (_CORNERS * np.asarray(g.radii, dtype=float), 0.0)),
+    coal.ConvexBase: ShapeKind(7, lambda g: [], lambda g: (_points(g), 0.0), True),
+    coal.TriangleP: ShapeKind(8, lambda g: np.concatenate([np.asarray(g.a), np.asarray(g.b), np.asarray(g.c)]).tolist(),
+                              lambda g: (np.array([np.asarray(g.a), np.asarray(g.b), np.asarray(g.c)], dtype=float), 0.0)),
+}
 
 
-def _core_hull(g: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
-    """Container of the shape without its swept-sphere inflation."""
-    if isinstance(g, coal.BVHModelBase):
-        V = np.array(g.vertices(), dtype=float, copy=True)
-        if V.shape[0] == 0:
-            raise InvalidGeometryError("empty mesh")
-        return V, 0.0
-    if isinstance(g, coal.Box):
-        h = np.asarray(g.halfSide, dtype=float)
-        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
-        return signs * h, 0.0
-    if isinstance(g, coal.Sphere):
-        return np.zeros((1, 3)), float(g.radius)
-    if isinstance(g, (coal.Capsule, coal.Cylinder, coal.Cone)):
-        hl = float(g.halfLength)
-        return np.array([[0.0, 0.0, -hl], [0.0, 0.0, hl]]), float(g.radius)
-    if isinstance(g, coal.ConvexBase):
-        pts = np.array([np.asarray(p) for p in g.points()], dtype=float) if callable(getattr(g, "points", None)) else None
-        if pts is not None and pts.ndim == 2 and pts.shape[0] > 0:
-            return pts, 0.0
-    # coal's local AABB already contains the swept sphere for the shapes we tried (box,
-    # ellipsoid); hull_points adds it again, which only loosens λ — not knowing it for every
-    # shape, counting it twice is the safe side.
-    g.computeLocalAABB()
-    lo, hi = np.asarray(g.aabb_local.min_), np.asarray(g.aabb_local.max_)
-    if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))) or np.any(lo > hi):
-        raise InvalidGeometryError(f"geometry {type(g).__name__} has no finite bounding box (planes and half-spaces cannot move)")
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-    return corners, 0.0
+def shape_kind(geometry: coal.CollisionGeometry) -> ShapeKind:
+    """The :data:`SHAPES` entry of ``geometry``.
+
+    Raises:
+        InvalidGeometryError: a type the checker cannot bound, or a primitive inflated by coal's
+            swept-sphere radius (refused where geometries enter a world,
+            :func:`ompl_exact.models.check_geometry`; nothing here accounts for it).
+    """
+    for kind, shape in SHAPES.items():
+        if isinstance(geometry, kind):
+            get = getattr(geometry, "getSweptSphereRadius", None)
+            if get is not None and float(get()) != 0.0:
+                raise InvalidGeometryError(f"{type(geometry).__name__} has swept-sphere radius {float(get())!r}; "
+                                           "only 0 is supported (inflate the primitive itself)")
+            return shape
+    raise InvalidGeometryError(f"geometry {type(geometry).__name__} cannot be bounded; supported: "
+                               f"{', '.join(t.__name__ for t in SHAPES)}")
+
+
+def hull_points(geometry: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
+    """Points ``P`` (k, 3) and radius ``r`` [m] with ``geometry ⊆ conv(P) ⊕ ball(r)`` (local
+    frame): the container of :data:`SHAPES`."""
+    return shape_kind(geometry).container(geometry)

@@ -20,6 +20,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
+from .constants import AXIS_NORM_TOLERANCE, ROTATION_TOLERANCE
 from .errors import InvalidGeometryError, ModelFileError, UnknownNameError, UnsupportedModelError
 from .geometry import is_mesh
 
@@ -39,14 +40,9 @@ def first_line(exc: BaseException) -> str:
     return text.splitlines()[0] if text else type(exc).__name__
 
 
-#: An axis of an unaligned joint must be a unit vector to within this [dimensionless]: Pinocchio
-#: moves a joint by its axis as given (a revolute axis of norm 3 is not a rotation), while the
-#: motion bounds measure distances to a unit axis. URDF axes are normalised by Pinocchio's parser;
-#: a model built in code must do the same (``axis / np.linalg.norm(axis)`` is within 1e-15).
-AXIS_NORM_TOLERANCE = 1e-12
-#: A placement's rotation must be orthonormal to within this (entries of RᵀR − I): the bounds
-#: assume rigid motion, and Pinocchio composes whatever matrix it is given.
-ROTATION_TOLERANCE = 1e-9
+# AXIS_NORM_TOLERANCE and ROTATION_TOLERANCE (ompl_exact.constants) are re-exported here, where
+# they are applied. URDF axes are normalised by Pinocchio's parser; a model built in code must do
+# the same (``axis / np.linalg.norm(axis)`` is within 1e-15 of unit norm).
 
 
 def check_rotation(R: np.ndarray, what: str) -> None:

@@ -5,7 +5,7 @@ Setting
 The configuration moves linearly, ``q(t) = qa + t (qb − qa)``, ``t ∈ [0, 1]``, so every joint
 velocity is constant: ``q̇_k = Δq_k``. Every joint is 1-DOF revolute or prismatic (fixed joints
 are merged into links by Pinocchio). Both endpoints are within the joint limits (widened by
-``world.LIMIT_TOLERANCE``, the slack validation admits), hence so is the whole segment (the
+``constants.LIMIT_TOLERANCE``, the slack validation admits), hence so is the whole segment (the
 limits form a box, which is convex).
 
 Velocity of a point
@@ -83,13 +83,10 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from .constants import LIMIT_TOLERANCE, PARALLEL_TOLERANCE
 from .errors import UnsupportedModelError
-from .world import LIMIT_TOLERANCE
 
 __all__ = ["MotionBounds", "joint_axis", "point_weights", "body_weights"]
-
-# Two axes count as parallel when |a × b| is below this (unit vectors).
-_PARALLEL_TOL = 1e-12
 
 _AXES = {"X": np.array([1.0, 0.0, 0.0]), "Y": np.array([0.0, 1.0, 0.0]), "Z": np.array([0.0, 0.0, 1.0])}
 
@@ -120,7 +117,7 @@ def _perp_norm(axis: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def _max_abs_range(model: pin.Model, joint: int) -> float:
     """max |q| of a prismatic joint [m] over the configurations the world accepts: its limits
-    widened by ``LIMIT_TOLERANCE`` (validation admits states that far outside, see world)."""
+    widened by ``LIMIT_TOLERANCE`` (validation admits states that far outside, see constants)."""
     i = model.joints[joint].idx_q
     return float(max(abs(model.lowerPositionLimit[i]), abs(model.upperPositionLimit[i]))) + LIMIT_TOLERANCE
 
@@ -154,7 +151,7 @@ def _axis_distance_bound(model: pin.Model, chain: list[int], pos: int, points: n
         if kind_i == "prismatic":
             total += float(_perp_norm(b, u)) * _max_abs_range(model, ci)
             continue
-        if np.linalg.norm(np.cross(b, u)) < _PARALLEL_TOL:
+        if np.linalg.norm(np.cross(b, u)) < PARALLEL_TOLERANCE:
             continue  # rotation about an axis parallel to b: projection norm preserved
         return total + _origin_distance_bound(model, chain, i, points, radius)
     return total + float(np.max(_perp_norm(b, points))) + radius

@@ -18,15 +18,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
+from .constants import DEFAULT_BREAK_DISTANCE, DEFAULT_PROBE_DEPTH, MIN_MARGIN
 from .errors import InvalidArgumentError, UnknownNameError
 
 __all__ = ["CheckerConfig", "PairSettings", "pair_settings", "probe_spacing", "DEFAULT_PROBE_DEPTH"]
-
-#: Probe levels before the bisection (7 static tests on a long segment): probes find most
-#: collisions before any bound is computed; deeper probes cost free segments more than they save
-#: colliding ones (measured on/off: results/levers.md, scripts/bench_levers.py).
-DEFAULT_PROBE_DEPTH = 3
 
 
 @dataclass(frozen=True)

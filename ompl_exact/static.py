@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
-from .distance import MIN_MARGIN
-
-if TYPE_CHECKING:
-    from .world import CollisionWorld
+from . import _compiled
+from .constants import MIN_MARGIN
+from .errors import UnknownNameError
 
 __all__ = ["StaticChecker"]
 
@@ -33,21 +30,15 @@ class StaticChecker:
         calls: number of configurations tested.
     """
 
-    def __init__(self, world: "CollisionWorld", clearance: float = 0.0, backend: str = "auto"):
-        """``clearance`` in [m]; ``backend``: ``"auto"``, ``"compiled"`` or ``"python"``."""
-        import os
-
-        from . import _compiled  # the compiled backend imports this module: import it lazily
-
+    def __init__(self, world, clearance: float = 0.0, backend: str = "auto"):
+        """``world``: the :class:`~ompl_exact.CollisionWorld`; ``clearance`` in [m]; ``backend``:
+        ``"auto"``, ``"compiled"`` or ``"python"``."""
         if backend not in ("auto", "compiled", "python"):
-            from .errors import UnknownNameError
-
             raise UnknownNameError("static checker backend", backend, ["auto", "compiled", "python"])
         world.require_checkable()  # a static part in contact: every state collides (StaticOverlapError)
         self.margin = max(float(clearance), MIN_MARGIN)
         self.calls = 0
-        forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"
-        if backend == "compiled" or (backend == "auto" and _compiled.available() and not forced):
+        if _compiled.resolve_backend(backend) == "compiled":
             self._test = _compiled.static_tester(world, self.margin)
         else:
             geometry_data = world._make_geometry_data(self.margin)

@@ -32,7 +32,7 @@ the world for checking (:meth:`CollisionWorld.static_overlaps`, :class:`~ompl_ex
 StaticOverlapError`) unless the pair is disabled knowingly.
 
 Static checks (:meth:`is_valid`) use a security margin of at least
-:data:`ompl_exact.distance.MIN_MARGIN` and no GJK warm start: with Pinocchio's defaults coal can
+:data:`ompl_exact.constants.MIN_MARGIN` and no GJK warm start: with Pinocchio's defaults coal can
 report a penetrating pair as free (see ``distance`` module). :meth:`distance` is coal's exact
 distance, for tests and tools, not for the checker's inner loop.
 """
@@ -52,7 +52,8 @@ import numpy as np
 import pinocchio as pin
 
 from . import robots as _robots
-from .distance import MIN_MARGIN
+from .constants import LIMIT_TOLERANCE, MIN_MARGIN
+from .distance import make_request
 from .errors import (
     InvalidArgumentError,
     InvalidConfigurationError,
@@ -81,11 +82,6 @@ from .static import StaticChecker
 
 __all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticOverlap", "StaticChecker", "SUPPORTED_JOINTS",
            "SUPPORTED_GEOMETRIES"]
-
-#: Joint limits are compared with this slack [rad or m], so states sampled exactly on a bound
-#: by OMPL (or rounded by interpolation) are accepted.
-LIMIT_TOLERANCE = 1e-9
-
 
 @dataclass(frozen=True)
 class Body:
@@ -445,10 +441,7 @@ class CollisionWorld:
             return W.min(axis=0) - MIN_MARGIN, W.max(axis=0) + MIN_MARGIN
 
         boxes = {i: world_box(i) for i in {b.index for pair in candidates for b in pair}}
-        request = coal.CollisionRequest()
-        request.security_margin = MIN_MARGIN   # contact = within the margin, as for every static check
-        request.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
-        request.enable_contact = False
+        request = make_request(MIN_MARGIN, 0.0)  # contact = within the margin, as for every static check
         result = coal.CollisionResult()
         dreq, dres = coal.DistanceRequest(), coal.DistanceResult()
         out = []
@@ -752,14 +745,9 @@ class CollisionWorld:
             # the deprecated cached-guess switch on, which overrides gjk_initial_guess, and turning
             # it off means assigning a deprecated attribute, which warns. (A catch_warnings block
             # around the assignment leaked the warning when checkers were built on several threads:
-            # warning filters are process-wide.) The two requests differ in nothing else but
-            # enable_contact, set below (coal 3.0.3, Pinocchio 4.1.0).
-            gd.collisionRequests[k] = coal.CollisionRequest()
-            req = gd.collisionRequests[k]
-            req.security_margin = max(float(margin), MIN_MARGIN)
-            req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
-            req.enable_contact = False
-            req.num_max_contacts = 1
+            # warning filters are process-wide.) The checker's settings (distance.make_request),
+            # break distance 0: a static test needs no tight bound, only the collision flag.
+            gd.collisionRequests[k] = make_request(margin, 0.0)
         return gd
 
     def shared_data(self) -> pin.Data:

@@ -5,7 +5,7 @@ a different world (and a forged fingerprint over a world the path collides in), 
 truncated JSON — and every claim it cannot re-derive: edited settings, a raised segment clearance,
 a forged collision, another path, another pair list, a witness's free prefix (the field-by-field
 fuzz is tests/test_verify_fuzz.py). Bad input gives typed errors. The verifier imports nothing of
-the checker, and its constants restate the checker's."""
+the checker (its restated constants are compared in tests/test_constants.py)."""
 
 from __future__ import annotations
 
@@ -505,19 +505,6 @@ def test_a_larger_clearance_claimed_on_smaller_bounds_is_refused(gadget):
         assert not v.ok and "non-strict claim" in v.reason
         tried += 1
     assert tried >= 2
-
-
-def test_constants_restate_the_checkers():
-    import coal as coal_
-
-    certify_module = importlib.import_module("ompl_exact.certify")  # the package exports the function
-    distance = importlib.import_module("ompl_exact.distance")
-
-    assert V.MARGIN_FLOOR == oe.MIN_MARGIN
-    assert V.FIRST_COLLISION_TOLERANCE == certify_module.FIRST_COLLISION_TOLERANCE
-    assert V._CHECKER_GJK_TOL == coal_.CollisionRequest().gjk_tolerance
-    assert V._CHECKER_ROUNDING == distance.ROUNDING_SLACK
-    assert V.evaluated_slack(1e-3) == pytest.approx(1.001e-6 + 1e-9 + 1e-12, rel=1e-12)
 
 
 def test_results_are_the_verifiers_own_numbers(genuine):

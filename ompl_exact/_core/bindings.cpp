@@ -42,7 +42,7 @@ Eigen::Matrix3d mat3(const std::vector<double>& r) {
 std::shared_ptr<const oe::World> make_world(
     const std::vector<std::tuple<int, int, std::vector<double>, std::vector<double>, std::vector<double>, double,
                                  double, std::string>>& joints,
-    const std::vector<std::tuple<int, std::vector<double>, nb::object, nb::object, double>>& geometries,
+    const std::vector<std::tuple<int, std::vector<double>, nb::object, nb::object>>& geometries,
     const std::vector<std::tuple<std::string, int, std::vector<double>, std::vector<double>, int>>& bodies,
     const Index2& pairs, double limit_tolerance) {
   std::vector<oe::JointSpec> js;
@@ -73,7 +73,6 @@ std::shared_ptr<const oe::World> make_world(
       auto F = nb::cast<Index2>(std::get<3>(g));
       s.triangles.assign(F.data(), F.data() + F.size());
     }
-    s.swept_radius = std::get<4>(g);
     gs.push_back(std::move(s));
   }
   std::vector<oe::BodySpec> bs;
@@ -99,10 +98,40 @@ NB_MODULE(_core, m) {
   m.doc() = "ompl-exact's compiled certifier (see ompl_exact/_core/core.hpp)";
   oe::signal_hook = &raise_pending_signal;
   nb::exception<oe::CertificationFailure>(m, "CertificationFailure", PyExc_RuntimeError);
+  // Every numeric constant of core.hpp, under its Python name (tests/test_constants.py compares
+  // them with ompl_exact/constants.py and lists those only the core has).
   m.attr("MIN_MARGIN") = oe::kMinMargin;
   m.attr("ROUNDING_SLACK") = oe::kRoundingSlack;
-  m.attr("MAX_DEPTH") = oe::kMaxDepth;
+  m.attr("UNSET_BOUND") = oe::kUnsetBound;
+  m.attr("GJK_TOLERANCE") = oe::kGjkTolerance;
+  m.attr("GJK_MAX_ITERATIONS") = oe::kGjkMaxIterations;
+  m.attr("GJK_RETRY_FACTOR") = oe::kGjkRetryFactor;
+  m.attr("MAX_UNBOUNDED_PER_CHECK") = oe::kMaxUnboundedPerCheck;
   m.attr("COVER_SLACK") = oe::kCoverSlack;
+  m.attr("MAX_DEPTH") = oe::kMaxDepth;
+  m.attr("PARALLEL_TOLERANCE") = oe::kParallelTolerance;
+  m.attr("AXIS_NORM_TOLERANCE") = oe::kAxisNormTolerance;
+  m.attr("DEFAULT_BREAK_DISTANCE") = oe::kDefaultBreakDistance;
+  m.attr("DEFAULT_PROBE_DEPTH") = oe::kDefaultProbeDepth;
+  m.attr("SWEEP_MIN_PAIRS") = oe::kSweepMinPairs;
+  m.attr("DENSE_PAIR_BODIES") = oe::kDensePairBodies;
+  m.attr("FRONT_MIN_TRIANGLES") = oe::kFrontMinTriangles;
+  m.attr("FRONT_NODES") = oe::kFrontNodes;
+  m.attr("CACHE_BUDGET") = oe::kCacheBudget;
+  m.def("request_settings", []() {
+    coal::CollisionRequest r;
+    oe::configure_request(r);
+    nb::dict d;
+    d["gjk_initial_guess"] = (int)r.gjk_initial_guess;
+    d["gjk_variant"] = (int)r.gjk_variant;
+    d["gjk_convergence_criterion"] = (int)r.gjk_convergence_criterion;
+    d["gjk_convergence_criterion_type"] = (int)r.gjk_convergence_criterion_type;
+    d["gjk_tolerance"] = (double)r.gjk_tolerance;
+    d["gjk_max_iterations"] = (int)r.gjk_max_iterations;
+    d["enable_contact"] = r.enable_contact;
+    d["num_max_contacts"] = (int)r.num_max_contacts;
+    return d;
+  }, "the coal request settings of every η and static query (configure_request, distance.cpp)");
 
   nb::class_<oe::World>(m, "World")
       .def_prop_ro("nq", [](const oe::World& w) { return w.nq; })

@@ -14,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <list>
 #include <memory>
 #include <stdexcept>
@@ -40,8 +41,12 @@ using coal::Transform3s;
 using coal::Vec3s;
 
 // ---------------------------------------------------------------------- numeric constants
-// Each is stated here once, with why it is sound; ompl_exact/distance.py states the same values
-// for the Python reference and the bindings export these so that a test can compare them.
+// Every numeric constant of the core, stated here once with why it is sound or what it buys.
+// The bindings export each under its Python name (kMinMargin → MIN_MARGIN, ...); those the
+// Python side states too live in ompl_exact/constants.py, and tests/test_constants.py compares
+// the two sets, name for name and value for value.
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Smallest security margin ever used [m]: closer than 10 µm counts as contact. Any margin above
 // GJK's tolerance turns coal's "collision with 0 < |v| < tol" residual into a collision (a 3 cm
@@ -53,12 +58,21 @@ constexpr double kMinMargin = 1e-5;
 // 100 m and chains of a few hundred joints — three orders under this.
 constexpr double kRoundingSlack = 1e-9;
 
-// A bisection deeper than this has halved λ 60 times (a 1e-18 fraction of the segment): only a
-// pair whose η is never positive (coal giving no bound, again and again) gets there. The check
-// then raises instead of looping (CertificationError in Python).
-constexpr int kMaxDepth = 60;
+// coal's distance_lower_bound starts at +max: a value of at least this [m] was never set by the
+// traversal, so it is no bound.
+constexpr double kUnsetBound = 1e12;
 
-// Queries coal may fail to bound (GJK out of iterations even after a retry, NaN) within one
+// GJK's relative convergence tolerance τ (coal's default, set explicitly): η's slack τ·(1 + D)
+// is derived for exactly this stopping rule (distance.cpp).
+constexpr double kGjkTolerance = 1e-6;
+
+// GJK iterations per query (coal's default; Config::gjk_max_iterations, tests lower it).
+constexpr int kGjkMaxIterations = 128;
+
+// A query that gave no bound is tried once more with this many times the GJK iterations.
+constexpr int kGjkRetryFactor = 16;
+
+// Queries coal may fail to bound (GJK out of iterations even after the retry, NaN) within one
 // check before the check gives up with CertificationFailure. Each such query is answered with
 // η = 0, which is sound but covers nothing: a pair coal cannot bound anywhere would otherwise make
 // the bisection double its queue at every level.
@@ -67,6 +81,42 @@ constexpr int kMaxUnboundedPerCheck = 64;
 // (★) is taken to hold only with this much to spare [m]: a certificate then verifies under any
 // other correct evaluation of the same bounds (the verifier's sums round differently, ~1e-15 m).
 constexpr double kCoverSlack = 1e-12;
+
+// A bisection deeper than this has halved λ 60 times (a 1e-18 fraction of the segment): only a
+// pair whose η is never positive (coal giving no bound, again and again) gets there. The check
+// then raises instead of looping (CertificationError in Python).
+constexpr int kMaxDepth = 60;
+
+// |a × b| below this: two unit axes are parallel (rounding of exactly parallel URDF axes; λ keeps
+// tracking the distance to an axis through parallel rotations, motion.cpp).
+constexpr double kParallelTolerance = 1e-12;
+
+// An unaligned joint's axis must be a unit vector to within this: Pinocchio moves the joint by
+// the axis as given, while λ (motion.cpp) measures distances to a unit axis.
+constexpr double kAxisNormTolerance = 1e-12;
+
+// Defaults of Config (the Python face always sets both; ompl_exact/constants.py explains them).
+constexpr double kDefaultBreakDistance = 0.02;  // coal traversal break distance cap [m]
+constexpr int kDefaultProbeDepth = 3;           // levels of static probes before the bisection
+
+// Worlds with at least this many pairs use the broad phases (boxes, sweep-and-prune: broad.cpp;
+// worth it from a few dozen pairs on: car-body 1,125 pairs, lattice-9 16,299).
+constexpr size_t kSweepMinPairs = 64;
+
+// Worlds of up to this many bodies keep a dense pair table (World::pair_table: 4 bytes per body
+// pair, 144 kB for lattice-9's 190 bodies), larger ones a hash.
+constexpr size_t kDensePairBodies = 2048;
+
+// Static meshes with more triangles than kFrontMinTriangles get a front of kFrontNodes BVH nodes
+// (distance.cpp, "fronts"). Measured by instruction counts (callgrind) over 30-40 random
+// segments, front nodes 32 / 64 / 128 vs none: UR5 in the 3 mm cage 276 / 182 / 288 vs 294 M,
+// workshop 112 / 142 / 315 vs 149 M, machine-tool 468 / 483 / 501 vs 493 M (results/levers.md
+// has the wall-clock figures).
+constexpr unsigned kFrontMinTriangles = 256;
+constexpr size_t kFrontNodes = 64;
+
+// Bytes of configurations the path checker's two caches may hold together (Engine::Engine).
+constexpr double kCacheBudget = 256.0 * 1024 * 1024;
 
 // Raised when no bound can be had (coal failing again and again, a bisection past kMaxDepth):
 // Python's CertificationError. Never a verdict.
@@ -100,8 +150,8 @@ R visit_primitive(Shape s, F&& f, R none) {
   return none;
 }
 
-// A body's container used for cheap lower bounds: every point of the body (inflated by coal's
-// swept-sphere radius) lies within `radius` of the segment [a, b] (in the body's joint frame).
+// A body's container used for cheap lower bounds: every point of the body lies within `radius`
+// of the segment [a, b] (in the body's joint frame).
 struct Capsule {
   Vec3s a = Vec3s::Zero(), b = Vec3s::Zero();
   double radius = 0.0;
@@ -113,8 +163,7 @@ struct Body {
   Transform3s placement;            // in the joint frame
   Shape shape = Shape::Mesh;
   std::shared_ptr<coal::CollisionGeometry> geometry;
-  // Primitives and convexes without swept-sphere radius: the OBBRSS coal would fit to the shape,
-  // fitted once in the geometry's own frame (world.cpp). A mesh–shape query places it by the
+  // Primitives and convexes: the OBBRSS coal would fit to the shape, fitted once in the geometry's own frame (world.cpp). A mesh–shape query places it by the
   // shape's transform instead of refitting it (coal's generic fit: a PCA of the transformed
   // points at every query, 5 % of lattice-9 smoothing with convex links). Null otherwise.
   std::shared_ptr<const coal::OBBRSS> shape_bv;
@@ -162,9 +211,7 @@ struct World {
   std::vector<Vec3s> static_cap;       // world capsule end points a, b of every body (if static)
   // Broad phase (broad.cpp, "sweep"): pair index by body pair, static bodies' world boxes. The
   // sweeps look a pair up for every overlapping box pair (lattice-9: ~10^3 per segment), so
-  // worlds of up to kDensePairBodies bodies keep a dense table (4 bytes per body pair: 144 kB
-  // for lattice-9's 190 bodies), larger ones the hash.
-  static constexpr size_t kDensePairBodies = 2048;
+  // worlds of up to kDensePairBodies bodies keep a dense table, larger ones the hash.
   std::unordered_map<uint64_t, int> pair_of;
   std::vector<int32_t> pair_table;  // [i · nb + j], both orders; −1: not a pair (empty: use pair_of)
   // Pair index of bodies i and j, or −1.
@@ -201,12 +248,13 @@ struct JointSpec {
   std::string name;
 };
 
+// A geometry as the Python face hands it over (ompl_exact/geometry.py, SHAPES); coal's
+// swept-sphere inflation is refused there, so there is none to carry.
 struct GeometrySpec {
   Shape shape;
-  std::vector<double> params;       // shape parameters (see world.cpp)
+  std::vector<double> params;       // shape parameters (see world.cpp, make_geometry)
   std::vector<double> vertices;     // mesh / convex: 3·n
   std::vector<int64_t> triangles;   // mesh: 3·m
-  double swept_radius = 0.0;
 };
 
 struct BodySpec {
@@ -243,11 +291,11 @@ double body_local_prefix(const World& w, int body, Point& ref, const double* dq_
 struct Config {
   std::vector<double> margin;       // per pair security margin [m] (>= kMinMargin)
   std::vector<double> strict2;      // per pair 2·s [m] (0 unless strict)
-  double break_distance = 0.02;     // coal traversal break distance cap [m]
-  int probe_depth = 4;              // levels of static probes before bisection (0..8)
+  double break_distance = kDefaultBreakDistance;  // coal traversal break distance cap [m]
+  int probe_depth = kDefaultProbeDepth;           // levels of static probes before bisection (0..8)
   double probe_spacing = 0.0;       // no probe level whose spacing is below this [c-space length]
   int64_t cache_size = 0;           // path checker: segment states kept (vertices: 2×)
-  int gjk_max_iterations = 128;     // coal's default; tests lower it to make GJK fail
+  int gjk_max_iterations = kGjkMaxIterations;  // tests lower it to make GJK fail
   bool use_capsules = true;         // levers, measured in scripts/bench_levers.py
   bool segment_lambda = true;       // λ re-derived per sub-segment (local_lambda)
   bool use_fronts = true;           // start traversals of large static meshes at a BVH front
@@ -272,6 +320,11 @@ struct Stats {
 
 // ---------------------------------------------------------------------- distance (η)
 struct Point;
+
+// The coal request settings every η and static query uses (distance.cpp: no warm start, the GJK
+// variant, criterion and tolerance η's slack is derived for, contacts off), stated once; the
+// Python reference's are ompl_exact/distance.py's make_request (tests/test_constants.py compares).
+void configure_request(coal::CollisionRequest& request);
 
 // One η or static query context per engine: coal solver, request and result, the traversal
 // nodes' state. distance.cpp.

@@ -3,7 +3,7 @@
 // Two sources, the cheaper first:
 //
 // 1. Capsules. Every body lies inside a capsule (world.cpp: the hull's principal axis, every
-//    hull point within the radius, hull radius and swept-sphere inflation included). The
+//    hull point within the radius, hull radius included). The
 //    distance between two capsules, |closest points of their segments| − r_a − r_b, is a lower
 //    bound on the distance between the bodies. When it already proves what a query needs, coal
 //    is not called.
@@ -50,8 +50,6 @@ namespace {
 
 using coal::CoalScalar;
 using coal::OBBRSS;
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Distance between segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision Detection §5.1.9).
 double segment_distance(const Vec3s& p1, const Vec3s& q1, const Vec3s& p2, const Vec3s& q2) {
@@ -295,13 +293,19 @@ QueryFn dispatch(Shape s1, Shape s2) {
 }  // namespace
 
 // ---------------------------------------------------------------------- Distance
+void configure_request(coal::CollisionRequest& request) {
+  request.gjk_initial_guess = coal::GJKInitialGuess::DefaultGuess;
+  request.gjk_variant = coal::GJKVariant::DefaultGJK;
+  request.gjk_convergence_criterion = coal::GJKConvergenceCriterion::Default;
+  request.gjk_convergence_criterion_type = coal::GJKConvergenceCriterionType::Relative;
+  request.gjk_tolerance = kGjkTolerance;
+  request.gjk_max_iterations = kGjkMaxIterations;
+  request.enable_contact = false;
+  request.num_max_contacts = 1;
+}
+
 Distance::Distance(const World& w) : w_(w) {
-  request_.gjk_initial_guess = coal::GJKInitialGuess::DefaultGuess;
-  request_.gjk_variant = coal::GJKVariant::DefaultGJK;
-  request_.gjk_convergence_criterion = coal::GJKConvergenceCriterion::Default;
-  request_.gjk_convergence_criterion_type = coal::GJKConvergenceCriterionType::Relative;
-  request_.enable_contact = false;
-  request_.num_max_contacts = 1;
+  configure_request(request_);
   solver_.set(request_);
 }
 
@@ -366,11 +370,11 @@ double Distance::coal_eta(int k, Point& p, double margin, double brk, Stats& st,
       return -1.0;
     }
     const double D = out.lb + margin;
-    if (!out.failed && D >= 0.0 && D < 1e12) {
+    if (!out.failed && D >= 0.0 && D < kUnsetBound) {
       within = false;
       return std::max(0.0, D - request_.gjk_tolerance * (1.0 + D) - kRoundingSlack);
     }
-    request_.gjk_max_iterations = 16 * gjk_iterations_;  // no bound: try once more, then give up here
+    request_.gjk_max_iterations = kGjkRetryFactor * gjk_iterations_;  // no bound: try once more, then give up here
   }
   st.unbounded += 1;
   if (++unbounded_in_check_ > kMaxUnboundedPerCheck)

@@ -30,11 +30,6 @@
 
 namespace oe {
 
-namespace {
-// Bytes of configurations the two caches may hold together (see Engine::Engine).
-constexpr double kCacheBudget = 256.0 * 1024 * 1024;
-}
-
 void (*signal_hook)() = nullptr;
 
 Stats& Stats::operator+=(const Stats& o) {

@@ -24,8 +24,6 @@ namespace oe {
 
 namespace {
 
-constexpr double kParallelTol = 1e-12;  // |a × b| below this: axes parallel (unit vectors)
-
 double perp_norm(const Vec3s& axis, const Vec3s& v) {
   const double along = v.dot(axis);
   return std::sqrt(std::max(0.0, v.squaredNorm() - along * along));
@@ -64,7 +62,7 @@ double axis_bound(const World& w, const std::vector<int>& chain, size_t pos, con
       total += perp_norm(axis, ji.axis) * ji.max_abs_q;
       continue;
     }
-    if (axis.cross(ji.axis).norm() < kParallelTol) continue;  // rotation keeps the axis distance
+    if (axis.cross(ji.axis).norm() < kParallelTolerance) continue;  // rotation keeps the axis distance
     return total + origin_bound(w, chain, i, b);
   }
   double m = 0.0;

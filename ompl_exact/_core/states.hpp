@@ -1,5 +1,4 @@
-// Private to the engine's translation units: the constants of the broad phases and caches, the
-// LRU cache's methods, and the states the engine keeps (queue entries, vertices, segments).
+// Private to the engine's translation units: the LRU cache's methods, and the states the engine keeps (queue entries, vertices, segments).
 #pragma once
 
 #include <cmath>
@@ -9,10 +8,6 @@
 #include "core.hpp"
 
 namespace oe {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-// Worlds with at least this many pairs use the broad phases (boxes, sweep-and-prune: broad.cpp).
-constexpr size_t kSweepMinPairs = 64;
 
 // ---------------------------------------------------------------------- LRU
 template <typename V>

@@ -20,11 +20,32 @@ namespace oe {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 std::invalid_argument bad(const std::string& what) { return std::invalid_argument(what); }
 
-std::shared_ptr<coal::CollisionGeometry> make_geometry(const GeometrySpec& g, size_t index) {
+// A geometry rebuilt from its spec, with the container λ and the capsules use.
+struct Built {
+  std::shared_ptr<coal::CollisionGeometry> geometry;
+  std::vector<Vec3s> hull;                 // points P with geometry ⊆ conv(P) ⊕ ball(radius), own frame
+  double radius = 0.0;
+  std::shared_ptr<const coal::OBBRSS> bv;  // primitives: Body::shape_bv
+};
+
+// The OBBRSS coal's mesh–shape traversal would fit to a shape placed at the identity (Body::
+// shape_bv): the same generic fit (coal::computeBV → fit of the shape's bound vertices), once.
+template <typename S>
+std::shared_ptr<const coal::OBBRSS> fit_shape_bv(const coal::CollisionGeometry& g) {
+  auto bv = std::make_shared<coal::OBBRSS>();
+  coal::computeBV<coal::OBBRSS, S>(static_cast<const S&>(g), Transform3s::Identity(), *bv);
+  return bv;
+}
+
+// The shape switch, stated once for the core (ompl_exact/geometry.py's SHAPES is the Python
+// one): per shape kind the coal geometry from its parameters and a container of it, exact where
+// cheap — mesh vertices; box corners; sphere = centre ⊕ r; capsule = axis segment ⊕ r; cylinder
+// and cone ⊆ axis segment ⊕ radius (a capsule around them); ellipsoid ⊆ its box; triangle and
+// convex = their points. The maximum of a convex function over conv(P) ⊕ ball(r) is at most its
+// maximum over P plus r, which is what λ (motion.cpp) and the capsules take.
+Built make_geometry(const GeometrySpec& g, size_t index) {
   const std::vector<double>& p = g.params;
   auto need = [&](size_t n) {
     if (p.size() != n) {
@@ -33,7 +54,19 @@ std::shared_ptr<coal::CollisionGeometry> make_geometry(const GeometrySpec& g, si
       throw bad(os.str());
     }
   };
-  std::shared_ptr<coal::CollisionGeometry> out;
+  Built out;
+  auto points = [&]() {
+    for (size_t i = 0; i + 2 < g.vertices.size(); i += 3) out.hull.emplace_back(g.vertices[i], g.vertices[i + 1], g.vertices[i + 2]);
+  };
+  auto corners = [&](double x, double y, double z) {
+    for (int sx : {-1, 1})
+      for (int sy : {-1, 1})
+        for (int sz : {-1, 1}) out.hull.emplace_back(sx * x, sy * y, sz * z);
+  };
+  auto axis = [&](double length, double radius) {
+    out.hull = {Vec3s(0, 0, -0.5 * length), Vec3s(0, 0, 0.5 * length)};
+    out.radius = radius;
+  };
   switch (g.shape) {
     case Shape::Mesh: {
       const size_t nv = g.vertices.size() / 3, nt = g.triangles.size() / 3;
@@ -53,86 +86,53 @@ std::shared_ptr<coal::CollisionGeometry> make_geometry(const GeometrySpec& g, si
       m->beginModel((unsigned)nt, (unsigned)nv);
       m->addSubModel(V, T);
       m->endModel();
-      out = m;
+      out.geometry = m;
+      points();
       break;
     }
-    case Shape::Box: need(3); out = std::make_shared<coal::Box>(p[0], p[1], p[2]); break;
-    case Shape::Sphere: need(1); out = std::make_shared<coal::Sphere>(p[0]); break;
-    case Shape::Capsule: need(2); out = std::make_shared<coal::Capsule>(p[0], p[1]); break;
-    case Shape::Cylinder: need(2); out = std::make_shared<coal::Cylinder>(p[0], p[1]); break;
-    case Shape::Cone: need(2); out = std::make_shared<coal::Cone>(p[0], p[1]); break;
-    case Shape::Ellipsoid: need(3); out = std::make_shared<coal::Ellipsoid>(p[0], p[1], p[2]); break;
+    case Shape::Box:
+      need(3);
+      out.geometry = std::make_shared<coal::Box>(p[0], p[1], p[2]);
+      corners(0.5 * p[0], 0.5 * p[1], 0.5 * p[2]);
+      break;
+    case Shape::Sphere:
+      need(1);
+      out.geometry = std::make_shared<coal::Sphere>(p[0]);
+      out.hull = {Vec3s::Zero()};
+      out.radius = p[0];
+      break;
+    case Shape::Capsule: need(2); out.geometry = std::make_shared<coal::Capsule>(p[0], p[1]); axis(p[1], p[0]); break;
+    case Shape::Cylinder: need(2); out.geometry = std::make_shared<coal::Cylinder>(p[0], p[1]); axis(p[1], p[0]); break;
+    case Shape::Cone: need(2); out.geometry = std::make_shared<coal::Cone>(p[0], p[1]); axis(p[1], p[0]); break;
+    case Shape::Ellipsoid:
+      need(3);
+      out.geometry = std::make_shared<coal::Ellipsoid>(p[0], p[1], p[2]);
+      corners(p[0], p[1], p[2]);
+      break;
     case Shape::Triangle:
       need(9);
-      out = std::make_shared<coal::TriangleP>(Vec3s(p[0], p[1], p[2]), Vec3s(p[3], p[4], p[5]), Vec3s(p[6], p[7], p[8]));
+      out.hull = {Vec3s(p[0], p[1], p[2]), Vec3s(p[3], p[4], p[5]), Vec3s(p[6], p[7], p[8])};
+      out.geometry = std::make_shared<coal::TriangleP>(out.hull[0], out.hull[1], out.hull[2]);
       break;
     case Shape::Convex: {
       const size_t n = g.vertices.size() / 3;
       if (n < 4) throw bad("a convex needs at least 4 points");
       auto pts = std::make_shared<std::vector<Vec3s>>(n);
       for (size_t i = 0; i < n; ++i) (*pts)[i] = Vec3s(g.vertices[3 * i], g.vertices[3 * i + 1], g.vertices[3 * i + 2]);
-      out.reset(coal::ConvexBase::convexHull(pts, (unsigned)n, false, nullptr));
+      out.geometry.reset(coal::ConvexBase::convexHull(pts, (unsigned)n, false, nullptr));
+      points();
       break;
     }
   }
-  if (g.shape != Shape::Mesh) {
-    if (!(g.swept_radius >= 0.0 && std::isfinite(g.swept_radius))) throw bad("swept-sphere radius must be finite and >= 0");
-    std::static_pointer_cast<coal::ShapeBase>(out)->setSweptSphereRadius(g.swept_radius);
+  if (!out.geometry) {
+    std::ostringstream os;
+    os << "geometry " << index << ": unknown shape code " << (int)g.shape;
+    throw bad(os.str());
   }
-  out->computeLocalAABB();
+  out.geometry->computeLocalAABB();
+  out.bv = visit_primitive(g.shape, [&](auto t) { return fit_shape_bv<typename decltype(t)::type>(*out.geometry); },
+                           std::shared_ptr<const coal::OBBRSS>());
   return out;
-}
-
-// The OBBRSS coal's mesh–shape traversal would fit to a shape placed at the identity (Body::
-// shape_bv): the same generic fit (coal::computeBV → fit of the shape's bound vertices), once.
-template <typename S>
-std::shared_ptr<const coal::OBBRSS> fit_shape_bv(const coal::CollisionGeometry& g) {
-  auto bv = std::make_shared<coal::OBBRSS>();
-  coal::computeBV<coal::OBBRSS, S>(static_cast<const S&>(g), Transform3s::Identity(), *bv);
-  return bv;
-}
-
-std::shared_ptr<const coal::OBBRSS> shape_bv(const GeometrySpec& g, const coal::CollisionGeometry& geom) {
-  if (g.swept_radius > 0.0) return nullptr;  // coal's fit refuses swept radii
-  return visit_primitive(g.shape, [&](auto t) { return fit_shape_bv<typename decltype(t)::type>(geom); },
-                         std::shared_ptr<const coal::OBBRSS>());
-}
-
-// Points P and radius r with geometry ⊆ conv(P) ⊕ ball(r), local frame (as geometry.hull_points:
-// the maximum of a convex function over that set is at most its maximum over P plus r).
-void hull(const GeometrySpec& g, const coal::CollisionGeometry& geom, std::vector<Vec3s>& P, double& r) {
-  const std::vector<double>& p = g.params;
-  P.clear();
-  r = 0.0;
-  switch (g.shape) {
-    case Shape::Mesh:
-    case Shape::Convex:
-      for (size_t i = 0; i + 2 < g.vertices.size(); i += 3) P.emplace_back(g.vertices[i], g.vertices[i + 1], g.vertices[i + 2]);
-      break;
-    case Shape::Box:
-      for (int sx : {-1, 1})
-        for (int sy : {-1, 1})
-          for (int sz : {-1, 1}) P.emplace_back(0.5 * sx * p[0], 0.5 * sy * p[1], 0.5 * sz * p[2]);
-      break;
-    case Shape::Sphere: P.emplace_back(0, 0, 0); r = p[0]; break;
-    case Shape::Capsule:
-    case Shape::Cylinder:
-    case Shape::Cone:  // ⊆ axis segment ⊕ radius (a capsule around them)
-      P.emplace_back(0, 0, -0.5 * p[1]);
-      P.emplace_back(0, 0, 0.5 * p[1]);
-      r = p[0];
-      break;
-    case Shape::Ellipsoid:
-      for (int sx : {-1, 1})
-        for (int sy : {-1, 1})
-          for (int sz : {-1, 1}) P.emplace_back(sx * p[0], sy * p[1], sz * p[2]);
-      break;
-    case Shape::Triangle:
-      for (int i = 0; i < 3; ++i) P.emplace_back(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-      break;
-  }
-  (void)geom;
-  r += g.swept_radius;  // coal inflates a primitive by it in every query
 }
 
 // A capsule containing conv(P) ⊕ ball(r): axis along the points' principal direction; every
@@ -188,13 +188,6 @@ std::vector<Body::FrontNode> bvh_front(const coal::BVHModel<coal::OBBRSS>& m, si
 
 }  // namespace
 
-// Static meshes with more triangles than this get a front of kFrontNodes nodes (distance.cpp,
-// "fronts"). Measured by instruction counts (callgrind) over 30-40 random segments, front nodes
-// 32 / 64 / 128 vs none: UR5 in the 3 mm cage 276 / 182 / 288 vs 294 M, workshop 112 / 142 / 315
-// vs 149 M, machine-tool 468 / 483 / 501 vs 493 M (results/levers.md has the wall-clock figures).
-constexpr unsigned kFrontMinTriangles = 256;
-constexpr size_t kFrontNodes = 64;
-
 std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
                                          const std::vector<GeometrySpec>& geometries,
                                          const std::vector<BodySpec>& bodies,
@@ -209,7 +202,7 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
     // Unaligned axes are used as given, the bits of the Python world's Pinocchio model, so both
     // move the joint the same way; the Python face refuses a non-unit axis (models.check_joints),
     // and λ (motion.cpp) measures distances to a unit axis.
-    if ((j.type == 3 || j.type == 7) && !(std::fabs(j.axis.norm() - 1.0) <= 1e-12))
+    if ((j.type == 3 || j.type == 7) && !(std::fabs(j.axis.norm() - 1.0) <= kAxisNormTolerance))
       throw bad("joint " + j.name + ": the axis of an unaligned joint must be a unit vector");
     const Eigen::VectorXd big = Eigen::VectorXd::Constant(1, 1e3);
     const Eigen::VectorXd lo = Eigen::VectorXd::Constant(1, j.lower), hi = Eigen::VectorXd::Constant(1, j.upper);
@@ -232,15 +225,8 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
   w->nq = w->model.nq;
   if (w->model.nv != w->model.nq) throw bad("only 1-DOF joints are supported");
 
-  std::vector<std::shared_ptr<coal::CollisionGeometry>> geoms(geometries.size());
-  std::vector<std::shared_ptr<const coal::OBBRSS>> bvs(geometries.size());
-  std::vector<std::vector<Vec3s>> hulls(geometries.size());
-  std::vector<double> hull_r(geometries.size());
-  for (size_t i = 0; i < geometries.size(); ++i) {
-    geoms[i] = make_geometry(geometries[i], i);
-    hull(geometries[i], *geoms[i], hulls[i], hull_r[i]);
-    bvs[i] = shape_bv(geometries[i], *geoms[i]);
-  }
+  std::vector<Built> built(geometries.size());
+  for (size_t i = 0; i < geometries.size(); ++i) built[i] = make_geometry(geometries[i], i);
   w->bodies.resize(bodies.size());
   w->static_tf.resize(bodies.size());
   w->static_cap.resize(2 * bodies.size());
@@ -252,11 +238,12 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
     b.name = s.name;
     b.joint = s.joint;
     b.placement = Transform3s(s.R, s.t);
+    const Built& geom = built[(size_t)s.geometry];
     b.shape = geometries[(size_t)s.geometry].shape;
-    b.geometry = geoms[(size_t)s.geometry];
-    b.shape_bv = bvs[(size_t)s.geometry];
-    b.hull_radius = hull_r[(size_t)s.geometry];
-    for (const Vec3s& x : hulls[(size_t)s.geometry]) b.hull.push_back(s.R * x + s.t);
+    b.geometry = geom.geometry;
+    b.shape_bv = geom.bv;
+    b.hull_radius = geom.radius;
+    for (const Vec3s& x : geom.hull) b.hull.push_back(s.R * x + s.t);
     b.capsule = fit_capsule(b.hull, b.hull_radius);
     if (b.joint != 0) {
       b.slot = (int)w->moving.size();
@@ -284,7 +271,7 @@ std::shared_ptr<const World> build_world(const std::vector<JointSpec>& joints,
     w->pairs[k].b = b;
     w->pair_of[((uint64_t)std::min(a, b) << 32) | (uint64_t)std::max(a, b)] = (int)k;
   }
-  if (bodies.size() <= World::kDensePairBodies) {
+  if (bodies.size() <= kDensePairBodies) {
     const size_t nb = bodies.size();
     w->pair_table.assign(nb * nb, -1);
     for (size_t k = 0; k < pairs.size(); ++k) {
