@@ -59,8 +59,7 @@ def make_engine(world, settings: PairSettings, config: CheckerConfig, backend: s
     world.require_checkable()  # static parts in contact are no pair: refuse here (StaticOverlapError)
     backend = _compiled.resolve_backend(backend)
     if backend == "python":
-        return ReferenceEngine(world, settings, config.break_distance, cache_size,
-                               max_pair_queries=config.max_pair_queries, max_seconds=config.max_seconds)
+        return ReferenceEngine(world, settings, config)  # keeps nothing between calls: no cache_size
     if not _compiled.available():
         raise BackendUnavailableError(f"backend 'compiled' is unavailable: {_compiled.unavailable_reason()}; "
                                       "valid choices here: auto, python")
@@ -87,7 +86,8 @@ class SegmentChecker:
 
     With a budget a check may return an *inconclusive* result (``verdict == "inconclusive"``,
     ``t_free`` its proven-free prefix). This checker keeps nothing between calls, so asking
-    again repeats the same work; a :class:`~ompl_exact.PathChecker` resumes it from its cache.
+    again repeats the same work; a :class:`~ompl_exact.PathChecker` on the compiled core resumes
+    it from its cache.
     :meth:`last_free` is not budgeted.
 
     Threads: a checker owns its mutable data and refuses a call while another thread's call is

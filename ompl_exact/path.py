@@ -11,7 +11,10 @@ and resume when a later path shares them; decided ones keep their verdicts; vert
 cached too. Both caches are bounded LRU maps (``cache_size`` segments, ``2 × cache_size``
 vertices). Cached values are exact functions of the configurations, so caching never changes a
 verdict — only the work (and statistics) of later calls. Failure atomicity: a call that raises
-leaves every cached state usable or marked and dropped (see :mod:`ompl_exact.reference`).
+leaves every cached state usable or marked and dropped (``ompl_exact/_core/engine.cpp``). The
+caches are the compiled core's: the Python reference (:mod:`ompl_exact.reference`, the spec)
+keeps nothing between calls, so there ``cache_size`` has no effect — the same verdicts, other
+work counters.
 """
 
 from __future__ import annotations
@@ -37,7 +40,8 @@ class PathChecker:
         clearance, strict, pair_clearance, break_distance, probe_depth, probe_resolution: as for
             :class:`~ompl_exact.SegmentChecker`; probes run level by level across all new
             segments of the path, longest first.
-        cache_size: number of segments whose state is kept (>= 0; 0 disables caching).
+        cache_size: number of segments whose state is kept (>= 0; 0 disables caching). No effect
+            on the Python backend, which keeps nothing between calls.
         backend: ``"auto"``, ``"compiled"`` or ``"python"`` (see :data:`ompl_exact.checker.BACKENDS`).
         record: keep the entries (★) covered, for certificates: after a free :meth:`check`,
             :attr:`last_covers` (used by :func:`ompl_exact.certify`).
@@ -50,9 +54,10 @@ class PathChecker:
     Work budget: when it runs out, :meth:`check` returns an inconclusive :class:`PathResult`
     (``verdict == "inconclusive"``): segments ``0 .. segment−1`` proven free and ``[0, t_free]``
     of ``segment``. The undecided segments' queues stay in the cache, so checking the same path
-    (or one sharing those segments) again resumes the work; every call makes progress, so
+    (or one sharing those segments) again resumes the work; every call does some, so
     repeated calls reach the unbudgeted verdict as long as the states stay cached
-    (``cache_size`` large enough; with ``cache_size=0`` each call starts over).
+    (``cache_size`` large enough; with ``cache_size=0``, and always on the Python backend, each
+    call starts over).
 
     Threads: one call at a time; a concurrent call from another thread raises
     :class:`~ompl_exact.errors.ConcurrentUseError` (use one checker per thread).
@@ -72,12 +77,8 @@ class PathChecker:
         self._revision = world.revision
         self._settings = pair_settings(world, self.config)
         self._engine = make_engine(world, self._settings, self.config, backend, cache_size)
-        if record:  # the same backend, recording
-            if isinstance(self._engine, ReferenceEngine):
-                self._engine = ReferenceEngine(world, self._settings, self.config.break_distance, cache_size, record=True,
-                                               max_pair_queries=max_pair_queries, max_seconds=max_seconds)
-            else:
-                self._engine = type(self._engine)(world, self._settings, self.config, cache_size, {"record": True})
+        if record and not isinstance(self._engine, ReferenceEngine):  # the spec always returns its entries
+            self._engine = type(self._engine)(world, self._settings, self.config, cache_size, {"record": True})
         self._exclusive = ExclusiveUse("PathChecker")
 
     @property

@@ -33,8 +33,8 @@ class CheckStats:
         points: configurations created (endpoints included).
         max_depth: deepest bisection level reached (0 = only the endpoints).
         probes: static all-pair tests done before the bisection.
-        unbounded: queries where coal gave no bound (GJK did not converge, NaN) and η = 0 was
-            used instead (compiled core) or coal's exact distance (Python reference).
+        unbounded: queries where coal gave no bound (GJK did not converge, NaN), even when
+            retried, and η = 0 was used instead (both backends).
     """
 
     pair_queries: int = 0

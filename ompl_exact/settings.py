@@ -52,16 +52,16 @@ class CheckerConfig:
     collision found, with the proven-free prefix (``SegmentResult.t_free``, ``PathResult.segment``
     and ``t_free``). The budget is looked at between units of work — a bisection step, a probe
     level of one segment, one segment's set-up (its endpoint bounds) — and the first unit of a
-    call always runs, so a call overshoots by at most one unit and every call makes progress: a
-    :class:`~ompl_exact.PathChecker` keeps the undecided queues in its cache, and calling it
-    again on the same path resumes the work (while the states stay in the cache) until the
-    verdict an unbudgeted check gives. A call does at most ``max_pair_queries − 1 + U`` pair
-    queries, ``U`` the largest unit it ran; with ``P`` pairs, ``U`` is: a bisection step 2 (coal
-    is retried once when GJK does not converge; the Python reference: 1), a probe level of ``m``
-    points 2·P·m (compiled core only; level ``l`` has ``m = 2**(l-1)`` <= 128 points), a segment
-    set-up 4·P (the Python reference: 2·P). A single configuration (a one-vertex path) is one
-    unit and always decided. ``None`` for both = no budget: the same verdicts and counters as
-    without these settings.
+    call always runs, so a call overshoots by at most one unit and always does some work: a
+    :class:`~ompl_exact.PathChecker` on the compiled core keeps the undecided queues in its
+    cache, and calling it again on the same path resumes the work (while the states stay in the
+    cache) until the verdict an unbudgeted check gives (the Python reference keeps nothing
+    between calls: asking again starts over). A call does at most ``max_pair_queries − 1 + U``
+    pair queries, ``U`` the largest unit it ran; with ``P`` pairs, ``U`` is: a bisection step 2
+    (a query that gave no bound is retried once), a probe level of ``m`` points 2·P·m (compiled
+    core only; level ``l`` has ``m = 2**(l-1)`` <= 128 points), a segment set-up 4·P (P pairs at
+    two endpoints). A single configuration (a one-vertex path) is one unit and always decided.
+    ``None`` for both = no budget: the same verdicts and counters as without these settings.
     """
 
     clearance: float = 1e-3

@@ -82,7 +82,8 @@ class ExactMotionValidator(ob.MotionValidator):
             :class:`~ompl_exact.CheckerConfig`, "Work budget"). Ignored when a checker is given.
             A motion whose check runs out of budget is *inconclusive* and is **rejected**
             (``checkMotion`` returns False: only a proof accepts a motion); its partial work
-            stays in the checker's cache, so the same motion asked again resumes it.
+            stays in the checker's cache, so the same motion asked again resumes it (compiled
+            core; the Python backend keeps nothing between calls and starts over).
 
     Attributes:
         valid_count, invalid_count: motions accepted / rejected (rejected ones include the

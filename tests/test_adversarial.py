@@ -292,6 +292,8 @@ def test_convex_links_are_judged_free_where_free_and_agree_with_mesh_links():
     python = oe.SegmentChecker(wc, 0.0, backend="python")
     for qa, qb in segments:
         c = convex_checker.check(qa, qb).free
+        # Other bodies (mesh links) or another backend evaluate other configurations: only a
+        # segment passing within the margin may be free on one and a (pseudo-)collision on another.
         for other in (mesh_checker.check(qa, qb).free, python.check(qa, qb).free):
             if other != c:
                 assert oracle.check(qa, qb, contact=2 * oe.MIN_MARGIN).collides, (qa, qb)

@@ -1,6 +1,7 @@
 """Bounded work (``max_pair_queries``, ``max_seconds``): the *inconclusive* verdict, its proven
-prefix, resuming from the cache, the overshoot bound, and what the OMPL validator and the
-planners do with it — on both backends, real Pinocchio / coal / OMPL objects.
+prefix, resuming from the cache (compiled core; the Python spec keeps nothing between calls and
+is asked again with a larger budget instead), the overshoot bound, and what the OMPL validator
+and the planners do with it — on both backends, real Pinocchio / coal / OMPL objects.
 
 Every proven-free prefix is judged by the independent oracle (tests/oracle.py), never by the
 checker: a prefix must be contact-free and must end before any contact the oracle finds.
@@ -54,7 +55,7 @@ def units_bound(checker, backend: str) -> int:
     """The largest unit of work of one call, in pair queries (CheckerConfig, "Work budget")."""
     P = len(checker.pairs)
     if backend == "python":
-        return 2 * P                                   # a set-up: two vertices
+        return 4 * P                                   # a set-up: two vertices (a query retried once at most)
     m = 2 ** (checker.config.probe_depth - 1) if checker.config.probe_depth else 0
     return max(4 * P, 2 * P * m, 2)                    # a set-up, a probe level, a step
 
@@ -75,11 +76,29 @@ def assert_prefix_free(oracle: Oracle, path, r, floor: float) -> None:
         assert not v.collides, f"[0, {r.t_free}] of segment {r.segment} reported free; contact at {v.t * r.t_free}"
 
 
+def grown(budget: int, n: int) -> int:
+    """The Python spec's query budget for the ``n``-th call (n >= 1): ⌈1.5^(n−1)⌉ times ``budget``."""
+    return budget * math.ceil(1.5 ** (n - 1))
+
+
+def budgeted(checker, n: int):
+    """The checker to ask the ``n``-th time (n >= 1). The compiled core resumes from its cache:
+    the same checker. The Python spec keeps nothing between calls: a new one with a larger query
+    budget (:func:`grown`) does the same work and more."""
+    if checker.backend == "compiled":
+        return checker
+    c = checker.config
+    return oe.PathChecker(checker.world, c.clearance, strict=c.strict, pair_clearance=c.pair_clearance,
+                          break_distance=c.break_distance, backend="python",
+                          max_pair_queries=grown(c.max_pair_queries, n))
+
+
 def resume(checker, path, limit: int = 100_000):
-    """Ask ``checker`` about ``path`` until it decides; the inconclusive results and the last one."""
+    """Ask ``checker`` about ``path`` until it decides (:func:`budgeted`); the inconclusive
+    results and the last one."""
     seen = []
-    for _ in range(limit):
-        r = checker.check(path)
+    for n in range(1, limit + 1):
+        r = budgeted(checker, n).check(path)
         if not r.inconclusive:
             return seen, r
         seen.append(r)
@@ -202,16 +221,17 @@ def test_the_pair_query_budget_holds_within_one_unit(backend, budget, ur5_thin, 
     path = [f0[0], f0[1], c1[0], c1[1]]
     pc = oe.PathChecker(ur5_thin, backend=backend, max_pair_queries=budget)
     U = units_bound(pc, backend)
-    step = 1 if backend == "python" else 2
+    step = 2  # a bisection step: one query, retried once when it gives no bound
     n_seg = len(path) - 1
     seen, final = resume(pc, path)
     assert seen
-    for r in seen:
+    for n, r in enumerate(seen, 1):
+        b = budget if backend == "compiled" else grown(budget, n)  # the budget of that call (budgeted)
         q = r.stats.pair_queries
-        assert budget <= q <= budget - 1 + U, (q, budget, U)  # stopped only once spent, by one unit at most
+        assert b <= q <= b - 1 + U, (q, b, U)  # stopped only once spent, by one unit at most
         if r.reused == n_seg:  # every segment set up already: only bisection steps ran
-            assert q <= budget - 1 + step, (q, budget)
-    assert any(r.reused == n_seg for r in seen)
+            assert q <= b - 1 + step, (q, b)
+    assert backend == "python" or any(r.reused == n_seg for r in seen)  # (the spec reuses nothing)
     if budget == 1:
         # A call stops after the first unit that makes a pair query; every set-up here makes
         # some (tens), so no call sets up two new segments.
@@ -245,7 +265,12 @@ def test_a_nanosecond_is_inconclusive_and_each_call_still_gets_further(backend, 
     # The first unit of a call always runs: calls of one unit each still reach the verdict.
     world = wire_slider(0.3, 1e-4)
     path = [np.array([-0.5]), np.array([0.5])]
-    seen, final = resume(oe.PathChecker(world, 0.0, backend=backend, max_seconds=1e-9), path)
+    pc = oe.PathChecker(world, 0.0, backend=backend, max_seconds=1e-9)
+    if backend == "python":  # the spec keeps nothing: each call runs the same first unit again
+        r = pc.check(path)
+        assert r.verdict == "inconclusive" and (pc.check(path).segment, pc.check(path).t_free) == (r.segment, r.t_free)
+        return
+    seen, final = resume(pc, path)
     assert final.verdict == "free" and len(seen) > 5
     assert_prefixes_grow(seen)
 
@@ -263,8 +288,11 @@ def test_the_validator_rejects_an_inconclusive_motion_and_counts_it(backend, ur5
     while not answers or not answers[-1]:
         answers.append(mv.checkMotion(s1, s2))
         assert len(answers) < 1000
-    assert answers[-1] is True and not any(answers[:-1]) and len(answers) > 2
-    assert mv.valid_count == 1 and mv.inconclusive_count == len(answers) - 1
+        if backend == "python" and len(answers) == 5:  # the spec keeps nothing: never further
+            break
+    assert not any(answers[:-1]) and len(answers) > 2
+    assert answers[-1] is (backend == "compiled")
+    assert mv.valid_count == int(answers[-1]) and mv.inconclusive_count == len(answers) - mv.valid_count
     assert mv.invalid_count == mv.inconclusive_count and mv.error_count == 0
     # make_setup's validator carries the budget too
     ss = oe.make_setup(ur5_thin, max_pair_queries=3)

@@ -176,6 +176,9 @@ def test_paths_of_every_shape_agree(ur5_thin):
     n_free = n_col = 0
     for path in calls:
         a, b = ref.check(path), eng.check(path)
+        # The backends evaluate other configurations (probes, capsule bounds, λ per sub-segment
+        # in the core), so a path that passes within the 10 µm margin may be free on one and a
+        # (pseudo-)collision on the other; nowhere else may they differ.
         if a.free != b.free:
             assert any(oracle.check(x, y, contact=2 * MIN_MARGIN).collides for x, y in zip(path, path[1:]))
         if b.free:

@@ -2,11 +2,12 @@
 
 * Failure atomicity: a query that raises (injected on the N-th query, N over the whole check),
   and a KeyboardInterrupt landing at any line of the Python checker, leave every cached state
-  usable or dropped — re-checking colliding segments and paths still finds the collision.
+  usable or dropped — re-checking colliding segments and paths still finds the collision (the
+  Python spec keeps no state between calls; the compiled core's cache is what is at stake).
 * Threads: one checker per thread on a shared world gives the sequential verdicts; a second
   thread entering a busy checker gets ConcurrentUseError.
-* η hygiene: values that are no bound fall back to coal's exact distance (or raise
-  CertificationError), never certify.
+* η hygiene: values that are no bound are answered with η = 0 after one retry (or, too many in
+  one check, raise CertificationError), as in the compiled core; they never certify.
 """
 
 from __future__ import annotations
@@ -87,7 +88,7 @@ def resumable():
 @pytest.mark.parametrize("backend", BACKENDS)
 def test_a_failing_query_never_loses_an_interval(resumable, backend):
     w, a, b, c = resumable
-    probe = oe.PathChecker(w, 0.0, probe_depth=0, backend="python")
+    probe = oe.PathChecker(w, 0.0, probe_depth=0, backend=backend)
     probe.check([a, b, c])
     queries = probe.check([a, b]).stats.pair_queries  # work left on (a, b) after the first call
     assert queries > 5
@@ -113,7 +114,7 @@ def test_a_failing_query_never_loses_an_interval(resumable, backend):
 def test_segment_checker_after_a_failure(ur5_thin, backend):
     rng = np.random.default_rng(8)
     segs = [tuple(free_configurations(ur5_thin, 2, rng)) for _ in range(12)]
-    cold = [oe.SegmentChecker(ur5_thin, 1e-3, backend="python").check(a, b).free for a, b in segs]
+    cold = [oe.SegmentChecker(ur5_thin, 1e-3, backend=backend).check(a, b).free for a, b in segs]  # its own backend
     sc = oe.SegmentChecker(ur5_thin, 1e-3, backend=backend)
     for n in (1, 2, 3, 5, 8, 13, 21):
         for (a, b), expected in zip(segs, cold):
@@ -239,62 +240,43 @@ def test_eta_slack_is_explicit():
     assert eta_from_bound(0.0, 0.0, 1e-6) < 0.0 < eta_from_bound(1e-5, 0.0, 1e-6)
 
 
-def test_unbounded_queries_fall_back_to_exact_distance(ur5_thin, monkeypatch):
+def test_unbounded_queries_give_eta_zero_and_never_certify(ur5_thin, monkeypatch):
+    """Every 25th query gets no bound, nor does its retry: η = 0 there (sound, covering nothing),
+    counted in the stats; the free verdicts stay proofs (the oracle judges them)."""
     real = kernel_module.eta_from_bound
-    calls = [0]
+    calls, retry = [0], [False]
 
-    def every_third(lb, margin, tol):
+    def flaky(lb, margin, tol):
         calls[0] += 1
-        return UNBOUNDED if calls[0] % 3 == 0 else real(lb, margin, tol)
+        if retry[0] or calls[0] % 25 == 0:
+            retry[0] = not retry[0]  # this query's retry gets no bound either
+            return UNBOUNDED
+        return real(lb, margin, tol)
 
-    monkeypatch.setattr(kernel_module, "eta_from_bound", every_third)
+    monkeypatch.setattr(kernel_module, "eta_from_bound", flaky)
     oracle = robot_oracle(ur5_thin, "ur5")
     sc = oe.SegmentChecker(ur5_thin, 1e-3, backend="python")
     rng = np.random.default_rng(11)
-    free = 0
+    free = unbounded = 0
     for _ in range(25):
         a, b = free_configurations(ur5_thin, 2, rng)
-        r = sc.check(a, b)
+        try:
+            r = sc.check(a, b)
+        except oe.CertificationError:  # more than MAX_UNBOUNDED_PER_CHECK in this check
+            continue
+        unbounded += r.stats.unbounded
         if r.free:
             free += 1
             assert not oracle.check(a, b).collides
-    assert sc._engine.kernel.fallbacks > 20 and free > 3
+    assert unbounded > 20 and free > 3
 
 
 def test_no_bound_at_all_raises_and_leaves_the_checker_sound(resumable, monkeypatch):
     w, a, b, c = resumable
     pc = oe.PathChecker(w, 0.0, probe_depth=0, backend="python")
     assert not pc.check([a, b, c]).free
-    kernel = pc._engine.kernel
     with monkeypatch.context() as m:
         m.setattr(kernel_module, "eta_from_bound", lambda *args: UNBOUNDED)
-        m.setattr(kernel, "_exact_distance", lambda *args: math.nan)
         with pytest.raises(oe.CertificationError, match="no usable distance bound.*ball"):
             pc.check([a, b])
     assert not pc.check([a, b]).free
-
-
-def test_kernel_never_believes_a_half_finished_placement(ur5_thin):
-    """Interrupt the kernel right after it moved its placements to point B: it must not keep
-    believing they are those of point A (the UR5's mesh pairs read them in place)."""
-    from ompl_exact.reference import ReferenceKernel
-
-    rng = np.random.default_rng(12)
-    qa, qb = free_configurations(ur5_thin, 2, rng)
-    margins = [1e-3] * len(ur5_thin.pairs)
-    kernel = ReferenceKernel(ur5_thin, margins, 0.02)
-    fresh = ReferenceKernel(ur5_thin, margins, 0.02)
-    pa, pb = kernel.point(qa), kernel.point(qb)
-    kernel.eta(0, pa)  # the kernel now holds A's placements
-    real = kernel._place_into
-
-    def place_then_interrupt(q, gd):
-        real(q, gd)
-        raise KeyboardInterrupt
-
-    kernel._place_into = place_then_interrupt
-    with pytest.raises(KeyboardInterrupt):
-        kernel.eta(0, pb)
-    kernel._place_into = real
-    expected = fresh.etas(fresh.point(qa))
-    assert kernel.etas(pa) == expected

@@ -63,6 +63,7 @@ def test_cache_reuse_reduces_queries_on_repeated_segment(PC, ur5_thin):
     rng = np.random.default_rng(1)
     qs = free_configurations(ur5_thin, 40, rng)
     chk = PC(ur5_thin, 1e-3, cache_size=64)
+    cached = PC.keywords["backend"] == "compiled"  # the Python spec keeps nothing between calls
     # A path whose first segment is long and free-ish, second colliding: the first is left
     # undecided (or decided) and a later path sharing it resumes instead of restarting.
     done = False
@@ -74,8 +75,11 @@ def test_cache_reuse_reduces_queries_on_repeated_segment(PC, ur5_thin):
         reverse = chk.check([b, a])
         assert first.free == cold.free == again.free == reverse.free
         assert first.stats.pair_queries == cold.stats.pair_queries
-        assert again.stats.pair_queries == 0 and again.reused == 1
-        assert reverse.stats.pair_queries == 0 and reverse.reused == 1
+        if cached:
+            assert again.stats.pair_queries == 0 and again.reused == 1
+            assert reverse.stats.pair_queries == 0 and reverse.reused == 1
+        else:  # the same question again (either way round): the same work
+            assert again.stats == reverse.stats == first.stats and again.reused == reverse.reused == 0
         if not cold.free:
             assert np.isclose(reverse.t, 1.0 - first.t)
         done = True
@@ -97,7 +101,10 @@ def test_undecided_segments_resume(PC, ur5_thin):
         later = chk.check([path[i], path[i + 1]])
         fresh = PC(ur5_thin, 1e-3, cache_size=0, probe_depth=0).check([path[i], path[i + 1]])
         assert later.free == fresh.free
-        assert later.reused == 1 and later.stats.pair_queries < fresh.stats.pair_queries
+        if PC.keywords["backend"] == "compiled":
+            assert later.reused == 1 and later.stats.pair_queries < fresh.stats.pair_queries
+        else:  # the Python spec keeps nothing between calls: it starts over
+            assert later.reused == 0 and later.stats == fresh.stats
         resumed += 1
     assert resumed >= 3
 

@@ -365,9 +365,10 @@ def test_add_model_second_chain_and_own_placements():
     assert frozenset(("left/a1", "right/b1")) in pairs        # robot vs robot
     assert frozenset(("left/a1", "left/a2")) not in pairs     # adjacent
     assert frozenset(("left/a1", "left/a3")) in pairs         # self-collision
-    # Each checker owns its placements; only the world's (large) Data is shared, under its lock.
+    # Each checker owns its mutable data; only the world's (large) Data is shared, under its lock.
     c1, c2 = oe.SegmentChecker(w, backend="python"), oe.PathChecker(w, backend="python")
-    assert c1._engine.kernel.geometry_data is not c2._engine.kernel.geometry_data
+    assert c1._engine.kernel is not c2._engine.kernel
+    assert not {id(p[4]) for p in c1._engine.kernel._pairs} & {id(p[4]) for p in c2._engine.kernel._pairs}
     c3, c4 = oe.SegmentChecker(w, backend="compiled"), oe.SegmentChecker(w, backend="compiled")
     assert c3._engine._engine is not c4._engine._engine  # each its own engine, one shared World
 
