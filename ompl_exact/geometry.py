@@ -166,6 +166,10 @@ def _points(g) -> np.ndarray:
     return np.array([np.asarray(p) for p in g.points()], dtype=float).reshape(-1, 3)
 
 
+def _corners(g) -> np.ndarray:
+    return np.array([np.asarray(g.a), np.asarray(g.b), np.asarray(g.c)], dtype=float)
+
+
 def _axis(g) -> np.ndarray:
     return np.array([[0.0, 0.0, -float(g.halfLength)], [0.0, 0.0, float(g.halfLength)]])
 
@@ -206,8 +210,7 @@ SHAPES: dict[type, ShapeKind] = {
     coal.Ellipsoid: ShapeKind(6, lambda g: np.asarray(g.radii, dtype=float).tolist(),
                               lambda g: (_CORNERS * np.asarray(g.radii, dtype=float), 0.0)),
     coal.ConvexBase: ShapeKind(7, lambda g: [], lambda g: (_points(g), 0.0), True),
-    coal.TriangleP: ShapeKind(8, lambda g: np.concatenate([np.asarray(g.a), np.asarray(g.b), np.asarray(g.c)]).tolist(),
-                              lambda g: (np.array([np.asarray(g.a), np.asarray(g.b), np.asarray(g.c)], dtype=float), 0.0)),
+    coal.TriangleP: ShapeKind(8, lambda g: _corners(g).reshape(-1).tolist(), lambda g: (_corners(g), 0.0)),
 }
 
 

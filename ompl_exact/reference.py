@@ -1,38 +1,34 @@
 """The paper's segment and path algorithm as a readable spec: ``backend="python"``, and the tests'
-second opinion beside :func:`ompl_exact.verify` and :class:`ompl_exact.Judge`.
-
-The compiled core (``ompl_exact/_core``) is the implementation: this algorithm with speed-ups
-that change the work, not what is proven (probes, capsule bounds, λ per sub-segment, adaptive
-break distances, broad phases, caches across calls, threads).
+second opinion beside :func:`ompl_exact.verify` and :class:`ompl_exact.Judge`. The compiled core
+(``ompl_exact/_core``) is the implementation: this algorithm with speed-ups that change the work,
+not what is proven (probes, capsule bounds, λ per sub-segment, adaptive break distances, broad
+phases, caches across calls, threads).
 
 * **segment** ``[qa, qb]`` (paper §3.1): per pair k one entry ``[0, 1]``, unless (★)
-  (:mod:`ompl_exact.certificate`) already holds with η at both ends (:mod:`ompl_exact.distance`)
-  and the segment's λ (:mod:`ompl_exact.motion`). An entry ``[ta, tb]`` not covered is split at
-  its midpoint for its pair only: η there, and each half with half the λ is covered or queued
-  again. A pair within its margin at an evaluated configuration is a witness. One queue per
-  segment, by decreasing non-covered length ``λ − (η_a + η_b − 2s)`` (§3.4); empty = proven free.
-* **path** (§3.4): a second queue over the undecided segments, keyed by each one's first entry:
-  the most suspicious sub-segment of the whole path goes first. A segment is checked from its
-  endpoint with the smaller bytes (it and its reverse are one question, as in the core); a
-  segment repeated in a path is one state.
-* **last_free**: entries left to right; when the leftmost open one starts at ``ta``, ``[0, ta]``
-  is covered for every pair.
-* **the entries are the certificate**: every covered entry ``(pair, ta, tb, λ, −1, 1, η_a, η_b)``
-  (global λ: ``ref_t = −1``, ``ref_len = 1``) is returned, per segment of a free path
-  (:attr:`ReferenceEngine.last_covers`) and for last_free's prefix, for :func:`ompl_exact.verify`.
-* **work budget** (``max_pair_queries``, ``max_seconds``): looked at before each unit of work —
-  a segment's set-up (η at both ends), a bisection step — the first unit of a call always
-  running. When spent the check is *inconclusive*: the segments proven free, the first one not,
-  and its prefix ``[0, min ta]`` over its open entries (``1 − max tb`` when the path runs the
-  other way). Nothing is kept between calls: asking again starts over (``cache_size`` has no
-  effect here; the compiled core resumes from its cache).
+  (:mod:`ompl_exact.certificate`) holds already with η at both ends (:mod:`ompl_exact.distance`)
+  and the segment's λ (:mod:`ompl_exact.motion`). An entry not covered is split at its midpoint
+  for its pair only: η there, and each half, with half the λ, is covered or queued. A pair within
+  its margin at an evaluated configuration is a witness. One queue per segment, by decreasing
+  non-covered length ``λ − (η_a + η_b − 2s)`` (§3.4); empty = proven free.
+* **path** (§3.4): a second queue over the undecided segments, keyed by each one's first entry.
+  A segment is checked from its endpoint with the smaller bytes (it and its reverse are one
+  question, as in the core); a segment repeated in a path is one state.
+* **last_free**: the same entries taken left to right; when the leftmost open one starts at
+  ``ta``, ``[0, ta]`` is covered for every pair.
+* **the entries are the certificate**: the covered entries ``(pair, ta, tb, λ, −1, 1, η_a, η_b)``
+  (global λ: ``ref_t = −1``, ``ref_len = 1``) of a free path (:attr:`ReferenceEngine.last_covers`)
+  and of last_free's prefix are returned, for :func:`ompl_exact.verify`.
+* **work budget** (``max_pair_queries``, ``max_seconds``): looked at before each unit of work (a
+  segment's set-up, a bisection step), the first unit of a call always running. When spent the
+  check is *inconclusive*: the segments proven free, the first one not, and its prefix ``[0, min
+  ta]`` over its open entries (``1 − max tb`` when the path runs the other way). Nothing is kept
+  between calls: asking again starts over (``cache_size`` has no effect; the core resumes).
 * **no bound** (:meth:`ReferenceKernel.eta`): coal's value is no bound (NaN, inf, never set,
   ``lb + m < 0``) → the query again with ``GJK_RETRY_FACTOR``× the GJK iterations, then η = 0
-  (sound: distances are ≥ 0; it covers nothing). More than ``MAX_UNBOUNDED_PER_CHECK`` of those
-  in one check, or an entry deeper than ``MAX_DEPTH``, raise
-  :class:`~ompl_exact.errors.CertificationError` (:mod:`ompl_exact.constants`). So does the core;
-  it also sees GJK run out of iterations, which coal's Python bindings do not report, so here GJK
-  is assumed to converge (:mod:`ompl_exact.distance`).
+  (sound, it covers nothing). More than ``MAX_UNBOUNDED_PER_CHECK`` of those in one check, or an
+  entry deeper than ``MAX_DEPTH``, raise :class:`~ompl_exact.errors.CertificationError`. The core
+  does the same, and also sees GJK run out of iterations, which coal's Python bindings do not
+  report: here GJK is assumed to converge (:mod:`ompl_exact.distance`).
 
 Threads: an engine owns its mutable data; the world's Pinocchio ``Data`` is used only through the
 world's locked ``_placements_at``.
@@ -103,37 +99,35 @@ class ReferenceKernel:
                 return max(0.0, eta)
         self.unbounded += 1
         if self.unbounded > MAX_UNBOUNDED_PER_CHECK:
-            raise CertificationError(f"no usable distance bound for the pair {self.names[k][0]!r}–{self.names[k][1]!r} "
-                                     f"at q = {np.array2string(np.asarray(p.q), precision=6)} (and "
+            (x, y), q = self.names[k], np.array2string(np.asarray(p.q), precision=6)
+            raise CertificationError(f"no usable distance bound for the pair {x!r}–{y!r} at q = {q} (and "
                                      f"{MAX_UNBOUNDED_PER_CHECK} other queries of this check); nothing can be proven")
         return 0.0
 
     def etas(self, p: Point) -> list[float | None]:
         return [self.eta(k, p) for k in range(len(self._pairs))]
 
-    def too_deep(self, k: int) -> CertificationError:
-        return CertificationError(f"no usable distance bound for the pair {self.names[k][0]!r}–{self.names[k][1]!r}: "
-                                  f"bisection reached depth {MAX_DEPTH}")
-
 
 class _Segment:
-    """One segment's queue, entries ``(−deficit, pair, ta, tb, η_a, η_b, depth)``: ``(pair, ta)``
-    is unique, so the order is total and the run deterministic."""
+    """One segment's queue of entries ``(key, pair, ta, tb, η_a, η_b, depth)``; ``(pair, ta)`` is
+    unique, so the order is total and the run deterministic. The key orders by decreasing
+    non-covered length (``−deficit``), or left to right (``(ta, −deficit)``, last_free)."""
 
-    def __init__(self, qa: np.ndarray, qb: np.ndarray, lam: np.ndarray, strict2):
-        self.qa, self.dq, self.lam, self.strict2 = qa, qb - qa, lam.tolist(), strict2
+    def __init__(self, qa: np.ndarray, qb: np.ndarray, lam: np.ndarray, strict2, left_to_right: bool = False):
+        self.qa, self.dq, self.lam, self.strict2, self.left_to_right = qa, qb - qa, lam.tolist(), strict2, left_to_right
         self.heap, self.covers, self.points = [], [], {}
         self.status = self.witness = None  # status True free, False collision; witness (t, q, pair)
         self.clearance, self.depth = math.inf, 0
 
-    def add(self, k: int, ta: float, tb: float, lam: float, ea: float, eb: float, depth: int) -> None:
-        """Cover ``[ta, tb]`` for pair ``k`` if (★) holds there, else queue it."""
-        nc = non_covered_length(lam, ea, eb, 0.5 * self.strict2[k])
+    def add(self, k: int, ta: float, tb: float, lam: float, ea: float, eb: float | None, depth: int) -> None:
+        """Cover ``[ta, tb]`` for pair ``k`` if (★) holds there, else queue it (always when ``eb``
+        is ``None``: that end is within the margin)."""
+        nc = math.inf if eb is None else non_covered_length(lam, ea, eb, 0.5 * self.strict2[k])
         if nc < -COVER_SLACK:
             self.covers.append((k, ta, tb, lam, -1.0, 1.0, ea, eb))
             self.clearance = min(self.clearance, clearance_lower_bound(lam, ea, eb))
         else:
-            heapq.heappush(self.heap, (-nc, k, ta, tb, ea, eb, depth))
+            heapq.heappush(self.heap, ((ta, -nc) if self.left_to_right else -nc, k, ta, tb, ea, eb, depth))
 
 
 class ReferenceEngine:
@@ -170,13 +164,17 @@ class ReferenceEngine:
                                      or (deadline is not None and time.perf_counter() >= deadline))
         return spent
 
+    def _segment(self, qa: np.ndarray, qb: np.ndarray, left_to_right: bool = False) -> _Segment:
+        seg = _Segment(qa, qb, self.bounds.pair_bounds(qa, qb), self.strict2, left_to_right)
+        seg.points = {0.0: self.kernel.point(qa), 1.0: self.kernel.point(qb)}
+        return seg
+
     def _start(self, qa: np.ndarray, qb: np.ndarray) -> _Segment:
         """A segment's set-up: η at both ends, and per pair its first entry (or a witness)."""
-        seg = _Segment(qa, qb, self.bounds.pair_bounds(qa, qb), self.strict2)
-        pa, pb = seg.points[0.0], seg.points[1.0] = self.kernel.point(qa), self.kernel.point(qb)
+        seg = self._segment(qa, qb)
         for k in range(len(self.names)):
-            ea = self.kernel.eta(k, pa)
-            eb = None if ea is None else self.kernel.eta(k, pb)
+            ea = self.kernel.eta(k, seg.points[0.0])
+            eb = None if ea is None else self.kernel.eta(k, seg.points[1.0])
             if eb is None:
                 seg.status, seg.witness = False, (0.0, qa, k) if ea is None else (1.0, qb, k)
                 return seg
@@ -184,29 +182,34 @@ class ReferenceEngine:
         seg.status = True if not seg.heap else None
         return seg
 
-    def _step(self, seg: _Segment) -> None:
-        """Bisect the segment's first entry for its pair."""
+    def _bisect(self, seg: _Segment) -> tuple:
+        """Take the segment's first entry and η at its midpoint for its pair:
+        ``(pair, ta, tm, tb, η_a, η_m, η_b, depth of the halves, λ of a half)``."""
         _, k, ta, tb, ea, eb, depth = heapq.heappop(seg.heap)
         if depth >= MAX_DEPTH:
-            raise self.kernel.too_deep(k)
+            x, y = self.names[k]
+            raise CertificationError(f"no usable distance bound for the pair {x!r}–{y!r}: bisection reached depth "
+                                     f"{MAX_DEPTH}")
         tm = 0.5 * (ta + tb)
         if tm not in seg.points:
             seg.points[tm] = self.kernel.point(seg.qa + tm * seg.dq)
-        em, seg.depth = self.kernel.eta(k, seg.points[tm]), max(seg.depth, depth + 1)
+        seg.depth = max(seg.depth, depth + 1)
+        return k, ta, tm, tb, ea, self.kernel.eta(k, seg.points[tm]), eb, depth + 1, 0.5 * (tb - ta) * seg.lam[k]
+
+    def _step(self, seg: _Segment) -> None:
+        """Bisect the segment's first entry for its pair."""
+        k, ta, tm, tb, ea, em, eb, depth, half = self._bisect(seg)
         if em is None:
             seg.status, seg.witness = False, (tm, seg.points[tm].q, k)
             return
-        half = 0.5 * (tb - ta) * seg.lam[k]
-        seg.add(k, ta, tm, half, ea, em, depth + 1)
-        seg.add(k, tm, tb, half, em, eb, depth + 1)
+        seg.add(k, ta, tm, half, ea, em, depth)
+        seg.add(k, tm, tb, half, em, eb, depth)
         seg.status = True if not seg.heap else None
 
     def check_segment(self, a: np.ndarray, b: np.ndarray) -> SegmentResult:
         r = self.check_path([a, b])
-        if r.free or r.inconclusive:
-            return SegmentResult(r.free, clearance_bound=r.clearance_bound, stats=r.stats, inconclusive=r.inconclusive,
-                                 t_free=r.t_free)
-        return SegmentResult(False, r.t, r.q, r.pair, r.distance_bound, None, r.stats)
+        return SegmentResult(r.free, r.t, r.q, r.pair, r.distance_bound, r.clearance_bound, r.stats, r.inconclusive,
+                             r.t_free)
 
     def check_path(self, qs) -> PathResult:
         start, n = self._begin(), len(qs) - 1
@@ -265,58 +268,42 @@ class ReferenceEngine:
 
     def last_free(self, a: np.ndarray, b: np.ndarray, tol: float) -> LastFreeResult:
         start, names, kernel = self._begin(), self.names, self.kernel
-        lam, dq, points = self.bounds.pair_bounds(a, b).tolist(), b - a, {0.0: kernel.point(a), 1.0: kernel.point(b)}
-        ea = kernel.etas(points[0.0])
+        seg = self._segment(a, b, left_to_right=True)
+        ea = kernel.etas(seg.points[0.0])
         if None in ea:
             k = ea.index(None)
             col = SegmentResult(False, 0.0, a.copy(), names[k], kernel.margins[k], None, self._stats(start, 0))
             return LastFreeResult(None, None, col, col.stats)
-        witness, t_hit, heap, covers, depth_max = None, math.inf, [], [], 0
-
-        def add(k, ta, tb, e0, e1, depth):  # e1 None: the right end is within the margin
-            lam_k = (tb - ta) * lam[k]
-            nc = math.inf if e1 is None else non_covered_length(lam_k, e0, e1, 0.5 * self.strict2[k])
-            if nc < -COVER_SLACK:
-                covers.append((k, ta, tb, lam_k, -1.0, 1.0, e0, e1))
-            else:
-                heapq.heappush(heap, (ta, -nc, k, tb, e0, e1, depth))
-
+        witness, t_hit, t_free = None, math.inf, None
         for k in range(len(names)):
-            eb = kernel.eta(k, points[1.0])
+            eb = kernel.eta(k, seg.points[1.0])
             if eb is None:
                 t_hit, witness = 1.0, witness or (1.0, b, k)
-            add(k, 0.0, 1.0, ea[k], eb, 0)
-        t_free = None
-        while heap:
-            ta, _, k, tb, e0, e1, depth = heap[0]
+            seg.add(k, 0.0, 1.0, seg.lam[k], ea[k], eb, 0)
+        while seg.heap:
+            ta = seg.heap[0][2]
             if ta >= t_hit:
-                heapq.heappop(heap)
-                continue
-            if t_hit - ta <= tol:
+                heapq.heappop(seg.heap)
+            elif t_hit - ta <= tol:
                 t_free = ta  # everything left of ta is covered; a witness lies within tol
                 break
-            if depth >= MAX_DEPTH:
-                raise kernel.too_deep(k)
-            heapq.heappop(heap)
-            tm = 0.5 * (ta + tb)
-            if tm not in points:
-                points[tm] = kernel.point(a + tm * dq)
-            em, depth_max = kernel.eta(k, points[tm]), max(depth_max, depth + 1)
-            if em is None and tm < t_hit:
-                t_hit, witness = tm, (tm, points[tm].q, k)
-            add(k, ta, tm, e0, em, depth + 1)
-            if em is not None and tm < t_hit:
-                add(k, tm, tb, em, e1, depth + 1)
+            else:
+                k, ta, tm, tb, e0, em, e1, depth, half = self._bisect(seg)
+                if em is None and tm < t_hit:
+                    t_hit, witness = tm, (tm, seg.points[tm].q, k)
+                seg.add(k, ta, tm, half, e0, em, depth)
+                if em is not None and tm < t_hit:
+                    seg.add(k, tm, tb, half, em, e1, depth)
         if t_free is None:
             # The entry ending at a witness is never covered, so with a witness the loop ends at
             # the tolerance test; 0.0 is the safe answer should that ever not hold.
             t_free = 1.0 if witness is None else 0.0
-        stats, col = self._stats(start, depth_max), None
+        stats, col, covers = self._stats(start, seg.depth), None, seg.covers
         if witness is not None:
             t, q, k = witness
             col = SegmentResult(False, t, np.array(q), names[k], kernel.margins[k], None, stats)
             covers = [c for c in covers if c[1] < t_free]  # the rest proves nothing claimed here
-        return LastFreeResult(t_free, a + t_free * dq, col, stats, np.array(covers, dtype=float).reshape(-1, 8))
+        return LastFreeResult(t_free, a + t_free * seg.dq, col, stats, np.array(covers, dtype=float).reshape(-1, 8))
 
     def clear_cache(self) -> None:
         """Nothing to forget: the spec keeps nothing between calls."""

@@ -163,9 +163,10 @@ struct Body {
   Transform3s placement;            // in the joint frame
   Shape shape = Shape::Mesh;
   std::shared_ptr<coal::CollisionGeometry> geometry;
-  // Primitives and convexes: the OBBRSS coal would fit to the shape, fitted once in the geometry's own frame (world.cpp). A mesh–shape query places it by the
-  // shape's transform instead of refitting it (coal's generic fit: a PCA of the transformed
-  // points at every query, 5 % of lattice-9 smoothing with convex links). Null otherwise.
+  // Primitives and convexes: the OBBRSS coal would fit to the shape, fitted once in the
+  // geometry's own frame (world.cpp). A mesh–shape query places it by the shape's transform
+  // instead of refitting it (coal's generic fit: a PCA of the transformed points at every
+  // query, 5 % of lattice-9 smoothing with convex links). Null for meshes.
   std::shared_ptr<const coal::OBBRSS> shape_bv;
   Capsule capsule;                  // in the joint frame
   std::vector<Vec3s> hull;          // points P with body ⊆ conv(P) ⊕ ball(hull_radius), joint frame

@@ -1,4 +1,5 @@
-// Private to the engine's translation units: the LRU cache's methods, and the states the engine keeps (queue entries, vertices, segments).
+// Private to the engine's translation units: the LRU cache's methods, and the states the engine
+// keeps (queue entries, vertices, segments).
 #pragma once
 
 #include <cmath>

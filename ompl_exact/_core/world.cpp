@@ -56,7 +56,8 @@ Built make_geometry(const GeometrySpec& g, size_t index) {
   };
   Built out;
   auto points = [&]() {
-    for (size_t i = 0; i + 2 < g.vertices.size(); i += 3) out.hull.emplace_back(g.vertices[i], g.vertices[i + 1], g.vertices[i + 2]);
+    for (size_t i = 0; i + 2 < g.vertices.size(); i += 3)
+      out.hull.emplace_back(g.vertices[i], g.vertices[i + 1], g.vertices[i + 2]);
   };
   auto corners = [&](double x, double y, double z) {
     for (int sx : {-1, 1})
