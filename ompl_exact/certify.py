@@ -20,10 +20,10 @@ claim :func:`ompl_exact.verify` re-derives with code of its own:
 * **colliding**: the *first* colliding segment (every earlier one proven free, with its entries
   and clearance as above) and, within it, a witness — ``t``, the configuration, the body pair and
   an upper bound on its distance there (the pair's security margin [m]) — no more than
-  :data:`FIRST_COLLISION_TOLERANCE` (segment parameter) past ``t_free``, the end of the
-  segment's proven-free prefix ``[0, t_free]``, whose proof the witness carries: the covered
-  entries of the first-collision search (global λ), replayed like a free segment's on
-  ``[0, t_free]``. ``t_free`` is ``None`` when the segment's start itself is the witness.
+  :data:`~ompl_exact.constants.FIRST_COLLISION_TOLERANCE` (segment parameter) past ``t_free``,
+  the end of the segment's proven-free prefix ``[0, t_free]``, whose proof the witness carries:
+  the covered entries of the first-collision search (global λ), replayed like a free segment's
+  on ``[0, t_free]``. ``t_free`` is ``None`` when the segment's start itself is the witness.
 
 The run's wall time and backend are attributes of :class:`PathCertificate`, not part of the JSON
 (they are no claims). ``to_json`` / ``from_json`` carry a certificate between the two (and between
@@ -42,7 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .checker import SegmentChecker
-from .distance import DEFAULT_BREAK_DISTANCE
+from .constants import DEFAULT_BREAK_DISTANCE, DEFAULT_CLEARANCE, FIRST_COLLISION_TOLERANCE
 from .errors import CertificateFormatError, CertificationError, EmptyPathError, InvalidArgumentError, PathTooShortError
 from .path import PathChecker
 from .settings import pair_settings
@@ -56,9 +56,6 @@ _OLD_SCHEMAS = ("ompl-exact/certificate/1",)
 _FIELDS = ("schema", "free", "clearance", "strict", "fingerprint", "pairs", "margins", "strict_clearance", "path",
            "segment_clearance", "entries", "witness")
 _WITNESS_FIELDS = ("segment", "t", "q", "pair", "distance_bound", "t_free", "entries")
-#: Segment-parameter tolerance of the first-collision search (the witness lies at most this far
-#: past the proven-free prefix of its segment).
-FIRST_COLLISION_TOLERANCE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -244,7 +241,7 @@ class PathCertificate:
 _MISSING = object()
 
 
-def certify(world, path: Sequence[object], clearance: float = 1e-3, *, strict: bool = False,
+def certify(world, path: Sequence[object], clearance: float = DEFAULT_CLEARANCE, *, strict: bool = False,
             break_distance: float = DEFAULT_BREAK_DISTANCE, backend: str = "auto",
             progress: Callable[[int, int], None] | None = None) -> PathCertificate:
     """Prove ``path`` free (with a replayable certificate) or find its first collision.
@@ -292,8 +289,8 @@ def certify(world, path: Sequence[object], clearance: float = 1e-3, *, strict: b
 
 def _first_collision(world, checker, Q, start, r, clearance, strict, break_distance, backend):
     """The first colliding segment ``i`` (the segments before it all proven free) and, in it, a
-    witness within :data:`FIRST_COLLISION_TOLERANCE` of the end of its proven-free prefix; with
-    the entries of segments ``start .. i−1``."""
+    witness within :data:`~ompl_exact.constants.FIRST_COLLISION_TOLERANCE` of the end of its
+    proven-free prefix; with the entries of segments ``start .. i−1``."""
     i, covers = start + (r.segment if r.segment is not None else 0), []
     while i > start:  # the checker stops at the first collision it finds, not the first along the path
         prefix = checker.check(Q[start:i + 1])  # cached: only the undecided segments are worked on

@@ -20,12 +20,18 @@ import numpy as np
 
 from . import _compiled
 from ._exclusive import ExclusiveUse, exclusive
-from .distance import DEFAULT_BREAK_DISTANCE
+from .constants import (
+    DEFAULT_BREAK_DISTANCE,
+    DEFAULT_CLEARANCE,
+    DEFAULT_PROBE_DEPTH,
+    DEFAULT_PROBE_RESOLUTION,
+    FIRST_COLLISION_TOLERANCE,
+)
 from .errors import InvalidArgumentError, OmplExactError, UnknownNameError, WorldChangedError
 from .motion import MotionBounds
 from .reference import ReferenceEngine
 from .results import CheckStats, LastFreeResult, SegmentResult
-from .settings import DEFAULT_PROBE_DEPTH, CheckerConfig, PairSettings, pair_settings
+from .settings import CheckerConfig, PairSettings, pair_settings
 
 __all__ = ["SegmentChecker", "SegmentResult", "LastFreeResult", "CheckStats", "CheckerConfig", "BACKENDS",
            "BackendUnavailableError", "make_engine"]
@@ -95,9 +101,10 @@ class SegmentChecker:
     several checkers of one world may run concurrently — or :meth:`check_many`.
     """
 
-    def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
+    def __init__(self, world, clearance: float = DEFAULT_CLEARANCE, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH, probe_resolution: float = 0.01,
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH,
+                 probe_resolution: float = DEFAULT_PROBE_RESOLUTION,
                  backend: str = "auto", max_pair_queries: int | None = None, max_seconds: float | None = None):
         self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth,
                                     probe_resolution, max_pair_queries, max_seconds)
@@ -144,7 +151,7 @@ class SegmentChecker:
         return self._engine.check_segment(self.world.validate(qa, "qa"), self.world.validate(qb, "qb"))
 
     @exclusive
-    def last_free(self, qa: object, qb: object, tolerance: float = 1e-3) -> LastFreeResult:
+    def last_free(self, qa: object, qb: object, tolerance: float = FIRST_COLLISION_TOLERANCE) -> LastFreeResult:
         """Largest ``t`` with ``[0, t]`` proven free, to within ``tolerance`` (segment parameter).
 
         Entries are processed left to right (smallest ``ta`` first) instead of by non-covered

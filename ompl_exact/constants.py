@@ -28,8 +28,11 @@ __all__ = [
     "PARALLEL_TOLERANCE",
     "AXIS_NORM_TOLERANCE",
     "ROTATION_TOLERANCE",
+    "DEFAULT_CLEARANCE",
     "DEFAULT_BREAK_DISTANCE",
     "DEFAULT_PROBE_DEPTH",
+    "DEFAULT_PROBE_RESOLUTION",
+    "FIRST_COLLISION_TOLERANCE",
 ]
 
 # ---------------------------------------------------------------- distance bounds η (ompl_exact.distance)
@@ -92,6 +95,10 @@ AXIS_NORM_TOLERANCE = 1e-12
 ROTATION_TOLERANCE = 1e-9
 
 # ---------------------------------------------------------------- defaults of the checkers' settings
+#: Clearance δ [m] when none is given (:mod:`ompl_exact.settings`): every configuration the
+#: checker evaluates at least 1 mm from contact.
+DEFAULT_CLEARANCE = 1e-3
+
 #: Default break distance [m] of coal's traversal: bounding-volume pairs closer than this
 #: (relative to the margin) are refined (the paper's δ of GREEDY-DIST). Larger is tighter and
 #: slower on fine meshes; 0.02 was the best median time with no heavy tail on the UR5 in the 3 mm
@@ -102,3 +109,12 @@ DEFAULT_BREAK_DISTANCE = 0.02
 #: collisions before any bound is computed; deeper probes cost free segments more than they save
 #: colliding ones (measured on/off: results/levers.md, scripts/bench_levers.py).
 DEFAULT_PROBE_DEPTH = 3
+
+#: Probes stop where their spacing drops below this fraction of the joint-limit box's diagonal
+#: (OMPL's state validity checking resolution metric; :class:`~ompl_exact.CheckerConfig`).
+DEFAULT_PROBE_RESOLUTION = 0.01
+
+#: Segment-parameter tolerance of the first-collision search (:meth:`ompl_exact.SegmentChecker.
+#: last_free`'s default; :func:`ompl_exact.certify`'s witness lies at most this far past the
+#: proven-free prefix of its segment).
+FIRST_COLLISION_TOLERANCE = 1e-3

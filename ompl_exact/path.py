@@ -23,11 +23,11 @@ from collections.abc import Mapping, Sequence
 
 from ._exclusive import ExclusiveUse, exclusive
 from .checker import make_engine, resolve_threads
-from .distance import DEFAULT_BREAK_DISTANCE
+from .constants import DEFAULT_BREAK_DISTANCE, DEFAULT_CLEARANCE, DEFAULT_PROBE_DEPTH, DEFAULT_PROBE_RESOLUTION
 from .errors import EmptyPathError, InvalidArgumentError, WorldChangedError
 from .reference import ReferenceEngine
 from .results import PathResult
-from .settings import DEFAULT_PROBE_DEPTH, CheckerConfig, pair_settings
+from .settings import CheckerConfig, pair_settings
 
 __all__ = ["PathChecker", "PathResult"]
 
@@ -63,9 +63,10 @@ class PathChecker:
     :class:`~ompl_exact.errors.ConcurrentUseError` (use one checker per thread).
     """
 
-    def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
+    def __init__(self, world, clearance: float = DEFAULT_CLEARANCE, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH, probe_resolution: float = 0.01,
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH,
+                 probe_resolution: float = DEFAULT_PROBE_RESOLUTION,
                  cache_size: int = 1024, backend: str = "auto", record: bool = False,
                  max_pair_queries: int | None = None, max_seconds: float | None = None):
         if not isinstance(cache_size, int) or isinstance(cache_size, bool) or cache_size < 0:

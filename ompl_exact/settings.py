@@ -18,7 +18,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .constants import DEFAULT_BREAK_DISTANCE, DEFAULT_PROBE_DEPTH, MIN_MARGIN
+from .constants import (
+    DEFAULT_BREAK_DISTANCE,
+    DEFAULT_CLEARANCE,
+    DEFAULT_PROBE_DEPTH,
+    DEFAULT_PROBE_RESOLUTION,
+    MIN_MARGIN,
+)
 from .errors import InvalidArgumentError, UnknownNameError
 
 __all__ = ["CheckerConfig", "PairSettings", "pair_settings", "probe_spacing", "DEFAULT_PROBE_DEPTH"]
@@ -64,12 +70,12 @@ class CheckerConfig:
     ``None`` for both = no budget: the same verdicts and counters as without these settings.
     """
 
-    clearance: float = 1e-3
+    clearance: float = DEFAULT_CLEARANCE
     strict: bool = False
     pair_clearance: Mapping[tuple[str, str], float] = field(default_factory=dict)
     break_distance: float = DEFAULT_BREAK_DISTANCE
     probe_depth: int = DEFAULT_PROBE_DEPTH
-    probe_resolution: float = 0.01
+    probe_resolution: float = DEFAULT_PROBE_RESOLUTION
     max_pair_queries: int | None = None
     max_seconds: float | None = None
 

@@ -33,7 +33,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from .distance import DEFAULT_BREAK_DISTANCE
+from .constants import DEFAULT_BREAK_DISTANCE, DEFAULT_CLEARANCE
 from .errors import InvalidArgumentError, OmplExactError, UnknownNameError
 from .path import PathChecker, PathResult
 
@@ -93,7 +93,7 @@ class ExactMotionValidator(ob.MotionValidator):
         last_result: the :class:`PathResult` of the latest call.
     """
 
-    def __init__(self, si, world, clearance: float = 1e-3, *, strict: bool = False,
+    def __init__(self, si, world, clearance: float = DEFAULT_CLEARANCE, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
                  break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024,
                  max_pair_queries: int | None = None, max_seconds: float | None = None):
@@ -161,7 +161,7 @@ def make_space(world, lower=None, upper=None) -> ob.RealVectorStateSpace:
     return space
 
 
-def make_setup(world, validator: str = "exact", *, resolution: float = 0.01, clearance: float = 1e-3,
+def make_setup(world, validator: str = "exact", *, resolution: float = 0.01, clearance: float = DEFAULT_CLEARANCE,
                lower=None, upper=None, strict: bool = False, pair_clearance: Mapping[tuple[str, str], float] | None = None,
                break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024,
                max_pair_queries: int | None = None, max_seconds: float | None = None) -> og.SimpleSetup:

@@ -21,6 +21,9 @@ from ompl_exact.distance import make_request
 PYTHON_ONLY = {
     "LIMIT_TOLERANCE": "the core receives it from Python (build_world's limit_tolerance argument)",
     "ROTATION_TOLERANCE": "placements are checked where they enter the world (ompl_exact.models)",
+    "DEFAULT_CLEARANCE": "the core's Config takes margins per pair, computed by ompl_exact.settings",
+    "DEFAULT_PROBE_RESOLUTION": "the core's Config takes the probe spacing, computed by ompl_exact.settings",
+    "FIRST_COLLISION_TOLERANCE": "passed to the core's last_free by every caller",
 }
 #: Stated by the core only: how it does its work (broad phases, BVH fronts, caches), no verdict
 #: and no Python counterpart.
@@ -65,11 +68,10 @@ def test_the_backends_query_coal_with_the_same_request(core):
 
 def test_the_verifier_restates_the_checkers_values():
     verify = importlib.import_module("ompl_exact.verify")  # the module (the package exports the function)
-    certify = importlib.import_module("ompl_exact.certify")
     restated = {  # verify's name: the checker's value
         "MARGIN_FLOOR": constants.MIN_MARGIN,
         "LIMIT_SLACK": constants.LIMIT_TOLERANCE,
-        "FIRST_COLLISION_TOLERANCE": certify.FIRST_COLLISION_TOLERANCE,
+        "FIRST_COLLISION_TOLERANCE": constants.FIRST_COLLISION_TOLERANCE,
         "_CHECKER_GJK_TOL": constants.GJK_TOLERANCE,
         "_CHECKER_ROUNDING": constants.ROUNDING_SLACK,
         "_PARALLEL": constants.PARALLEL_TOLERANCE,
