@@ -20,12 +20,18 @@ import numpy as np
 
 from . import _compiled
 from ._exclusive import ExclusiveUse, exclusive
-from .distance import DEFAULT_BREAK_DISTANCE
+from .constants import (
+    DEFAULT_BREAK_DISTANCE,
+    DEFAULT_CLEARANCE,
+    DEFAULT_PROBE_DEPTH,
+    DEFAULT_PROBE_RESOLUTION,
+    FIRST_COLLISION_TOLERANCE,
+)
 from .errors import InvalidArgumentError, OmplExactError, UnknownNameError, WorldChangedError
 from .motion import MotionBounds
 from .reference import ReferenceEngine
 from .results import CheckStats, LastFreeResult, SegmentResult
-from .settings import DEFAULT_PROBE_DEPTH, CheckerConfig, PairSettings, pair_settings
+from .settings import CheckerConfig, PairSettings, pair_settings
 
 __all__ = ["SegmentChecker", "SegmentResult", "LastFreeResult", "CheckStats", "CheckerConfig", "BACKENDS",
            "BackendUnavailableError", "make_engine"]
@@ -57,12 +63,9 @@ def make_engine(world, settings: PairSettings, config: CheckerConfig, backend: s
     if backend not in BACKENDS:
         raise UnknownNameError("backend", backend, BACKENDS)
     world.require_checkable()  # static parts in contact are no pair: refuse here (StaticOverlapError)
-    if backend == "auto":
-        forced = os.environ.get("OMPL_EXACT_BACKEND", "").strip().lower() == "python"
-        backend = "compiled" if _compiled.available() and not forced else "python"
+    backend = _compiled.resolve_backend(backend)
     if backend == "python":
-        return ReferenceEngine(world, settings, config.break_distance, cache_size,
-                               max_pair_queries=config.max_pair_queries, max_seconds=config.max_seconds)
+        return ReferenceEngine(world, settings, config)  # keeps nothing between calls: no cache_size
     if not _compiled.available():
         raise BackendUnavailableError(f"backend 'compiled' is unavailable: {_compiled.unavailable_reason()}; "
                                       "valid choices here: auto, python")
@@ -89,7 +92,8 @@ class SegmentChecker:
 
     With a budget a check may return an *inconclusive* result (``verdict == "inconclusive"``,
     ``t_free`` its proven-free prefix). This checker keeps nothing between calls, so asking
-    again repeats the same work; a :class:`~ompl_exact.PathChecker` resumes it from its cache.
+    again repeats the same work; a :class:`~ompl_exact.PathChecker` on the compiled core resumes
+    it from its cache.
     :meth:`last_free` is not budgeted.
 
     Threads: a checker owns its mutable data and refuses a call while another thread's call is
@@ -97,9 +101,10 @@ class SegmentChecker:
     several checkers of one world may run concurrently — or :meth:`check_many`.
     """
 
-    def __init__(self, world, clearance: float = 1e-3, *, strict: bool = False,
+    def __init__(self, world, clearance: float = DEFAULT_CLEARANCE, *, strict: bool = False,
                  pair_clearance: Mapping[tuple[str, str], float] | None = None,
-                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH, probe_resolution: float = 0.01,
+                 break_distance: float = DEFAULT_BREAK_DISTANCE, probe_depth: int = DEFAULT_PROBE_DEPTH,
+                 probe_resolution: float = DEFAULT_PROBE_RESOLUTION,
                  backend: str = "auto", max_pair_queries: int | None = None, max_seconds: float | None = None):
         self.config = CheckerConfig(clearance, strict, dict(pair_clearance or {}), break_distance, probe_depth,
                                     probe_resolution, max_pair_queries, max_seconds)
@@ -146,7 +151,7 @@ class SegmentChecker:
         return self._engine.check_segment(self.world.validate(qa, "qa"), self.world.validate(qb, "qb"))
 
     @exclusive
-    def last_free(self, qa: object, qb: object, tolerance: float = 1e-3) -> LastFreeResult:
+    def last_free(self, qa: object, qb: object, tolerance: float = FIRST_COLLISION_TOLERANCE) -> LastFreeResult:
         """Largest ``t`` with ``[0, t]`` proven free, to within ``tolerance`` (segment parameter).
 
         Entries are processed left to right (smallest ``ta`` first) instead of by non-covered

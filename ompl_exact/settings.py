@@ -18,15 +18,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .distance import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
+from .constants import (
+    DEFAULT_BREAK_DISTANCE,
+    DEFAULT_CLEARANCE,
+    DEFAULT_PROBE_DEPTH,
+    DEFAULT_PROBE_RESOLUTION,
+    MIN_MARGIN,
+)
 from .errors import InvalidArgumentError, UnknownNameError
 
 __all__ = ["CheckerConfig", "PairSettings", "pair_settings", "probe_spacing", "DEFAULT_PROBE_DEPTH"]
-
-#: Probe levels before the bisection (7 static tests on a long segment): probes find most
-#: collisions before any bound is computed; deeper probes cost free segments more than they save
-#: colliding ones (measured on/off: results/levers.md, scripts/bench_levers.py).
-DEFAULT_PROBE_DEPTH = 3
 
 
 @dataclass(frozen=True)
@@ -57,24 +58,24 @@ class CheckerConfig:
     collision found, with the proven-free prefix (``SegmentResult.t_free``, ``PathResult.segment``
     and ``t_free``). The budget is looked at between units of work — a bisection step, a probe
     level of one segment, one segment's set-up (its endpoint bounds) — and the first unit of a
-    call always runs, so a call overshoots by at most one unit and every call makes progress: a
-    :class:`~ompl_exact.PathChecker` keeps the undecided queues in its cache, and calling it
-    again on the same path resumes the work (while the states stay in the cache) until the
-    verdict an unbudgeted check gives. A call does at most ``max_pair_queries − 1 + U`` pair
-    queries, ``U`` the largest unit it ran; with ``P`` pairs, ``U`` is: a bisection step 2 (coal
-    is retried once when GJK does not converge; the Python reference: 1), a probe level of ``m``
-    points 2·P·m (compiled core only; level ``l`` has ``m = 2**(l-1)`` <= 128 points), a segment
-    set-up 4·P (the Python reference: 2·P). A single configuration (a one-vertex path) is one
-    unit and always decided. ``None`` for both = no budget: the same verdicts and counters as
-    without these settings.
+    call always runs, so a call overshoots by at most one unit and always does some work: a
+    :class:`~ompl_exact.PathChecker` on the compiled core keeps the undecided queues in its
+    cache, and calling it again on the same path resumes the work (while the states stay in the
+    cache) until the verdict an unbudgeted check gives (the Python reference keeps nothing
+    between calls: asking again starts over). A call does at most ``max_pair_queries − 1 + U``
+    pair queries, ``U`` the largest unit it ran; with ``P`` pairs, ``U`` is: a bisection step 2
+    (a query that gave no bound is retried once), a probe level of ``m`` points 2·P·m (compiled
+    core only; level ``l`` has ``m = 2**(l-1)`` <= 128 points), a segment set-up 4·P (P pairs at
+    two endpoints). A single configuration (a one-vertex path) is one unit and always decided.
+    ``None`` for both = no budget: the same verdicts and counters as without these settings.
     """
 
-    clearance: float = 1e-3
+    clearance: float = DEFAULT_CLEARANCE
     strict: bool = False
     pair_clearance: Mapping[tuple[str, str], float] = field(default_factory=dict)
     break_distance: float = DEFAULT_BREAK_DISTANCE
     probe_depth: int = DEFAULT_PROBE_DEPTH
-    probe_resolution: float = 0.01
+    probe_resolution: float = DEFAULT_PROBE_RESOLUTION
     max_pair_queries: int | None = None
     max_seconds: float | None = None
 

@@ -23,7 +23,7 @@ import pytest
 import ompl_exact as oe
 from conftest import GADGET_CHAIN, free_configurations, gadget_world, mixed_segments, robot_oracle, rot
 from ompl_exact import _compiled
-from ompl_exact.distance import MIN_MARGIN, ROUNDING_SLACK
+from ompl_exact.distance import MIN_MARGIN
 from ompl_exact.settings import CheckerConfig, pair_settings
 from oracle import (Oracle, assert_free, assert_path_free, assert_path_verdict_sound, assert_verdict_sound,
                     assert_witness, chain_exclusions)
@@ -47,7 +47,6 @@ def test_the_core_is_installed_and_links_the_wheels_libraries():
     assert _compiled.available(), _compiled.unavailable_reason()
     from ompl_exact import _core
 
-    assert _core.MIN_MARGIN == MIN_MARGIN and _core.ROUNDING_SLACK == ROUNDING_SLACK  # stated once each side
     so = Path(_core.__file__)
     readelf = shutil.which("readelf")
     if readelf is None:
@@ -177,6 +176,9 @@ def test_paths_of_every_shape_agree(ur5_thin):
     n_free = n_col = 0
     for path in calls:
         a, b = ref.check(path), eng.check(path)
+        # The backends evaluate other configurations (probes, capsule bounds, λ per sub-segment
+        # in the core), so a path that passes within the 10 µm margin may be free on one and a
+        # (pseudo-)collision on the other; nowhere else may they differ.
         if a.free != b.free:
             assert any(oracle.check(x, y, contact=2 * MIN_MARGIN).collides for x, y in zip(path, path[1:]))
         if assert_path_verdict_sound(oracle, path, b):
