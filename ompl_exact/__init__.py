@@ -8,39 +8,39 @@ Reading order: :mod:`~ompl_exact.certificate` (the inequality) → :mod:`~ompl_e
 obstacles; :mod:`~ompl_exact.errors` the typed errors.
 """
 
+from .certify import PathCertificate, Witness, certify
 from .checker import BACKENDS, BackendUnavailableError, SegmentChecker
-from .results import CheckStats, LastFreeResult, PathResult, SegmentResult
-from .settings import CheckerConfig
 from .constants import DEFAULT_BREAK_DISTANCE, MIN_MARGIN
 from .errors import (
+    CertificateFormatError,
+    CertificationError,
+    ConcurrentUseError,
     EmptyPathError,
     InvalidArgumentError,
-    InvalidTypeError,
     InvalidConfigurationError,
     InvalidGeometryError,
+    InvalidTypeError,
     ModelFileError,
     OmplExactError,
+    PathFileError,
+    PathTooShortError,
+    StaticOverlapError,
+    StaticOverlapWarning,
     UnknownNameError,
     UnsupportedModelError,
     WorldChangedError,
-    ConcurrentUseError,
-    CertificationError,
-    PathTooShortError,
-    CertificateFormatError,
-    PathFileError,
-    StaticOverlapError,
-    StaticOverlapWarning,
 )
 from .geometry import as_placement, load_mesh, mesh
 from .judge import Judge, Judgement
 from .linkage import linkage
 from .motion import MotionBounds
 from .path import PathChecker
+from .results import CheckStats, LastFreeResult, PathResult, SegmentResult
 from .robots import robot_names
+from .settings import CheckerConfig
 from .validator import ExactMotionValidator, make_setup, make_space
-from .world import Body, CollisionWorld, DistanceReport, StaticChecker, StaticOverlap
-from .certify import PathCertificate, Witness, certify
 from .verify import VerifyResult, verify, world_fingerprint
+from .world import Body, CollisionWorld, DistanceReport, StaticChecker, StaticOverlap
 
 __all__ = [
     "CollisionWorld",

@@ -24,6 +24,7 @@ import pinocchio as pin
 from .constants import LIMIT_TOLERANCE
 from .errors import CertificationError, UnknownNameError, UnsupportedModelError
 from .geometry import shape_kind
+
 # At module level: an import inside a per-check function cost ~6 us per call (importlib's
 # relative-name resolution), a tenth of a cached segment check's Python overhead.
 from .results import CheckStats, LastFreeResult, PathResult, SegmentResult

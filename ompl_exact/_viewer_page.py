@@ -48,7 +48,8 @@ HTML_TEMPLATE = """<!DOCTYPE html>
   <span id="counter"></span>
   <div id="plot" hidden><svg viewBox="0 0 1000 100" preserveAspectRatio="none"><polyline id="curve"
     fill="none" stroke="#1b6ac9" stroke-width="2" vector-effect="non-scaling-stroke"/><line id="cursor" y1="0"
-    y2="100" stroke="#d22" stroke-width="2" vector-effect="non-scaling-stroke"/></svg><span id="plot-label"></span></div>
+    y2="100" stroke="#d22" stroke-width="2" vector-effect="non-scaling-stroke"/></svg><span
+    id="plot-label"></span></div>
 </div>
 <script type="application/json" id="ompl-data">@@DATA@@</script>
 <script>@@THREE@@</script>

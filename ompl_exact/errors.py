@@ -138,7 +138,8 @@ class StaticOverlapError(OmplExactError, ValueError):
         self.overlaps = tuple(overlaps)
         first = self.overlaps[0]
         a, b = first.bodies
-        more = f" ({len(self.overlaps)} such pairs; world.static_overlaps() lists them)" if len(self.overlaps) > 1 else ""
+        n = len(self.overlaps)
+        more = f" ({n} such pairs; world.static_overlaps() lists them)" if n > 1 else ""
         super().__init__(
             f"bodies {a!r} and {b!r} never move relative to each other and are in contact (distance "
             f"{first.distance:.6g} m){more}: every configuration collides. Move one of them, or, if the contact is by "

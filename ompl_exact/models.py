@@ -119,7 +119,8 @@ def _positive(name: str, kind: str, field: str, values: object) -> None:
 def _finite_points(name: str, kind: str, field: str, P: np.ndarray, at_least: int) -> np.ndarray:
     P = np.asarray(P, dtype=float).reshape(-1, 3)
     if P.shape[0] < at_least:
-        raise InvalidGeometryError(f"body {name!r} ({kind}): {field} has {P.shape[0]} points; at least {at_least} needed")
+        raise InvalidGeometryError(
+            f"body {name!r} ({kind}): {field} has {P.shape[0]} points; at least {at_least} needed")
     if not np.all(np.isfinite(P)):
         i = int(np.argwhere(~np.isfinite(P))[0][0])
         raise InvalidGeometryError(f"body {name!r} ({kind}): {field}[{i}] = {P[i].tolist()} is not finite")

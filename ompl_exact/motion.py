@@ -186,7 +186,8 @@ def point_weights(model: pin.Model, joint: int, points: np.ndarray, radius: floa
     return w
 
 
-def body_weights(model: pin.Model, geometry_model: pin.GeometryModel, hulls: Sequence[tuple[np.ndarray, float]]) -> np.ndarray:
+def body_weights(model: pin.Model, geometry_model: pin.GeometryModel,
+                 hulls: Sequence[tuple[np.ndarray, float]]) -> np.ndarray:
     """Weights of every geometry object, (n_geoms, nv); ``hulls`` in parent-joint frames."""
     W = np.zeros((geometry_model.ngeoms, model.nv))
     for g, go in enumerate(geometry_model.geometryObjects):

@@ -68,7 +68,8 @@ def example_robot_data_share() -> Path:
     try:
         dist = importlib.metadata.distribution("example-robot-data")
     except importlib.metadata.PackageNotFoundError as exc:
-        raise ModelFileError("example-robot-data is not installed; expected distribution", "example-robot-data") from exc
+        raise ModelFileError("example-robot-data is not installed; expected distribution",
+                             "example-robot-data") from exc
     for f in dist.files or ():
         parts = Path(str(f)).parts
         if "example-robot-data" in parts and "robots" in parts:

@@ -85,7 +85,8 @@ class CheckerConfig:
                 raise InvalidArgumentError(f"{name} must be a finite number >= 0 [m], got {v!r}")
         if not isinstance(self.strict, bool):
             raise InvalidArgumentError(f"strict must be True or False, got {self.strict!r}")
-        if not isinstance(self.probe_depth, int) or isinstance(self.probe_depth, bool) or not 0 <= self.probe_depth <= 8:
+        depth = self.probe_depth
+        if not isinstance(depth, int) or isinstance(depth, bool) or not 0 <= depth <= 8:
             raise InvalidArgumentError(f"probe_depth must be an integer in [0, 8], got {self.probe_depth!r}")
         r = self.probe_resolution
         if not isinstance(r, (int, float)) or isinstance(r, bool) or not math.isfinite(r) or not 0 <= r <= 1:

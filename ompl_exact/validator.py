@@ -154,15 +154,16 @@ def make_space(world, lower=None, upper=None) -> ob.RealVectorStateSpace:
     lo, hi = _planning_bounds(world, lower, upper)
     space = ob.RealVectorStateSpace(world.nq)
     bounds = ob.RealVectorBounds(world.nq)
-    for i, (lo, hi) in enumerate(zip(lo, hi)):
-        bounds.setLow(i, float(lo))
-        bounds.setHigh(i, float(hi))
+    for i, (low, high) in enumerate(zip(lo, hi)):
+        bounds.setLow(i, float(low))
+        bounds.setHigh(i, float(high))
     space.setBounds(bounds)
     return space
 
 
 def make_setup(world, validator: str = "exact", *, resolution: float = 0.01, clearance: float = DEFAULT_CLEARANCE,
-               lower=None, upper=None, strict: bool = False, pair_clearance: Mapping[tuple[str, str], float] | None = None,
+               lower=None, upper=None, strict: bool = False,
+               pair_clearance: Mapping[tuple[str, str], float] | None = None,
                break_distance: float = DEFAULT_BREAK_DISTANCE, cache_size: int = 1024,
                max_pair_queries: int | None = None, max_seconds: float | None = None) -> og.SimpleSetup:
     """An ``og.SimpleSetup`` for ``world`` with the static checker and the chosen motion validator.

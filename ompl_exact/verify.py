@@ -319,7 +319,7 @@ class _Motion:
         P, r, chain, _, _ = self.bodies[g]
         (JR, Jt), (BR, Bt) = placed[0], placed[1]
         X = P @ BR[g].T + Bt[g]                                                 # points, world frame
-        O, U = Jt[chain], np.matmul(JR[chain], self.A[chain][:, :, None])[:, :, 0]  # joints' origins, axes
+        O, U = Jt[chain], np.matmul(JR[chain], self.A[chain][:, :, None])[:, :, 0]  # noqa: E741 (joints' origins, axes)
         sq = (np.sum(X * X, axis=1)[None, :] - 2.0 * (O @ X.T) + np.sum(O * O, axis=1)[:, None]
               - (U @ X.T - np.sum(O * U, axis=1)[:, None]) ** 2)
         return np.sqrt(np.maximum(sq.max(axis=1), 0.0) + 1e-12) + r

@@ -37,9 +37,11 @@ import re
 from dataclasses import dataclass
 from typing import Sequence
 
+import coal
 import numpy as np
 
-from ._viewer_page import APP_JS as _APP_JS, HTML_TEMPLATE as _HTML_TEMPLATE
+from ._viewer_page import APP_JS as _APP_JS
+from ._viewer_page import HTML_TEMPLATE as _HTML_TEMPLATE
 from .errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = ["ViewerBody", "write_html", "tessellate", "THREE_JS_VERSION"]
@@ -65,7 +67,8 @@ def _as_vertices(vertices, what: str) -> np.ndarray:
         raise InvalidArgumentError(f"{what} must have shape (n, 3), got {v.shape}")
     if not np.all(np.isfinite(v)):
         bad = np.argwhere(~np.isfinite(v))[0]
-        raise InvalidArgumentError(f"{what} has a non-finite value {float(v[tuple(bad)])} at index {tuple(bad.tolist())}")
+        raise InvalidArgumentError(
+            f"{what} has a non-finite value {float(v[tuple(bad)])} at index {tuple(bad.tolist())}")
     return v
 
 
@@ -435,8 +438,6 @@ def tessellate(geometry, *, segments: int = 32) -> tuple[np.ndarray, np.ndarray]
         InvalidTypeError: unsupported geometry type (the message lists the supported ones).
         InvalidArgumentError: ``segments`` < 3.
     """
-    import coal  # local import: only tessellation needs coal
-
     segments = int(segments)
     if segments < 3:
         raise InvalidArgumentError(f"segments must be >= 3, got {segments}")

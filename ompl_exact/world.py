@@ -52,6 +52,7 @@ import numpy as np
 import pinocchio as pin
 
 from . import robots as _robots
+from ._compiled import within_limits
 from .constants import LIMIT_TOLERANCE, MIN_MARGIN
 from .distance import make_request
 from .errors import (
@@ -77,7 +78,6 @@ from .models import (
     lock_joints,
     parse_srdf,
 )
-from ._compiled import within_limits
 from .static import StaticChecker
 
 __all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticOverlap", "StaticChecker", "SUPPORTED_JOINTS",
@@ -274,7 +274,8 @@ class CollisionWorld:
         self._touch()
         return self
 
-    def attach(self, name: str, geometry: coal.CollisionGeometry, link: str, placement: object = None) -> "CollisionWorld":
+    def attach(self, name: str, geometry: coal.CollisionGeometry, link: str,
+               placement: object = None) -> "CollisionWorld":
         """Attach a rigid body (a tool, a carried rod) to a robot link; returns ``self``.
 
         The body moves with ``link`` and is checked against every body not on the same joint,
@@ -526,7 +527,8 @@ class CollisionWorld:
             built = self._build()
             if within_limits(a, built["lower_tol"], built["upper_tol"]):  # NaN and a wrong nq fail it
                 return a
-        return np.array([self.validate(q, f"{what}[{i}]") for i, q in enumerate(path)], dtype=float).reshape(-1, self.nq)
+        checked = [self.validate(q, f"{what}[{i}]") for i, q in enumerate(path)]
+        return np.array(checked, dtype=float).reshape(-1, self.nq)
 
     def random_configuration(self, rng: np.random.Generator) -> np.ndarray:
         """A configuration drawn uniformly within the joint limits."""

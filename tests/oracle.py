@@ -52,7 +52,7 @@ def urdf_exclusions(urdf: str | Path, srdf: str | Path | None = None, prefix: st
         return None
 
     def parent_moving(joint):
-        for child, (name, _kind, parent) in parent_joint.items():
+        for _child, (name, _kind, parent) in parent_joint.items():
             if name == joint:
                 return moving_joint(parent)
         raise KeyError(joint)

@@ -14,7 +14,7 @@ def run(capsys, *argv) -> tuple[int, str]:
 
 
 def one_line(err: str) -> str:
-    lines = [l for l in err.splitlines() if l.strip()]
+    lines = [line for line in err.splitlines() if line.strip()]
     assert len(lines) == 1, err
     return lines[0]
 

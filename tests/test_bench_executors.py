@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conftest import HANG_S, call_with_timeout
+from ompl_exact.errors import InvalidArgumentError, OmplExactError
 from ompl_exact_bench import executors as ee
 from ompl_exact_bench import experiments as ex
-from ompl_exact.errors import InvalidArgumentError, OmplExactError
-from conftest import HANG_S, call_with_timeout
 
 # A tiny mix: pure numerics + Pinocchio (bounds) and coal queries on meshes (greedy-dist).
 CASES = [("bounds", ["planar", "ur5"], 6), ("greedy-dist", ["cage"], 4)]

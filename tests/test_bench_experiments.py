@@ -13,11 +13,11 @@ import sys
 import numpy as np
 import pytest
 
+from ompl_exact.cli import main
+from ompl_exact.errors import InvalidArgumentError
 from ompl_exact_bench import experiments as ex
 from ompl_exact_bench import report
 from ompl_exact_bench.planners_table import merge_logs, split_log
-from ompl_exact.cli import main
-from ompl_exact.errors import InvalidArgumentError
 
 EXPERIMENTS = list(ex.ORDER)
 
@@ -107,8 +107,8 @@ def test_bounds_match_the_paper_formula_and_hold(tiny):
 def test_planar_curve_length_agrees_with_pinocchio_forward_kinematics():
     import pinocchio as pin
 
-    from ompl_exact_bench.bounds import planar_length
     from ompl_exact.linkage import linkage
+    from ompl_exact_bench.bounds import planar_length
 
     rng = np.random.default_rng(1)
     for m in (1, 3, 7):
@@ -162,7 +162,8 @@ def test_planner_logs_build_a_planner_arena_database(tiny):
     try:
         rows = con.execute(
             "SELECT plannerConfigs.name, COUNT(*), SUM(runs.really_collision_free IS NOT NULL), SUM(runs.solved) "
-            "FROM runs JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id GROUP BY plannerConfigs.name").fetchall()
+            "FROM runs JOIN plannerConfigs ON runs.plannerid = plannerConfigs.id "
+            "GROUP BY plannerConfigs.name").fetchall()
         exps = con.execute("SELECT name, runcount FROM experiments").fetchall()
     finally:
         con.close()

@@ -12,9 +12,9 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
+from ompl_exact.errors import InvalidArgumentError
 from ompl_exact_bench import hpp
 from ompl_exact_bench.segments import SegmentSet, cage_world
-from ompl_exact.errors import InvalidArgumentError
 
 
 def _random_rotation(rng: np.random.Generator) -> np.ndarray:
@@ -52,7 +52,7 @@ def test_obstacles_urdf_has_one_fixed_link_per_obstacle(tmp_path):
     ]
     root = ET.fromstring(hpp.obstacles_urdf(obstacles))
     links = root.findall("link")
-    assert [l.get("name") for l in links] == ["obstacles_root", "floor", "post", "ball", "tet"]
+    assert [link.get("name") for link in links] == ["obstacles_root", "floor", "post", "ball", "tet"]
     assert len(root.findall("link/collision")) == 4
     assert len(root.findall("joint[@type='fixed']")) == 4
     assert root.find("link[@name='floor']/collision/geometry/box").get("size") == "2.0 2.0 0.02"
@@ -71,7 +71,7 @@ def test_robot_urdf_with_tools_adds_a_fixed_link():
     tool = {"name": "gun", "parent": "wrist", "placement": np.eye(4),
             "geometry": {"type": "box", "size": [0.1, 0.1, 0.1]}}
     root = ET.fromstring(hpp.robot_urdf_with_tools(urdf, [tool]))
-    assert [l.get("name") for l in root.findall("link")] == ["base", "wrist", "gun"]
+    assert [link.get("name") for link in root.findall("link")] == ["base", "wrist", "gun"]
     j = root.find("joint[@name='gun_fixed']")
     assert j.get("type") == "fixed" and j.find("parent").get("link") == "wrist" and j.find("child").get("link") == "gun"
     assert hpp.robot_urdf_with_tools(urdf, []) == urdf

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import scenes
-from ompl_exact.cli import main
 from conftest import robot_oracle
+from ompl_exact.cli import main
 from oracle import assert_path_free
 
 

@@ -3,18 +3,16 @@ oracle, witnesses, last_free, determinism, bad input."""
 
 from __future__ import annotations
 
+import functools
 import math
 
 import coal
-import functools
-
 import numpy as np
 import pytest
 
 import ompl_exact as oe
 from conftest import free_configurations, robot_oracle, slider_world
 from oracle import assert_free, assert_verdict_sound
-
 
 # ------------------------------------------------------------------ the certificate's two cases
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io
 import subprocess
 import sys
 
@@ -46,9 +45,9 @@ def test_random_segments_gives_up_instead_of_hanging():
     # Half a metre from everything is impossible for a UR5 inside the cage: a typed error, fast.
     import numpy as np
 
+    from ompl_exact.errors import InvalidArgumentError
     from ompl_exact_bench.segments import random_segments
     from scenes.demo import demo_world
-    from ompl_exact.errors import InvalidArgumentError
 
     with pytest.raises(InvalidArgumentError, match="endpoint_clearance=0.5 m: only 0 of 2 segments"):
         random_segments(demo_world("ur5", "cage"), 2, np.random.default_rng(0), endpoint_clearance=0.5)

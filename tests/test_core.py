@@ -25,14 +25,23 @@ from conftest import GADGET_CHAIN, free_configurations, gadget_world, mixed_segm
 from ompl_exact import _compiled
 from ompl_exact.distance import MIN_MARGIN
 from ompl_exact.settings import CheckerConfig, pair_settings
-from oracle import (Oracle, assert_free, assert_path_free, assert_path_verdict_sound, assert_verdict_sound,
-                    assert_witness, chain_exclusions)
+from oracle import (
+    Oracle,
+    assert_free,
+    assert_path_free,
+    assert_path_verdict_sound,
+    assert_verdict_sound,
+    assert_witness,
+    chain_exclusions,
+)
 
 WORLDS = ["ur5_thin", "panda_thin", "gadget"]
 
 
 def _oracle(name, world):
-    return Oracle(world, chain_exclusions(GADGET_CHAIN)) if name == "gadget" else robot_oracle(world, name.split("_")[0])
+    if name == "gadget":
+        return Oracle(world, chain_exclusions(GADGET_CHAIN))
+    return robot_oracle(world, name.split("_")[0])
 
 
 def _engine(world, clearance=1e-3, cache_size=0, **options):
@@ -111,8 +120,10 @@ def test_capsules_contain_their_bodies(request):
 
 
 # ------------------------------------------------------------------ verdicts
-@pytest.mark.parametrize("name, n", [("gadget", 60)] + [pytest.param(*p, marks=pytest.mark.slow)
-                                                       for p in [("gadget", 300), ("ur5_thin", 120), ("panda_thin", 80)]])
+_HEAVY = [("gadget", 300), ("ur5_thin", 120), ("panda_thin", 80)]
+
+
+@pytest.mark.parametrize("name, n", [("gadget", 60)] + [pytest.param(*p, marks=pytest.mark.slow) for p in _HEAVY])
 def test_verdicts_equal_the_reference_and_the_oracle(request, name, n):
     """Clearance 0 (margin 10 µm): the two backends may only disagree where the segment really
     passes within 10 µm (each evaluates other configurations); the oracle judges every free."""
@@ -256,7 +267,8 @@ def test_broad_phases_equal_the_plain_loops(panda_thin):
         colliding += k_on is not None
     assert colliding > 20
     oracle = _oracle("panda_thin", world)
-    segs = _few_joint_segments(world, np.random.default_rng(8), 60) + mixed_segments(world, np.random.default_rng(9), 30, (0.1, 1.5))
+    segs = (_few_joint_segments(world, np.random.default_rng(8), 60)
+            + mixed_segments(world, np.random.default_rng(9), 30, (0.1, 1.5)))
     frees = 0
     for i, (qa, qb) in enumerate(segs):
         r_on, r_off = on.check_segment(qa, qb), off.check_segment(qa, qb)
@@ -301,7 +313,9 @@ def test_recorded_entries_cover_every_pair_with_true_bounds(request, name):
     engine = _engine(world, 1e-3, record=True)
     np_ = len(world.pair_indices)
     checked = 0
-    for qa, qb in _few_joint_segments(world, np.random.default_rng(2), 12) + mixed_segments(world, np.random.default_rng(4), 8, (0.1, 1.5)):
+    segs = (_few_joint_segments(world, np.random.default_rng(2), 12)
+            + mixed_segments(world, np.random.default_rng(4), 8, (0.1, 1.5)))
+    for qa, qb in segs:
         r = engine.check_path([qa, qb])
         if not r.free:
             continue
@@ -367,7 +381,8 @@ def test_check_many_equals_sequential_checks(ur5_thin, threads):
     seq = [sc.check(a, b) for a, b in segs]
     batch = sc.check_many(segs, threads=threads)
     assert [(r.free, r.t, r.pair) for r in batch] == [(r.free, r.t, r.pair) for r in seq]
-    assert oe.SegmentChecker(ur5_thin, 1e-3, backend="python").check_many(segs[:5], threads=threads)[0].free == seq[0].free
+    python = oe.SegmentChecker(ur5_thin, 1e-3, backend="python")
+    assert python.check_many(segs[:5], threads=threads)[0].free == seq[0].free
     with pytest.raises(oe.InvalidArgumentError):
         sc.check_many(segs, threads=0)
 

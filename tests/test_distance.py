@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 import ompl_exact as oe
+from conftest import free_configurations, rot, thin_world
 from ompl_exact import _compiled
 from ompl_exact.reference import ReferenceKernel as PythonKernel
 from ompl_exact.settings import CheckerConfig, pair_settings
-from conftest import free_configurations, rot, thin_world
 
 
 def _eta_function(world, backend, margins, break_distance):

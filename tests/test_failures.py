@@ -24,8 +24,8 @@ import pytest
 import ompl_exact as oe
 import ompl_exact.reference as kernel_module
 from conftest import free_configurations, robot_oracle
-from oracle import assert_free
 from ompl_exact.distance import ROUNDING_SLACK, UNBOUNDED, eta_from_bound
+from oracle import assert_free
 
 BACKENDS = ["python", "compiled"]
 

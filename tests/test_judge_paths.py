@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from ompl_exact_bench import judge_paths
 from ompl_exact.errors import UnknownNameError
+from ompl_exact_bench import judge_paths
 
 
 @pytest.mark.slow

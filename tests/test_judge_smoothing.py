@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import pytest
 
+from ompl_exact.errors import InvalidArgumentError, UnknownNameError
 from ompl_exact_bench import judge_smoothing
 from ompl_exact_bench.executors import Task
 from ompl_exact_bench.experiments import make_context
 from ompl_exact_bench.smoothing import run_trial
-from ompl_exact.errors import InvalidArgumentError, UnknownNameError
 
 # A short walk and a short smoothing on lattice (the experiment's --tiny sizes): seconds, not minutes.
 PARAMS = {"max_segments": 200, "smooth_steps": 20}

@@ -6,8 +6,8 @@ import coal
 import pytest
 
 import scenes
-from ompl_exact_bench import link_shapes
 from ompl_exact.errors import InvalidArgumentError
+from ompl_exact_bench import link_shapes
 
 
 def test_link_shape_option_builds_each_representation_and_names_the_valid_ones():

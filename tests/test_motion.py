@@ -181,6 +181,7 @@ def test_pair_bounds_dominate_relative_curve_lengths(which, request):
     points trace *relative to each other*, measured in the frame of their deepest common joint
     (integrated numerically; points sampled on the surfaces, independently of hull())."""
     import coal
+
     from conftest import rot
 
     if which == "ur5_rod":

@@ -11,8 +11,15 @@ import numpy as np
 import pytest
 
 import ompl_exact as oe
-from oracle import (Oracle, assert_free, assert_path_free, assert_path_verdict_sound, assert_verdict_sound,
-                    assert_verdicts_sound, assert_witness)
+from oracle import (
+    Oracle,
+    assert_free,
+    assert_path_free,
+    assert_path_verdict_sound,
+    assert_verdict_sound,
+    assert_verdicts_sound,
+    assert_witness,
+)
 from test_adversarial import slider_graze
 
 A, B = np.array([-0.5]), np.array([0.5])

@@ -9,6 +9,7 @@ world's geometry (its own crude motion bound and coal's exact distance query).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -20,12 +21,12 @@ from ompl import base as ob
 from ompl import util as ou
 
 import ompl_exact as oe
-from conftest import robot_oracle
-from oracle import assert_free, assert_path_free
 import planners
+from conftest import robot_oracle
 from ompl_exact.discrete import DiscretePathChecker
 from ompl_exact.errors import EmptyPathError, InvalidArgumentError, InvalidConfigurationError
 from ompl_exact.validator import array_to_state
+from oracle import assert_free, assert_path_free
 
 ou.setLogLevel(ou.LOG_ERROR)
 
@@ -345,7 +346,7 @@ def test_works_in_simple_setup_and_benchmark(tmp_path, fence):
     bench.saveResultsToFile(str(log))
     runs = _benchmark_runs(log.read_text())
     assert set(runs) == {"ASBL", "SBL_0.02"}
-    for name, rs in runs.items():
+    for _name, rs in runs.items():
         assert len(rs) == 2
         for r in rs:
             assert r["status ENUM"] == "6" and r["solved BOOLEAN"] == "1"     # 6 = Exact solution
@@ -508,7 +509,7 @@ def test_config_validation():
     with pytest.raises(InvalidArgumentError, match="seed"):
         planners.ASBLConfig(seed=-1)
     cfg = planners.ASBLConfig()
-    with pytest.raises(Exception):
+    with pytest.raises(dataclasses.FrozenInstanceError):
         cfg.tries = 3                                    # frozen
     r = cfg.resolve(6, 28.8)
     assert r.radius == pytest.approx(cfg.radius_fraction * 28.8) and r.projection_dims == 2
@@ -784,8 +785,8 @@ def test_bodies_below_motion_bound_is_a_bound_and_saves_placements():
     change between two configurations never exceeds the bound, and a one-DOF walk that crosses
     the plane gets the judge's verdicts while placing far fewer chains than it is asked about."""
     import scenes
-    from ompl_exact_bench.smoothing import out_of_obstacles
     from ompl_exact.geometry import hull_points
+    from ompl_exact_bench.smoothing import out_of_obstacles
 
     scene = scenes.load("tori")
     world = scene.world

@@ -14,8 +14,8 @@ from ompl import geometric as og
 from ompl import util as ou
 
 import ompl_exact as oe
-from ompl_exact.validator import array_to_state, state_to_array
 from conftest import robot_oracle
+from ompl_exact.validator import array_to_state, state_to_array
 from oracle import assert_path_free
 
 START = np.array([-0.303, -1.589, 1.636, -1.45, -1.74, -0.093])

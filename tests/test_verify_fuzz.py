@@ -26,6 +26,7 @@ from conftest import GADGET_CHAIN, gadget_world, walk_paths
 from ompl_exact.settings import CheckerConfig, pair_settings
 from oracle import Oracle, chain_exclusions
 
+
 def _eps(m: float) -> float:
     """The non-strict claim's ε(m) [m] as ompl_exact/certify.py's docstring states it: every
     evaluated configuration at least ``m − ε(m)`` from contact."""

@@ -14,15 +14,14 @@ import math
 import re
 import tempfile
 
+import coal
 import numpy as np
 import pytest
 
 import browser
-import coal
-from ompl_exact.errors import InvalidArgumentError, InvalidTypeError
 from ompl_exact import viewer
+from ompl_exact.errors import InvalidArgumentError, InvalidTypeError
 from ompl_exact.viewer import ViewerBody, tessellate, write_html
-
 
 # ----------------------------------------------------------------------------- helpers
 
@@ -221,7 +220,8 @@ def test_viewer_body_normalises_and_freezes():
     "kwargs, match",
     [
         (dict(vertices=np.zeros((3, 2))), r"vertices must have shape \(n, 3\), got \(3, 2\)"),
-        (dict(vertices=[[0, 0, 0], [1, 0, np.nan], [0, 1, 0]]), r"vertices has a non-finite value nan at index \(1, 2\)"),
+        (dict(vertices=[[0, 0, 0], [1, 0, np.nan], [0, 1, 0]]),
+         r"vertices has a non-finite value nan at index \(1, 2\)"),
         (dict(triangles=[[0, 1, 3]]), r"vertex index 3 outside \[0, 3\)"),
         (dict(triangles=[[0, 1, -1]]), r"vertex index -1"),
         (dict(triangles=[[0, 1]]), r"triangles must have shape \(m, 3\)"),
@@ -321,7 +321,8 @@ def test_html_is_offline_and_embeds_data(tmp_path):
 def test_html_escapes_text(tmp_path):
     evil = '</script><script>alert("x")</script><!-- & @@DATA@@'
     v, t = tessellate(coal.Box(1, 1, 1))
-    out = write_html(tmp_path / "v.html", [ViewerBody(evil, v, t)], np.eye(4)[None, None], title=evil, info=evil + "\nline 2")
+    out = write_html(tmp_path / "v.html", [ViewerBody(evil, v, t)], np.eye(4)[None, None], title=evil,
+                     info=evil + "\nline 2")
     text = out.read_text(encoding="utf-8")
     assert "alert" in text and '<script>alert("x")' not in text and "<!-- &" not in text
     assert "<title>&lt;/script&gt;&lt;script&gt;alert(&quot;x&quot;)" in text

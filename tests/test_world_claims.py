@@ -155,7 +155,8 @@ def _bad_geometries():
         ("cone negative length", coal.Cone(0.01, -0.2), "halfLength"),
         ("ellipsoid inf radius", coal.Ellipsoid(0.1, math.inf, 0.1), "radii"),
         ("triangle collinear", coal.TriangleP(np.zeros(3), np.array([1.0, 0, 0]), np.array([2.0, 0, 0])), "collinear"),
-        ("triangle NaN corner", coal.TriangleP(np.zeros(3), np.array([1.0, 0, 0]), np.array([0, math.nan, 0])), "corners"),
+        ("triangle NaN corner", coal.TriangleP(np.zeros(3), np.array([1.0, 0, 0]), np.array([0, math.nan, 0])),
+         "corners"),
         ("empty mesh", coal.BVHModelOBBRSS(), "not built|empty"),
         ("mesh not built", unbuilt, "not built"),
         ("swept-sphere radius", swept, "swept-sphere"),
@@ -221,7 +222,7 @@ def test_changing_the_callers_geometry_changes_nothing(backend):
     before = (w.distance(q).distance, w.is_valid(q), w.revision)
     box.halfSide = np.array([0.5, 0.5, 0.5])          # would swallow the arm
     wire.beginReplaceModel()
-    for i in range(wire.num_vertices):
+    for _ in range(wire.num_vertices):
         wire.replaceVertex(np.zeros(3))
     wire.endReplaceModel(True, True)
     tool.radius = 1.0
