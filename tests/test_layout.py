@@ -38,10 +38,6 @@ EXTENSIONS = ("ompl_exact._core",)
 #: The importable top-level names the installed distribution may add to a user's environment.
 INSTALLED = {"ompl_exact", "planners", "scenes", "ompl_exact_bench"}
 
-CORE_CYCLE_REASON = ("the core's own circle world ↔ _compiled ↔ static (one tolerance) is being broken on "
-                     "another branch (reference.py rewrite, constants moved); this assertion flips when it lands")
-
-
 @dataclass(frozen=True)
 class Import:
     """One import statement's edge: ``source`` imports ``target`` (both module names)."""
@@ -257,7 +253,6 @@ def test_no_import_cycle_outside_the_core(graph):
     assert outside == []
 
 
-@pytest.mark.xfail(strict=True, reason=CORE_CYCLE_REASON)
 def test_no_import_cycle_in_the_core(graph):
     modules, edges = graph
     assert cycles(modules, edges) == []
