@@ -14,6 +14,11 @@ judge shares with the checker only the world's Pinocchio/coal objects; everythin
   (prismatic travel added; 1 for a prismatic ``k``) — no axis projections, no hull points, no
   pair masks;
 * distances: coal's exact ``distance`` query per pair (not the collision traversal, no margin);
+  a point-cloud obstacle (:meth:`~ompl_exact.CollisionWorld.add_point_cloud`) is judged by its
+  *points* (``clouds="points"``, each a tetrahedron of edge 1 µm around it,
+  :func:`~ompl_exact.pointcloud.point_markers`), not by the voxels the checker certifies
+  against — or, with ``clouds="voxels"``, by the world's voxel mesh (a collision verdict against a
+  cloud is a contact with its voxels, which is what a witness is then checked against);
 * sampling: per pair, conservative advancement — from ``t`` step by ``max(d(t), spacing) / rate``
   where ``rate`` bounds how fast the pair's distance can change. Where ``d >= spacing`` no contact
   can hide between samples; closer, the samples are spaced so that no point of either body moves
@@ -37,8 +42,12 @@ import numpy as np
 import pinocchio as pin
 
 from .errors import InvalidArgumentError
+from .pointcloud import point_markers
 
-__all__ = ["Judge", "Judgement"]
+__all__ = ["Judge", "Judgement", "CLOUD_MODES"]
+
+#: What a point-cloud obstacle is judged by: its points, or the checker's voxel mesh.
+CLOUD_MODES = ("points", "voxels")
 
 
 @dataclass(frozen=True)
@@ -72,11 +81,16 @@ class Judge:
             pair of bodies on different joints and of static bodies of different owners, except
             these name pairs (explicit, e.g. a robot's adjacent and SRDF-disabled links read from
             its files).
+        clouds: ``"points"`` (default) judges a point-cloud obstacle by its points, ``"voxels"`` by
+            the world's voxel mesh (see the module docstring).
     """
 
-    def __init__(self, world, spacing: float = 2.5e-4, excluded: Iterable[Iterable[str]] | None = None):
+    def __init__(self, world, spacing: float = 2.5e-4, excluded: Iterable[Iterable[str]] | None = None,
+                 clouds: str = "points"):
         if not (isinstance(spacing, (int, float)) and math.isfinite(spacing) and spacing > 0):
             raise InvalidArgumentError(f"spacing must be a finite number > 0 [m], got {spacing!r}")
+        if clouds not in CLOUD_MODES:
+            raise InvalidArgumentError(f"clouds must be one of {', '.join(CLOUD_MODES)}, got {clouds!r}")
         self.world = world
         self.spacing = float(spacing)
         self.model = world.model
@@ -97,6 +111,10 @@ class Judge:
             self.pairs = [(i, j) for i in range(len(geoms)) for j in range(i + 1, len(geoms))
                           if judged(geoms[i].name, geoms[j].name)]
         self.names = [(geoms[i].name, geoms[j].name) for i, j in self.pairs]
+        # The judge's own geometry per body: the world's, but a cloud's points for a cloud.
+        clouds_by_name = world.point_clouds if clouds == "points" else {}
+        self.geometries = [point_markers(clouds_by_name[go.name].points) if go.name in clouds_by_name
+                           else go.geometry for go in geoms]
         self.chains = [self._chain(go) for go in geoms]
         self._request = coal.DistanceRequest()
         self._result = coal.DistanceResult()
@@ -144,10 +162,9 @@ class Judge:
             pin.updateGeometryPlacements(self.model, self.data, self.gm, self.gdata)
             self._q = q.copy()
         i, j = self.pairs[k]
-        geoms = self.gm.geometryObjects
         self._result.clear()
-        coal.distance(geoms[i].geometry, coal.Transform3s(self.gdata.oMg[i]),
-                      geoms[j].geometry, coal.Transform3s(self.gdata.oMg[j]), self._request, self._result)
+        coal.distance(self.geometries[i], coal.Transform3s(self.gdata.oMg[i]),
+                      self.geometries[j], coal.Transform3s(self.gdata.oMg[j]), self._request, self._result)
         return float(self._result.min_distance)
 
     def distance(self, q) -> tuple[float, tuple[str, str] | None]:

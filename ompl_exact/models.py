@@ -147,7 +147,8 @@ def check_geometry(geometry: object, name: str) -> None:
             f"got {type(geometry).__name__}; valid types: {', '.join(valid)}")
     if isinstance(geometry, (coal.Plane, coal.Halfspace)):
         raise InvalidGeometryError(
-            f"geometry of {name!r} is an unbounded {type(geometry).__name__}; use a large thin coal.Box")
+            f"geometry of {name!r} is an unbounded {type(geometry).__name__}; use CollisionWorld.add_halfspace "
+            "(or add_obstacle with a coal.Halfspace) for a half-space, two for a plane, or a large thin coal.Box")
     if is_mesh(geometry) and not isinstance(geometry, coal.BVHModelOBBRSS):
         raise InvalidGeometryError(
             f"mesh {name!r} is a {type(geometry).__name__}; use OBBRSS meshes (ompl_exact.mesh / load_mesh): "

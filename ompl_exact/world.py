@@ -65,7 +65,8 @@ from .errors import (
     UnknownNameError,
     UnsupportedModelError,
 )
-from .geometry import as_placement, hull_points, triangle_count
+from .geometry import as_placement, hull_points, mesh, triangle_count
+from .halfspace import DEFAULT_EXTENT, Halfspace, check_halfspace, reach_radius, stand_in_box
 from .models import (
     SUPPORTED_GEOMETRIES,
     SUPPORTED_JOINTS,
@@ -78,6 +79,7 @@ from .models import (
     lock_joints,
     parse_srdf,
 )
+from .pointcloud import PointCloud, body_parts_diameter, check_points, voxel_grid, voxel_mesh
 from .static import StaticChecker
 
 __all__ = ["CollisionWorld", "Body", "DistanceReport", "StaticOverlap", "StaticChecker", "SUPPORTED_JOINTS",
@@ -168,6 +170,8 @@ class CollisionWorld:
         self._frame_owner: dict[str, str] = {}      # frame name -> robot prefix
         self._attached: set[str] = set()            # names of bodies added with attach()
         self._user_disabled: set[frozenset[str]] = set()
+        self._clouds: dict[str, PointCloud] = {}    # point-cloud obstacles by body name
+        self._halfspaces: dict[str, Halfspace] = {}  # half-space obstacles by body name
         self._revision = 0
         self._built: dict | None = None
         # Guards the one shared Pinocchio Data (forward kinematics) and the world's own
@@ -262,17 +266,98 @@ class CollisionWorld:
 
         Args:
             name: unique body name.
-            geometry: a coal primitive (``coal.Box``, ``coal.Cylinder``, ...) or a triangle mesh
-                (:func:`ompl_exact.mesh`, :func:`ompl_exact.load_mesh`).
+            geometry: a coal primitive (``coal.Box``, ``coal.Cylinder``, ...), a triangle mesh
+                (:func:`ompl_exact.mesh`, :func:`ompl_exact.load_mesh`), or a ``coal.Halfspace``
+                (its plane moved by ``placement``; then as :meth:`add_halfspace` with the default
+                extent).
             placement: world placement (pin.SE3, 4x4 matrix, translation, or (R, t)).
         """
         self._check_new_name(name)
+        if isinstance(geometry, coal.Halfspace):
+            M = as_placement(placement)
+            n = np.asarray(M.rotation) @ np.asarray(geometry.n, dtype=float)
+            norm = float(np.linalg.norm(n))
+            d = float(geometry.d) / norm if norm > 0 else float(geometry.d)
+            n = n / norm if norm > 0 else n
+            return self.add_halfspace(name, n, d + float(n @ np.asarray(M.translation)))
         check_geometry(geometry, name)
         go = pin.GeometryObject(name, 0, 0, as_placement(placement), clone_geometry(geometry))
         self._collision_model.addGeometryObject(go)
         self._owner[name] = None
         self._touch()
         return self
+
+    def add_point_cloud(self, name: str, points: object, resolution: float,
+                        placement: object = None) -> "CollisionWorld":
+        """Add a point cloud (a depth scan) as a static obstacle; returns ``self``.
+
+        The checker certifies against the faces of the occupied voxels of edge ``resolution``, a
+        conservative stand-in for the points (:mod:`ompl_exact.pointcloud` proves η against the
+        points from it): bodies are kept up to one voxel diagonal, ``√3·resolution``, farther
+        from the points than needed. A body part smaller than that diagonal is seen only under
+        the surface convention of meshes, narrowed to one voxel (:meth:`cloud_small_parts` lists
+        them; :mod:`ompl_exact.pointcloud`). The judge (:class:`~ompl_exact.judge.Judge`) judges against
+        the points themselves.
+
+        Args:
+            name: unique body name.
+            points: ``(n, 3)`` points [m] in the frame ``placement`` (the world frame by default).
+            resolution: voxel edge [m], > 0 (1 cm for a scan of a table, say).
+            placement: the cloud's frame in the world (the sensor's pose, e.g.).
+
+        Raises:
+            InvalidGeometryError: points not an (n >= 1, 3) array of finite numbers.
+            InvalidArgumentError: a bad resolution, or more than
+                :data:`~ompl_exact.pointcloud.MAX_VOXELS` occupied voxels; a bad or taken name.
+        """
+        self._check_new_name(name)
+        P, h = check_points(points, resolution, name)
+        origin, voxels = voxel_grid(P, h, name)
+        V, F = voxel_mesh(origin, voxels, h)
+        self.add_obstacle(name, mesh(V, F), placement)
+        P.setflags(write=False)
+        voxels.setflags(write=False)
+        self._clouds[name] = PointCloud(name, P, h, origin, voxels)
+        return self
+
+    def add_halfspace(self, name: str, normal: object, offset: float,
+                      extent: float = DEFAULT_EXTENT) -> "CollisionWorld":
+        """Add the half-space ``{x : normal·x ≤ offset}`` (a floor, a wall) as an obstacle; returns
+        ``self``.
+
+        Stored as a box that is the half-space wherever bodies can go (:mod:`ompl_exact.halfspace`):
+        exact for every body that stays within ``extent`` [m] of the plane's point closest to the
+        world origin, which is checked for every body paired with it when the world is first
+        checked (:meth:`require_checkable`: an InvalidGeometryError names a body that could
+        leave it and the extent it needs).
+
+        Args:
+            name: unique body name.
+            normal: outward normal (3 numbers), world frame.
+            offset: ``d`` [m]; a floor at height z is ``normal = (0, 0, 1), offset = z`` (a
+                normal that is not a unit vector scales the offset with it: the set is
+                ``{x : normal·x ≤ offset}`` as given).
+            extent: the stand-in box's half size along the plane and depth [m].
+
+        Raises:
+            InvalidArgumentError: a zero or non-finite normal, a non-finite offset, a bad extent.
+        """
+        self._check_new_name(name)
+        h = check_halfspace(name, normal, offset, extent)
+        box, placement = stand_in_box(h)
+        self.add_obstacle(name, box, placement)
+        self._halfspaces[name] = h
+        return self
+
+    @property
+    def halfspaces(self) -> dict[str, Halfspace]:
+        """The half-space obstacles (:meth:`add_halfspace`) by body name."""
+        return dict(self._halfspaces)
+
+    @property
+    def point_clouds(self) -> dict[str, PointCloud]:
+        """The point-cloud obstacles (:meth:`add_point_cloud`) by body name."""
+        return dict(self._clouds)
 
     def attach(self, name: str, geometry: coal.CollisionGeometry, link: str,
                placement: object = None) -> "CollisionWorld":
@@ -402,10 +487,13 @@ class CollisionWorld:
     def require_checkable(self) -> None:
         """Raise :class:`StaticOverlapError` when a robot's static part touches an obstacle or
         another robot (not disabled); warn once (:class:`StaticOverlapWarning`) about obstacles
-        that touch each other. Called by every checker when it is built and by :meth:`is_valid`."""
+        that touch each other; raise :class:`InvalidGeometryError` when a body paired with a point
+        cloud has a part smaller than the cloud's voxel diagonal (:meth:`add_point_cloud`). Called
+        by every checker when it is built and by :meth:`is_valid`."""
         built = self._build()
         if built.get("checkable"):
             return
+        self._check_halfspace_reach(built)
         overlaps = self.static_overlaps()
         errors = [o for o in overlaps if o.kind == "error"]
         if errors:
@@ -419,14 +507,82 @@ class CollisionWorld:
                           stacklevel=3)
         built["checkable"] = True
 
+    def cloud_small_parts(self) -> list[tuple[str, str, float, float]]:
+        """Bodies paired with a point cloud that have a connected part smaller than the cloud's
+        voxel diagonal: ``(cloud, body, part diameter bound [m], voxel diagonal [m])`` each.
+
+        For these the cloud's bound rests on the world's surface convention, narrowed to one
+        voxel (:mod:`ompl_exact.pointcloud`, 2): such a part strictly inside one occupied voxel,
+        touching none of its faces, while the rest of its body is outside that voxel, is not
+        seen. Empty: the bound against the points needs no such convention.
+        """
+        built = self._build()
+        if "cloud_small_parts" not in built:
+            built["cloud_small_parts"] = self._find_cloud_small_parts(built)
+        return list(built["cloud_small_parts"])
+
+    def _find_cloud_small_parts(self, built: dict) -> tuple[tuple[str, str, float, float], ...]:
+        if not self._clouds:
+            return ()
+        bodies = built["bodies"]
+        geoms = self._collision_model.geometryObjects
+        sizes: dict[int, float] = {}
+        out = []
+        for i, j in built["pairs"]:
+            for c, o in ((i, j), (j, i)):
+                cloud = self._clouds.get(bodies[c].name)
+                if cloud is None or bodies[o].name in self._clouds:
+                    continue
+                if o not in sizes:
+                    sizes[o] = body_parts_diameter(geoms[o].geometry)
+                need = cloud.min_part_diameter
+                if not sizes[o] >= need:
+                    out.append((cloud.name, bodies[o].name, sizes[o], need))
+        return tuple(out)
+
+    def _check_halfspace_reach(self, built: dict) -> None:
+        """Every body a half-space is checked against stays where its stand-in box is exact
+        (:mod:`ompl_exact.halfspace`): paired moving bodies, and static parts of robots (decided
+        by :meth:`static_overlaps` against the box)."""
+        if not self._halfspaces:
+            return
+        bodies = built["bodies"]
+        partners: dict[str, set[int]] = {name: set() for name in self._halfspaces}
+        for i, j in built["pairs"]:
+            for h, o in ((i, j), (j, i)):
+                if bodies[h].name in partners:
+                    partners[bodies[h].name].add(o)
+        for b in bodies:
+            if b.is_static and b.owner is not None:
+                for name in partners:
+                    partners[name].add(b.index)
+        reach: dict[int, float] = {}
+        for name, others in partners.items():
+            h = self._halfspaces[name]
+            c = float(np.linalg.norm(h.anchor))
+            for o in sorted(others):
+                if bodies[o].name in self._halfspaces:
+                    continue
+                if o not in reach:
+                    reach[o] = reach_radius(self._model, bodies[o].joint, self.hull(o))
+                need = c + reach[o]
+                if not need <= h.extent:
+                    raise InvalidGeometryError(
+                        f"body {bodies[o].name!r} can reach {reach[o]:.4g} m from the world origin, beyond the extent "
+                        f"{h.extent:g} m of half-space {name!r} around its anchor {np.round(h.anchor, 6).tolist()} "
+                        f"(needed: extent >= {need:.4g} m); pass a larger extent to add_halfspace "
+                        "(ompl_exact.halfspace)")
+
     def _find_static_overlaps(self, built: dict) -> tuple[StaticOverlap, ...]:
         bodies = built["bodies"]
         by_joint: dict[int, list[Body]] = {}
         for body in bodies:
             by_joint.setdefault(body.joint, []).append(body)
         # Different owners (None: obstacles), or two obstacles: a robot's own rigid parts are its design.
+        # Two half-spaces always meet (unless parallel): that is no placement mistake, so no pair.
         candidates = [(x, y) for group in by_joint.values() for i, x in enumerate(group) for y in group[i + 1:]
-                      if x.owner != y.owner or x.owner is None]
+                      if (x.owner != y.owner or x.owner is None)
+                      and not (x.name in self._halfspaces and y.name in self._halfspaces)]
         if not candidates:
             return ()
         # Their relative placement is the same at every configuration; the neutral one will do.

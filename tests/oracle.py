@@ -85,8 +85,8 @@ class Oracle(Judge):
     """The library's independent judge (:class:`ompl_exact.judge.Judge`) with the test-suite's
     pair set: ``excluded`` is explicit (default: none), never the world's own pair list."""
 
-    def __init__(self, world, excluded: Iterable[frozenset[str]] = ()):
-        super().__init__(world, excluded=list(excluded))
+    def __init__(self, world, excluded: Iterable[frozenset[str]] = (), clouds: str = "points"):
+        super().__init__(world, excluded=list(excluded), clouds=clouds)
 
     def check(self, qa, qb, floor: float = FLOOR, contact: float = 0.0):
         return super().check(qa, qb, spacing=floor, contact=contact)

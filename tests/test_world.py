@@ -222,8 +222,8 @@ def test_mesh_validation_errors():
     w = oe.CollisionWorld.from_robot("ur5")
     with pytest.raises(oe.InvalidGeometryError):
         w.add_obstacle("bad", "not a geometry")
-    with pytest.raises(oe.InvalidGeometryError, match="unbounded"):
-        w.add_obstacle("floor", coal.Halfspace(np.array([0, 0, 1.0]), 0.0))
+    with pytest.raises(oe.InvalidGeometryError, match="unbounded"):  # a half-space is accepted (add_halfspace)
+        w.add_obstacle("floor", coal.Plane(np.array([0, 0, 1.0]), 0.0))
     with pytest.raises(oe.InvalidArgumentError, match="already exists"):
         w.add_obstacle("shoulder_link_0", coal.Sphere(0.1))
     with pytest.raises(oe.InvalidArgumentError, match="rotation"):
