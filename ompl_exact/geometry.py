@@ -83,27 +83,71 @@ def mesh(vertices: np.ndarray, triangles: np.ndarray) -> coal.BVHModelOBBRSS:
 def load_mesh(path: str | os.PathLike, scale: float | np.ndarray = 1.0) -> coal.BVHModelOBBRSS:
     """Load a mesh file (STL, OBJ, DAE, ... through coal's assimp loader) as an OBBRSS BVH.
 
+    Units: STL and OBJ carry none (numbers are taken as metres, times ``scale``). A COLLADA (DAE)
+    file's ``<asset><unit meter="..."/>`` is applied, as MoveIt's mesh loader does (coal's loader
+    ignores it): a file in millimetres (``meter="0.001"``) loads in metres, then times ``scale``.
+
     Args:
         path: mesh file.
-        scale: uniform scale factor or per-axis ``(3,)`` factors (e.g. 1e-3 for files in [mm]).
+        scale: uniform scale factor or per-axis ``(3,)`` factors (e.g. 1e-3 for STL files in [mm]).
 
     Raises:
-        ModelFileError: the file does not exist or cannot be read as a triangle mesh.
+        ModelFileError: the file does not exist, is not a file, or cannot be read as a triangle
+            mesh (empty, no triangles, a format assimp does not read), naming the file.
+        InvalidArgumentError: a scale that is not positive and finite.
     """
     p = Path(path)
-    if not p.is_file():
+    if not p.exists():
         raise ModelFileError("mesh file not found:", p)
-    s = np.broadcast_to(np.asarray(scale, dtype=np.float64), (3,)).copy()
+    if not p.is_file():
+        raise ModelFileError("mesh path is not a file:", p)
+    try:
+        s = np.broadcast_to(np.asarray(scale, dtype=np.float64), (3,)).copy()
+    except (TypeError, ValueError):
+        raise InvalidArgumentError(f"mesh scale must be a number or 3 numbers, got {scale!r}") from None
     if not np.all(np.isfinite(s)) or np.any(s <= 0):
         raise InvalidArgumentError(f"mesh scale must be positive and finite, got {scale!r}")
+    if p.suffix.lower() == ".dae":
+        s = s * _collada_unit(p)
     try:
         loaded = coal.MeshLoader(coal.BV_OBBRSS).load(str(p), s)
     except Exception as exc:  # coal raises a bare Exception with assimp's message
-        raise ModelFileError("cannot load mesh", p, str(exc).strip()) from exc
+        raise ModelFileError("cannot load mesh", p, _loader_message(str(exc))) from exc
     if not isinstance(loaded, coal.BVHModelOBBRSS) or loaded.num_tris < 1:
         raise ModelFileError("mesh file holds no triangles:", p)
     loaded.computeLocalAABB()
     return loaded
+
+
+def _loader_message(text: str) -> str:
+    """The part of coal's loader error that says what is wrong (it also names its own source
+    file, function and line)."""
+    lines = [ln.strip() for ln in text.strip().splitlines() if ln.strip()]
+    for i, ln in enumerate(lines):
+        if ln.startswith("message:"):
+            rest = [ln[len("message:"):].strip()] + [x for x in lines[i + 1:] if not x.startswith("Hint")]
+            return "; ".join(x for x in rest if x)
+    return lines[0] if lines else "unknown error"
+
+
+def _collada_unit(path: Path) -> float:
+    """The ``meter`` attribute of a COLLADA file's ``<asset><unit>`` (1.0 when absent or unreadable:
+    assimp then reports what is wrong with the file)."""
+    import xml.etree.ElementTree as ET  # noqa: PLC0415 (only DAE files need it)
+
+    try:
+        for _, el in ET.iterparse(path, events=("start",)):
+            tag = el.tag.rsplit("}", 1)[-1]
+            if tag == "unit":
+                value = float(el.get("meter", "1"))
+                if not (np.isfinite(value) and value > 0):
+                    raise ModelFileError("COLLADA unit is not a positive number:", path, el.get("meter", ""))
+                return value
+            if tag in ("library_geometries", "library_visual_scenes"):
+                break
+    except (ET.ParseError, ValueError, OSError):
+        return 1.0
+    return 1.0
 
 
 def as_placement(placement: object) -> pin.SE3:
