@@ -7,6 +7,7 @@
     ss = s.make_setup("exact")                # og.SimpleSetup with bounds, start and goal
     scenes.export(s, "cage.toml")             # TOML scene file ...
     scenes.load("cage.toml")                  # ... that loads back identical
+    scenes.load("cell.scene", robot="ur5", start=[...], goal=[...])   # a MoveIt .scene file
 
 Built-in scenes (:mod:`scenes.builtin`) and scene files (:mod:`scenes.files`) are the same data
 (a *spec*) built by :func:`scenes.spec.build`; each load returns a new world.
@@ -36,6 +37,8 @@ __all__ = [
     "SceneFileError",
     "names",
     "load",
+    "load_moveit",
+    "MOVEIT_OPTIONS",
     "export",
     "options",
     "builtin_spec",
@@ -112,12 +115,44 @@ def load(name_or_path: str | os.PathLike, **opts) -> Scene:
         except SceneFileError as exc:
             raise InvalidArgumentError(str(exc)) from exc
     p = Path(name_or_path)
+    if p.suffix.lower() == ".scene":
+        return load_moveit(p, **opts)
     if (isinstance(name_or_path, os.PathLike) or p.suffix.lower() == ".toml" or os.sep in str(name_or_path)
             or p.is_file()):
         if opts:
             raise InvalidArgumentError(f"options {sorted(opts)} apply to built-in scenes only, not to files")
         return load_file(p)
     raise UnknownNameError("scene", name_or_path, names())
+
+
+#: Options of :func:`load` for a MoveIt ``.scene`` file (which holds obstacles only).
+MOVEIT_OPTIONS = ("robot", "base", "start", "goal")
+
+
+def load_moveit(path: str | os.PathLike, **opts) -> Scene:
+    """A scene from a MoveIt ``.scene`` file (:mod:`scenes.moveit`) and the robot, start and goal
+    it does not hold: ``robot`` (an example-robot-data name), ``start``, ``goal`` (configurations),
+    ``base`` (the robot's placement, default the origin). The same as a TOML scene whose
+    obstacles are ``[{ moveit = "cell.scene" }]``.
+
+    Raises:
+        InvalidArgumentError: a missing or unknown option; SceneFileError: a malformed file (its
+            line) or a start/goal that collides; ModelFileError: the file is missing.
+    """
+    for k in opts:
+        if k not in MOVEIT_OPTIONS:
+            raise UnknownNameError("option of a MoveIt .scene file", k, MOVEIT_OPTIONS)
+    missing = [k for k in ("robot", "start", "goal") if opts.get(k) is None]
+    if missing:
+        raise InvalidArgumentError(f"a MoveIt .scene file holds no robot, start or goal: give {', '.join(missing)} "
+                                   f"(options {', '.join(MOVEIT_OPTIONS)}; on the command line --robot, --start, "
+                                   "--goal)")
+    p = Path(path).resolve()
+    spec = {"name": p.stem, "description": f"MoveIt scene {p.name} with {opts['robot']}",
+            "robots": [{"robot": opts["robot"], **({"base": opts["base"]} if opts.get("base") is not None else {})}],
+            "obstacles": [{"moveit": str(p)}],
+            "start": [float(x) for x in opts["start"]], "goal": [float(x) for x in opts["goal"]]}
+    return build(spec, str(p), p.parent)
 
 
 def _builtin(name: str):

@@ -51,8 +51,15 @@ Layout (every key is optional unless marked *required*; lengths in metres, angle
 
 Geometry: ``{ box = [sx, sy, sz] }`` (full sides), ``{ sphere = r }``, ``{ cylinder = [r, length] }``
 and ``{ capsule = [r, length] }`` (along local z, centred), ``{ mesh = "part.stl", scale = 0.001 }``
-(any format assimp reads; ``scale`` a number or 3 numbers), ``{ builtin = "cage", wire_radius =
-0.003, ... }`` (a procedural mesh of :mod:`scenes.meshes` with its keyword arguments).
+(any format assimp reads; ``scale`` a number or 3 numbers; a DAE file's unit is applied),
+``{ builtin = "cage", wire_radius = 0.003, ... }`` (a procedural mesh of :mod:`scenes.meshes` with
+its keyword arguments). Obstacles only: ``{ points = "scan.xyz", resolution = 0.01 }`` (a point
+cloud, :meth:`~ompl_exact.CollisionWorld.add_point_cloud`; points from a ``.npy`` file, a text
+file of ``x y z`` lines, or ``{ builtin = "table_scan", seed = 0 }`` of :mod:`scenes.scan`, in the
+placement's frame) and ``{ halfspace = [nx, ny, nz, d], extent = 10.0 }`` (``n·x ≤ d`` in the
+placement's frame, :meth:`~ompl_exact.CollisionWorld.add_halfspace`). An ``[[obstacles]]`` entry
+``moveit = "cell.scene"`` (with an optional ``prefix``) adds every shape of a MoveIt ``.scene``
+file instead (:mod:`scenes.moveit`).
 
 Placement: ``[x, y, z]``, or ``{ xyz = [..], rpy = [r, p, y] }`` (``R = Rz(y) Ry(p) Rx(r)``), or
 ``quat = [x, y, z, w]`` / ``rotation = [[3x3]]`` instead of ``rpy``, or ``{ matrix = [[4x4]] }``.

@@ -77,6 +77,11 @@ _ROBOT_KEYS = ("robot", "urdf", "srdf", "package_dirs", "prefix", "base", "locke
 _TOOL_KEYS = ("name", "link", "placement", "geometry")
 _LINKAGE_KEYS = ("name", "links", "length", "radius", "axes", "limits", "shape", "sides", "base")
 _OBSTACLE_KEYS = ("name", "geometry", "placement")
+_MOVEIT_KEYS = ("moveit", "prefix")          # an obstacle set read from a MoveIt .scene file
+_CLOUD_KEYS = ("points", "resolution")
+_HALFSPACE_KEYS = ("halfspace", "extent")
+#: Point-cloud generators usable as ``points = { builtin = NAME, ... }`` (functions of scenes.scan).
+BUILTIN_CLOUDS = ("table_scan",)
 _REGION_KEYS = ("below_z", "bodies", "seed", "spread")
 _BOUNDS_KEYS = ("lower", "upper")
 _SHAPES = ("box", "sphere", "cylinder", "capsule", "mesh", "builtin")
@@ -315,6 +320,86 @@ def _check_builtin_value(ctx: _Ctx, value: object, key: str, int_limit: int) -> 
     raise ctx.error(key, "a number, string, boolean or array", value)
 
 
+def _points(ctx: _Ctx, value: object, key: str) -> np.ndarray:
+    """Points ``(n, 3)`` [m] from a file path (``.npy``, or text: one ``x y z`` per line, spaces or
+    commas, ``#`` comments) or ``{ builtin = "table_scan", args... }`` (:mod:`scenes.scan`)."""
+    if isinstance(value, Mapping):
+        args = dict(value)
+        name = args.pop("builtin", None)
+        if name not in BUILTIN_CLOUDS:
+            raise ctx.fail(f"{key}.builtin",
+                           f"unknown point-cloud generator {name!r}; valid: {', '.join(BUILTIN_CLOUDS)}")
+        from . import scan  # noqa: PLC0415 (only scenes with a simulated scan need it)
+
+        params = inspect.signature(getattr(scan, name)).parameters
+        for k, v in args.items():
+            if k not in params:
+                raise ctx.fail(f"{key}.{k}", f"unknown argument of {name!r}; valid: {', '.join(params)}")
+            _check_builtin_value(ctx, v, f"{key}.{k}", _MAX_INT_ARG)
+        try:
+            return getattr(scan, name)(**args)
+        except (ValueError, TypeError, ArithmeticError) as exc:
+            raise ctx.fail(key, f"{name!r} rejected its arguments: {exc}") from exc
+    path = ctx.path(key, value, "point cloud")
+    try:
+        if path.suffix.lower() == ".npy":
+            P = np.load(path, allow_pickle=False)
+        else:
+            text = path.read_text(encoding="utf-8")
+            rows = []
+            for n, line in enumerate(text.splitlines(), 1):
+                line = line.split("#", 1)[0].replace(",", " ").strip()
+                if not line:
+                    continue
+                parts = line.split()
+                if len(parts) != 3:
+                    raise ctx.fail(key, f"{path}:{n}: expected 3 numbers (x y z), got {len(parts)}")
+                try:
+                    rows.append([float(x) for x in parts])
+                except ValueError:
+                    raise ctx.fail(key, f"{path}:{n}: expected numbers, got {line!r}") from None
+            P = np.array(rows, dtype=float).reshape(-1, 3)
+    except (OSError, ValueError, UnicodeDecodeError) as exc:
+        if isinstance(exc, SceneFileError):
+            raise
+        raise ModelFileError(f"{ctx.source}: {key}: cannot read point cloud", path, str(exc)) from exc
+    return P
+
+
+def _add_special_obstacle(ctx: _Ctx, world: CollisionWorld, name: str, g: Mapping, key: str,
+                          placement: pin.SE3) -> dict:
+    """``{ points = ..., resolution = h }`` or ``{ halfspace = [nx, ny, nz, d], extent = E }``
+    (the half-space's plane moved by the placement); returns the spec to export."""
+    if "points" in g:
+        t = _table(ctx, g, key, _CLOUD_KEYS)
+        h = _number(ctx, _require(ctx, t, "resolution", key), f"{key}.resolution", positive=True)
+        P = _points(ctx, t["points"], f"{key}.points")
+        out = dict(t)
+        if isinstance(t["points"], str):
+            out["points"] = str(ctx.path(f"{key}.points", t["points"], "point cloud"))
+        try:
+            world.add_point_cloud(name, P, h, placement)
+        except OmplExactError as exc:
+            raise ctx.fail(key, str(exc)) from exc
+        return out
+    t = _table(ctx, g, key, _HALFSPACE_KEYS)
+    v = _vector(ctx, t["halfspace"], f"{key}.halfspace", 4)
+    extent = _number(ctx, t["extent"], f"{key}.extent", positive=True) if "extent" in t else None
+    try:
+        n = np.asarray(placement.rotation) @ v[:3]
+        norm = float(np.linalg.norm(n))
+        if not norm > 0:
+            raise ctx.error(f"{key}.halfspace", "[nx, ny, nz, d] with a non-zero normal", t["halfspace"])
+        d = float(v[3]) / norm + float((n / norm) @ np.asarray(placement.translation))
+        kw = {} if extent is None else {"extent": extent}
+        world.add_halfspace(name, n / norm, d, **kw)
+    except SceneFileError:
+        raise
+    except OmplExactError as exc:
+        raise ctx.fail(key, str(exc)) from exc
+    return dict(t)
+
+
 def _geometry(ctx: _Ctx, value: object, key: str) -> tuple[coal.CollisionGeometry, dict]:
     """A coal geometry from ``{ box = [..] }``, ``{ sphere = r }``, ``{ cylinder = [r, l] }``,
     ``{ capsule = [r, l] }``, ``{ mesh = "file", scale = s }``, ``{ builtin = "name", args... }``.
@@ -505,6 +590,18 @@ def _add_robot(ctx: _Ctx, world: CollisionWorld | None, item: object, i: int,
     return world, out
 
 
+def _add_moveit(ctx: _Ctx, world: CollisionWorld, item: Mapping, key: str) -> dict:
+    """``{ moveit = "cell.scene", prefix = "" }``: every shape of a MoveIt .scene file as an
+    obstacle (:mod:`scenes.moveit`); returns the entry with the path made absolute."""
+    from . import moveit  # noqa: PLC0415
+
+    t = _table(ctx, item, key, _MOVEIT_KEYS)
+    prefix = _string(ctx, t.get("prefix", ""), f"{key}.prefix", nonempty=False)
+    path = ctx.path(f"{key}.moveit", t["moveit"], "MoveIt scene")
+    moveit.add_to_world(world, moveit.read_scene(path), prefix)
+    return {**t, "moveit": str(path)}
+
+
 def colliding_pair(world: CollisionWorld, q: np.ndarray) -> tuple[str, str] | None:
     """The first pair closer than the static floor margin at ``q`` (``None`` when ``q`` is free)."""
     placements = world.placements(q)
@@ -574,10 +671,18 @@ def _build_world(ctx: _Ctx, top: dict, out: dict):
     out_obs = []
     for i, item in enumerate(obstacles):
         key = f"obstacles[{i}]"
+        if isinstance(item, Mapping) and "moveit" in item:
+            out_obs.append(_add_moveit(ctx, world, item, key))
+            continue
         t = _table(ctx, item, key, _OBSTACLE_KEYS)
         oname = _string(ctx, _require(ctx, t, "name", key), f"{key}.name")
-        geom, gspec = _geometry(ctx, _require(ctx, t, "geometry", key), f"{key}.geometry")
+        g = _require(ctx, t, "geometry", key)
         placement = parse_placement(ctx, t.get("placement"), f"{key}.placement")
+        if isinstance(g, Mapping) and ("points" in g or "halfspace" in g):
+            out_obs.append({**t, "geometry": _add_special_obstacle(ctx, world, oname, g, f"{key}.geometry",
+                                                                   placement)})
+            continue
+        geom, gspec = _geometry(ctx, g, f"{key}.geometry")
         try:
             world.add_obstacle(oname, geom, placement)
         except OmplExactError as exc:

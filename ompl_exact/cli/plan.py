@@ -2,6 +2,11 @@
 
     ompl-exact plan --scene cage --planner asbl --time 30 --seed 1 --smooth 200 \\
         --out path.json --html view.html
+    ompl-exact plan --scene cell.scene --robot ur5 --start 0,-1.2,1.4,0,0,0 --goal 1.5,-1.2,1.4,0,0,0
+
+A MoveIt ``.scene`` file holds obstacles only: ``--robot`` names the robot (at the origin) and
+``--start``/``--goal`` are required; a TOML scene can include one as ``obstacles = [{ moveit =
+"cell.scene" }]`` with its own robots, start and goal.
 
 Planners: ``asbl`` (SBL with the exact checker), ``sbl`` (the same with discrete checking at
 ``--resolution``) and OMPL's geometric planners (``rrtconnect``, ``prm``, ``kpiece``, ...) with the
@@ -45,7 +50,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from planners.query import PLANNERS  # noqa: PLC0415 (the CLI imports the upper floors on use)
 
     parser.add_argument("--scene", required=True, metavar="NAME",
-                        help="built-in scene name (see 'ompl-exact scenes') or scene file (.toml)")
+                        help="built-in scene name (see 'ompl-exact scenes'), scene file (.toml), or MoveIt "
+                             ".scene file (then with --robot, --start and --goal)")
+    parser.add_argument("--robot", default=None, metavar="NAME",
+                        help="robot for a MoveIt .scene file, which holds obstacles only (an example-robot-data "
+                             "name, standing at the origin)")
     parser.add_argument("--planner", default="asbl", metavar="NAME",
                         help=f"planner: {', '.join(PLANNERS)} (default asbl)")
     parser.add_argument("--validator", default=None, metavar="NAME",
@@ -102,6 +111,13 @@ def _check_args(args) -> None:
         check_writable(f"--{opt}", getattr(args, opt))
 
 
+def _parse_numbers(text: str, what: str) -> list[float]:
+    try:
+        return [float(x) for x in text.replace(",", " ").split()]
+    except ValueError:
+        raise InvalidArgumentError(f"--{what} must be comma-separated numbers, got {text!r}") from None
+
+
 def _parse_q(text: str, what: str, n: int) -> np.ndarray:
     try:
         q = np.array([float(x) for x in text.replace(",", " ").split()], dtype=float)
@@ -123,7 +139,15 @@ def run(args) -> int:
     from planners.query import QuerySettings, run_query  # noqa: PLC0415
     from scenes.view import write_view  # noqa: PLC0415
 
-    scene = scenes.load(args.scene)
+    if args.scene.lower().endswith(".scene"):
+        # A MoveIt .scene holds obstacles only: the robot, start and goal come from the options.
+        scene = scenes.load(args.scene, robot=args.robot, start=None if args.start is None else
+                            _parse_numbers(args.start, "start"), goal=None if args.goal is None else
+                            _parse_numbers(args.goal, "goal"))
+    elif args.robot is not None:
+        raise InvalidArgumentError("--robot applies to MoveIt .scene files only (a scene names its own robots)")
+    else:
+        scene = scenes.load(args.scene)
     n = scene.world.nq
     start = None if args.start is None else _parse_q(args.start, "start", n)
     goal = None if args.goal is None else _parse_q(args.goal, "goal", n)
