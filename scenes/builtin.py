@@ -380,6 +380,42 @@ def lattice_9(bar_width: float = 0.03, link_radius: float = LINK_RADIUS, link_sh
                           "bar_width": 0.074}, link_shape)
 
 
+# ----------------------------------------------------------------------------- depth-scan scene
+# Found by scripts/find_configs.py (seeded; clearance 5.1 / 4.4 cm from the voxels, the straight
+# segment sweeps the forearm through the scan).
+TABLE_SCAN_START = [
+    -0.888605295125818, -1.3297593841011925, 2.5360719124055593, 3.0500610209543177, -1.0391655198303265,
+    0.32626923204834135,
+]
+TABLE_SCAN_GOAL = [
+    0.2688181959793381, -0.5633587924416035, 0.7656938586794633, -0.6636759992483685, 3.073224531820742,
+    -0.5789453881090969,
+]
+
+
+def table_scan(resolution: float = 0.01, seed: int = 0, noise: float = 0.001, cameras: int = 2) -> dict:
+    """UR5 at a cluttered table it only knows from a simulated depth scan (scenes.scan).
+
+    Options: ``resolution`` [m] voxel edge of the cloud (the checker keeps the arm up to
+    ``√3·resolution`` farther from the points than needed, ompl_exact.pointcloud), ``seed`` and
+    ``noise`` [m] of the depth noise, ``cameras`` 1 or 2.
+    """
+    return {
+        "name": "table-scan",
+        "paper": "none (a world from a depth sensor)",
+        "description": "UR5 reaching between objects on a table seen only as a depth scan: two virtual "
+                       "cameras' points (1 mm noise), certified against at 1 cm voxels; goal: reach to the "
+                       "other side of the clutter",
+        "robots": [{"robot": "ur5", "prefix": "", "base": [0.0, 0.0, 0.0]}],
+        "obstacles": [{"name": "scan", "geometry": {
+            "points": {"builtin": "table_scan", "seed": seed, "noise": noise, "cameras": cameras},
+            "resolution": resolution}}],
+        "bounds": dict(_ARM_BOUNDS),
+        "start": TABLE_SCAN_START,
+        "goal": TABLE_SCAN_GOAL,
+    }
+
+
 #: name -> spec function (its keyword arguments are the loading options).
 BUILTINS = {
     "cage": cage,
@@ -391,4 +427,5 @@ BUILTINS = {
     "tori": tori,
     "lattice": lattice,
     "lattice-9": lattice_9,
+    "table-scan": table_scan,
 }

@@ -263,8 +263,28 @@ def find_car_body(rng):
     report("car-body", best[0], best[1], f"segment hits {best[2]}")
 
 
+def find_table_scan(rng):
+    """Tool low over the table between the objects: in front of the small cylinder at the start,
+    behind the tall box and the large cylinder at the goal."""
+    world, lo, hi = world_of("table-scan")
+    fr = Frames(world)
+
+    def region(x, y):
+        def accept(q):
+            p = fr.position(q, "tool0")
+            return x[0] < p[0] < x[1] and y[0] < p[1] < y[1] and 0.06 < p[2] < 0.16
+        return accept
+
+    sample = arm_sampler(0.0, 1.2, lift=(-2.6, 0.0), elbow=(-2.6, 2.6))
+    starts = candidates(world, sample, region((0.33, 0.5), (-0.2, -0.02)), rng, want=10)
+    goals = candidates(world, sample, region((0.62, 0.78), (0.14, 0.3)), rng, want=10)
+    qs, qg, ds, dg, p = pair(world, starts, goals)
+    report("table-scan", qs, qg, f"clearance {ds:.4f} / {dg:.4f}, segment hits {p}")
+
+
 FINDERS = {"cage": find_cage, "cage-gun": find_cage_gun, "thin-rod": find_thin_rod,
-           "machine-tool": find_machine_tool, "workshop": find_workshop, "car-body": find_car_body}
+           "machine-tool": find_machine_tool, "workshop": find_workshop, "car-body": find_car_body,
+           "table-scan": find_table_scan}
 
 
 

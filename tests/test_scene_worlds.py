@@ -78,3 +78,12 @@ def test_bad_entries_name_the_file_and_key(tmp_path, geometry, exc, words):
         scenes.load(f)
     assert str(f) in str(e.value) and words in str(e.value), str(e.value)
 
+
+
+def test_table_scan_exports_and_loads_back(tmp_path):
+    s = scenes.load("table-scan")
+    t = scenes.load(scenes.export(s, tmp_path / "scan.toml"))
+    assert np.array_equal(t.world.point_clouds["scan"].points, s.world.point_clouds["scan"].points)
+    assert np.array_equal(t.start, s.start) and np.array_equal(t.goal, s.goal)
+    coarse = scenes.load("table-scan", resolution=0.02)
+    assert coarse.world.point_clouds["scan"].resolution == 0.02

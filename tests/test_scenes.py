@@ -27,8 +27,9 @@ ou.setLogLevel(ou.LogLevel.LOG_WARN)
 
 ARM_SCENES = ["cage", "cage-gun", "thin-rod", "machine-tool", "workshop", "car-body"]
 LINKAGE_SCENES = ["tori", "lattice", "lattice-9"]
+SENSOR_SCENES = ["table-scan"]   # worlds from sensors: a simulated depth scan (scenes.scan)
 DOF = {"cage": 6, "cage-gun": 6, "thin-rod": 6, "machine-tool": 6, "workshop": 6, "car-body": 36,
-       "tori": 40, "lattice": 20, "lattice-9": 180}
+       "tori": 40, "lattice": 20, "lattice-9": 180, "table-scan": 6}
 
 
 @functools.cache
@@ -55,7 +56,7 @@ def mesh_digest(world) -> dict[str, str]:
 
 # ----------------------------------------------------------------------------- registry
 def test_names_and_unknown_name():
-    assert scenes.names() == ARM_SCENES[:3] + ARM_SCENES[3:] + LINKAGE_SCENES
+    assert scenes.names() == ARM_SCENES[:3] + ARM_SCENES[3:] + LINKAGE_SCENES + SENSOR_SCENES
     with pytest.raises(UnknownNameError) as e:
         scenes.load("cagee")
     assert "cage-gun" in str(e.value) and "lattice-9" in str(e.value)
@@ -99,8 +100,8 @@ def test_scene_loads_with_a_valid_problem(name):
     assert np.all(s.lower >= w.lower) and np.all(s.upper <= w.upper)
     assert np.all(s.start >= s.lower) and np.all(s.start <= s.upper)
     assert w.is_valid(s.start)
-    if name in ARM_SCENES:
-        assert "UR" in s.description and "stand" in s.description
+    if name in ARM_SCENES + SENSOR_SCENES:
+        assert "UR" in s.description and ("stand" in s.description or name in SENSOR_SCENES)
         assert s.goal is not None and s.goal_region is None
         assert w.is_valid(s.goal)
         assert w.is_valid(s.start, 0.005) and w.is_valid(s.goal, 0.005)
@@ -113,7 +114,7 @@ def test_scene_loads_with_a_valid_problem(name):
         assert g.distance(w, s.start) > 1.0 and g.distance(w, g.seed) == 0.0
 
 
-@pytest.mark.parametrize("name", ARM_SCENES)
+@pytest.mark.parametrize("name", ARM_SCENES + SENSOR_SCENES)
 def test_straight_segment_collides(name):
     s = scene(name)
     r = SegmentChecker(s.world, 1e-3).check(s.start, s.goal)
