@@ -12,13 +12,13 @@ import pinocchio as pin
 import pytest
 
 import ompl_exact as oe
-from conftest import free_configurations, mixed_segments, robot_oracle
+from conftest import free_configurations, mixed_segments, robot_exclusions, robot_oracle
 from ompl_exact import _compiled
 from ompl_exact.errors import InvalidArgumentError, InvalidGeometryError
 from ompl_exact.halfspace import check_halfspace, stand_in_box
 from ompl_exact.reference import ReferenceKernel
 from ompl_exact.settings import CheckerConfig, pair_settings
-from oracle import assert_verdicts_sound
+from oracle import Oracle, assert_verdicts_sound
 
 BACKENDS = ["python", "compiled"]
 
@@ -171,3 +171,19 @@ def test_halfspace_through_add_obstacle_and_bad_input():
     with pytest.raises(InvalidGeometryError, match="Plane"):
         w.add_obstacle("p", coal.Plane(np.array([0.0, 0.0, 1.0]), 0.0))
     assert "h" not in w.body_names
+
+
+def test_broad_phase_worlds_with_halfspaces():
+    """Two arms (more pairs than the broad phases' threshold) over a floor and by a wall: the
+    compiled core's sweeps meet the stand-in boxes; verdicts judged, both backends agree."""
+    w = oe.CollisionWorld.from_robot("ur5")
+    w.add_robot("ur5", prefix="r2/", base=[0.9, 0.0, 0.0])
+    w.add_halfspace("floor", [0, 0, 1], -0.05)
+    w.add_halfspace("wall", [0, 1, 0], -0.6)
+    assert len(w.pairs) >= 64
+    oracle = Oracle(w, robot_exclusions("ur5") | robot_exclusions("ur5", "r2/"))
+    segments = mixed_segments(w, np.random.default_rng(8), 16, (0.05, 0.5))
+    results = {b: [oe.SegmentChecker(w, 0.0, backend=b).check(a, c) for a, c in segments] for b in BACKENDS}
+    counts = assert_verdicts_sound(oracle, segments, results["compiled"])
+    assert [r.free for r in results["python"]] == [r.free for r in results["compiled"]]
+    assert counts["free"] > 2 and counts["collision"] > 2, counts

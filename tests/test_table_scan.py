@@ -9,10 +9,12 @@ import json
 import numpy as np
 import pytest
 
+import ompl_exact as oe
 import scenes
-from conftest import robot_oracle
+from conftest import mixed_segments, robot_exclusions, robot_oracle
+from ompl_exact import SegmentChecker
 from ompl_exact.cli import main
-from oracle import assert_path_free
+from oracle import Oracle, assert_free, assert_path_free, assert_witness
 from scenes import scan
 
 
@@ -65,3 +67,30 @@ def test_the_straight_segment_hits_the_points(table):
     checker finds colliding, cuts into the scan's points too."""
     verdict = robot_oracle(table.world, "ur5").check(table.start, table.goal)
     assert verdict.collides and "scan" in verdict.pair
+
+
+def test_arm_segments_near_the_scan_are_judged_sound(table):
+    """Random and short segments of the UR5 among the scan, both backends: free verdicts judged
+    against the points, collision witnesses against the voxels the checker certifies against."""
+    w = table.world
+    points_oracle = robot_oracle(w, "ur5")
+    voxels_oracle = Oracle(w, robot_exclusions("ur5"), clouds="voxels")
+    segments = mixed_segments(w, np.random.default_rng(7), 16, (0.05, 0.5))
+    for backend in ("python", "compiled"):
+        checker = SegmentChecker(w, 0.0, backend=backend)
+        counts = {"free": 0, "collision": 0}
+        for i, (a, b) in enumerate(segments):
+            r = checker.check(a, b)
+            if r.free:
+                assert_free(points_oracle, a, b, what=f"{backend} segment {i}")
+            else:
+                assert_witness(voxels_oracle, a, b, r, what=f"{backend} segment {i}: witness")
+            counts["free" if r.free else "collision"] += 1
+        assert counts["free"] > 2 and counts["collision"] > 2, counts
+
+
+def test_certificate_of_a_scan_path_verifies(table):
+    path = [table.start, np.array([-0.3, -1.6, 1.6, 1.2, 1.0, 0.0]), table.goal]
+    cert = oe.certify(table.world, path, 0.001)
+    result = oe.verify(table.world, cert)
+    assert result.ok, result.reason
