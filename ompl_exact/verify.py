@@ -17,6 +17,9 @@ copied into the result:
 * **the world's static parts**: bodies that never move (joint 0) of different owners — a robot's
   base and an obstacle, two robots' bases — are no pair, so no entry covers them; this module's
   own query finds them apart (margin ``_MARGIN``), unless the world disables the pair knowingly.
+  A half-space is a box in the world's geometry (:mod:`ompl_exact.halfspace`), the half-space
+  itself only within its extent: the world's own reach check must pass
+  (:meth:`~ompl_exact.CollisionWorld.check_halfspace_extents`).
 * **free** segments (and a witness's free prefix, below): per pair the entries' intervals cover
   ``[0, 1]`` and each entry satisfies
 
@@ -107,7 +110,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .errors import InvalidArgumentError, InvalidTypeError, UnsupportedModelError
+from .errors import InvalidArgumentError, InvalidTypeError, OmplExactError, UnsupportedModelError
 
 __all__ = ["verify", "VerifyResult", "world_fingerprint", "evaluated_slack", "LIMIT_SLACK", "MARGIN_FLOOR",
            "FIRST_COLLISION_TOLERANCE"]
@@ -413,6 +416,16 @@ def _static_contact(world, tools) -> str | None:
     return None
 
 
+def _halfspace_extent(world) -> str | None:
+    """A half-space is a box in the world's geometry (ompl_exact.halfspace): the replay against
+    the box is one against the half-space only while no body can reach past the box's extent."""
+    try:
+        world.check_halfspace_extents()
+    except OmplExactError as exc:
+        return f"a half-space's stand-in box is not the half-space everywhere the bodies reach: {exc}"
+    return None
+
+
 def verify(world, certificate, *, path=None, progress=None) -> VerifyResult:
     """Check every claim of ``certificate`` against ``world`` (module docstring); the first failing
     check is reported, never raised.
@@ -459,7 +472,8 @@ def verify(world, certificate, *, path=None, progress=None) -> VerifyResult:
                       + (", different values)" if given.shape == Q.shape else f"; the path given: {given.shape})"))
     if why:
         return result(False, why)
-    why = _settings_mismatch(pairs, names, c.clearance, c.strict, margins, s) or _static_contact(world, tools)
+    why = _settings_mismatch(pairs, names, c.clearance, c.strict, margins, s) or _static_contact(world, tools) \
+        or _halfspace_extent(world)
     if why:
         return result(False, why)
     delta, strict = float(c.clearance), bool(c.strict)

@@ -493,7 +493,7 @@ class CollisionWorld:
         built = self._build()
         if built.get("checkable"):
             return
-        self._check_halfspace_reach(built)
+        self.check_halfspace_extents()
         overlaps = self.static_overlaps()
         errors = [o for o in overlaps if o.kind == "error"]
         if errors:
@@ -540,12 +540,18 @@ class CollisionWorld:
                     out.append((cloud.name, bodies[o].name, sizes[o], need))
         return tuple(out)
 
-    def _check_halfspace_reach(self, built: dict) -> None:
+    def check_halfspace_extents(self) -> None:
         """Every body a half-space is checked against stays where its stand-in box is exact
         (:mod:`ompl_exact.halfspace`): paired moving bodies, and static parts of robots (decided
-        by :meth:`static_overlaps` against the box)."""
+        by :meth:`static_overlaps` against the box). Part of :meth:`require_checkable`; called by
+        :func:`~ompl_exact.verify` too.
+
+        Raises:
+            InvalidGeometryError: naming the body, its reach and the extent it needs.
+        """
         if not self._halfspaces:
             return
+        built = self._build()
         bodies = built["bodies"]
         partners: dict[str, set[int]] = {name: set() for name in self._halfspaces}
         for i, j in built["pairs"]:

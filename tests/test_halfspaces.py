@@ -187,3 +187,21 @@ def test_broad_phase_worlds_with_halfspaces():
     counts = assert_verdicts_sound(oracle, segments, results["compiled"])
     assert [r.free for r in results["python"]] == [r.free for r in results["compiled"]]
     assert counts["free"] > 2 and counts["collision"] > 2, counts
+
+
+def test_verify_refuses_a_halfspace_past_its_extent():
+    """A certificate about a box is not one about the half-space the box stands in for when the
+    robot can reach past the box: the same geometry, recorded as a half-space of too small an
+    extent, does not verify."""
+    h = check_halfspace("floor", FLOOR[0], FLOOR[1], 0.5)
+    box, M = stand_in_box(h)
+    as_box = oe.CollisionWorld.from_robot("ur5")
+    as_box.add_obstacle("floor", box, M)
+    rng = np.random.default_rng(9)
+    qs = free_configurations(as_box, 2, rng)
+    cert = oe.certify(as_box, qs, 0.001)
+    assert oe.verify(as_box, cert).ok
+    as_halfspace = oe.CollisionWorld.from_robot("ur5")
+    as_halfspace.add_halfspace("floor", *FLOOR, extent=0.5)
+    result = oe.verify(as_halfspace, cert)
+    assert not result.ok and "extent" in result.reason, result.reason
