@@ -168,17 +168,27 @@ def voxel_mesh(origin: np.ndarray, voxels: np.ndarray, resolution: float) -> tup
     A face is named by its axis and its lower lattice corner; voxel ``v`` has the faces
     ``(axis, v)`` and ``(axis, v + e_axis)``. Vertices are the lattice points used, each once.
     """
-    faces = []
+    base = voxels.min(axis=0)
+    span = voxels.max(axis=0) - base + 3  # lattice points run to max + 2 (a face's far corner)
+
+    def key(idx: np.ndarray) -> np.ndarray:  # one int64 per lattice point: 1-D uniques are fast
+        rel = idx - base
+        return (rel[..., 0] * span[1] + rel[..., 1]) * span[2] + rel[..., 2]
+
+    def unkey(k: np.ndarray) -> np.ndarray:
+        return np.stack([k // (span[1] * span[2]), (k // span[2]) % span[1], k % span[2]], axis=-1) + base
+
+    quads = []
     for axis in range(3):
         e = np.zeros(3, dtype=np.int64)
         e[axis] = 1
-        f = np.unique(np.concatenate([voxels, voxels + e]), axis=0)
-        faces.append((axis, f))
-    corners = np.concatenate([f[:, None, :] + _FACE_CORNERS[axis][None, :, :] for axis, f in faces])  # (F, 4, 3)
-    lattice, inverse = np.unique(corners.reshape(-1, 3), axis=0, return_inverse=True)
+        f = unkey(np.unique(np.concatenate([key(voxels), key(voxels + e)])))
+        quads.append(f[:, None, :] + _FACE_CORNERS[axis][None, :, :])  # (F, 4, 3)
+    corners = key(np.concatenate(quads))
+    lattice, inverse = np.unique(corners.reshape(-1), return_inverse=True)
     quad = inverse.reshape(-1, 4)
     triangles = np.concatenate([quad[:, [0, 1, 2]], quad[:, [0, 2, 3]]]).astype(np.int64)
-    return _corner(origin, lattice, float(resolution)), triangles
+    return _corner(origin, unkey(lattice), float(resolution)), triangles
 
 
 def point_markers(points: np.ndarray, size: float = MARKER_SIZE) -> coal.BVHModelOBBRSS:
