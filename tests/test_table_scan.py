@@ -5,6 +5,7 @@ path is judged free by the independent judge against the scan's *points*."""
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -12,8 +13,10 @@ import pytest
 import ompl_exact as oe
 import scenes
 from conftest import mixed_segments, robot_exclusions, robot_oracle
-from ompl_exact import SegmentChecker
+from ompl_exact import SegmentChecker, _compiled
 from ompl_exact.cli import main
+from ompl_exact.reference import ReferenceKernel
+from ompl_exact.settings import CheckerConfig, pair_settings
 from oracle import Oracle, assert_free, assert_path_free, assert_witness
 from scenes import scan
 
@@ -94,3 +97,33 @@ def test_certificate_of_a_scan_path_verifies(table):
     cert = oe.certify(table.world, path, 0.001)
     result = oe.verify(table.world, cert)
     assert result.ok, result.reason
+
+
+@pytest.mark.parametrize("backend", ["python", "compiled"])
+def test_eta_of_arm_links_is_below_their_distance_to_the_points(table, backend):
+    """η of every link–scan pair, at configurations near the scan, against the judge's distance to
+    the points (each a 1 µm tetrahedron around it: at most 1 µm below the exact distance)."""
+    w = table.world
+    config = CheckerConfig(0.0, break_distance=0.05)
+    settings = pair_settings(w, config)
+    if backend == "python":
+        kernel = ReferenceKernel(w, settings.margins, 0.05)
+        etas = lambda q: kernel.etas(kernel.point(q))  # noqa: E731
+    else:
+        eng = _compiled.CompiledEngine(w, settings, config)._engine
+        etas = lambda q: [None if math.isnan(e) else e for e in eng.eta_all(q, w.nq, 0.05)]  # noqa: E731
+    judge = oe.Judge(w)
+    scan_pairs = [k for k, p in enumerate(judge.names) if "scan" in p]
+    index = {p: k for k, p in enumerate(w.pairs)}
+    rng = np.random.default_rng(12)
+    checked = 0
+    for q in [table.start + rng.normal(scale=0.4, size=6) for _ in range(25)]:
+        q = np.clip(q, w.lower, w.upper)
+        e = etas(q)
+        for k in scan_pairs:
+            d = judge.pair_distance(k, q)
+            eta = e[index[judge.names[k]]]
+            if eta is not None:
+                checked += 1
+                assert eta <= d + 1e-6, (judge.names[k], eta, d)
+    assert checked > 50
