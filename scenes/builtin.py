@@ -16,6 +16,10 @@ RRTConnect with the exact validator solves every arm scene in seconds (cage-gun 
 the slowest); the car-body start/goal keep all six tools outside the shell (side panels, window
 line, over the hood) so that the 36-DOF problem stays solvable.
 
+Beyond the paper, ``table-scan``: a UR5 at a cluttered table it knows only as a simulated depth
+scan (:mod:`scenes.scan`), a point-cloud obstacle at 1 cm voxels
+(:meth:`ompl_exact.CollisionWorld.add_point_cloud`); start and goal reach between the objects.
+
 Linkage scenes (``tori``, ``lattice``, ``lattice-9``): each skinny 20-link revolute chain (links
 0.07 m x 5 mm, 5-sided prisms as convex solids, joint axes alternating z/y, limits ±π) hangs from a
 joint 0.35 m *below* a thin base plate (z in [-5, 5] mm) with one hole per chain, points straight
